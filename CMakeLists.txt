@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(copo LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(COPO_WERROR "Treat warnings as errors" OFF)
+set(COPO_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread'")
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(COPO_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(COPO_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(COPO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+endif()
+
+
+find_package(Protobuf REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+find_package(CLI11 CONFIG QUIET)
+
+include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(sim)
+add_subdirectory(coordinator)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian packages copo needs, only those missing. Needs root (or sudo).
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config
+      libbullet-dev libeigen3-dev libzmq3-dev cppzmq-dev
+      libprotobuf-dev protobuf-compiler libspdlog-dev
+      libgtest-dev libgmock-dev libbenchmark-dev
+      libcairo2-dev libcli11-dev libyaml-cpp-dev libopenblas-dev ffmpeg)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

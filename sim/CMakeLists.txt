@@ -1,0 +1,10 @@
+# Headless multi-agent traffic simulator on Bullet: no networking, no learning.
+file(GLOB COPO_SCENARIO_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/*.cc)
+add_library(copo_sim STATIC
+  geometry.cc
+  road_network.cc
+  scenario.cc
+  ${COPO_SCENARIO_SRCS}
+)
+
+target_link_libraries(copo_sim PUBLIC copo_common copo_proto PkgConfig::BULLET)

@@ -1,0 +1,42 @@
+#include "sim/scenario.h"
+
+#include <map>
+
+namespace copo::sim {
+namespace {
+
+std::map<std::string, ScenarioBuilder>& Registry() {
+  static auto* registry = new std::map<std::string, ScenarioBuilder>{
+      {"roundabout", BuildRoundabout}, {"intersection", BuildIntersection},
+      {"tollgate", BuildTollgate},     {"bottleneck", BuildBottleneck},
+      {"parkinglot", BuildParkingLot},
+  };
+  return *registry;
+}
+
+}  // namespace
+
+int ScenarioMap::SpawnCapacity() const {
+  int n = 0;
+  for (const SpawnRoad& s : spawn_roads)
+    n += s.slots_per_lane * static_cast<int>(net.road(s.road).lanes.size());
+  return n;
+}
+
+void RegisterScenario(const std::string& name, ScenarioBuilder builder) {
+  Registry()[name] = std::move(builder);
+}
+
+std::vector<std::string> ScenarioNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, builder] : Registry()) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name) {
+  auto it = Registry().find(name);
+  if (it == Registry().end()) return nullptr;
+  return it->second();
+}
+
+}  // namespace copo::sim

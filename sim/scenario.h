@@ -1,0 +1,84 @@
+// A scenario is data on the shared engine: its road network, where agents spawn and
+// where they may go, static obstacles, and a few rule switches (SPEC 1.4). Scenarios
+// register themselves by name; the engine never branches on a scenario's name.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/road_network.h"
+
+namespace copo::sim {
+
+// A static box obstacle (toll booth), seen by lidar and collided with.
+struct StaticBox {
+  Vec2 center;
+  double heading = 0;
+  double length = 0, width = 0;
+};
+
+// Roads on which agents start. Slots lie every 8 m along each lane, the first centred
+// 4 m from the road start (SPEC 1.5); `slots_per_lane` of them.
+struct SpawnRoad {
+  int road = -1;
+  int slots_per_lane = 0;
+  // Destination roads an agent spawned here may be given (drawn uniformly).
+  std::vector<int> destinations;
+  // Parking Lot: this spawn road is a parking space (index into ScenarioMap::spaces).
+  int space = -1;
+};
+
+// Parking Lot: a space is a destination that one agent at a time may reserve.
+struct ParkingSpace {
+  int road = -1;  // the straight lane into the space; success from 3 m into it
+  int spawn_road = -1;  // the road an agent starting in this space leaves by
+};
+
+struct ScenarioRules {
+  // Negative throttle drives backwards (Parking Lot only, SPEC 1.2).
+  bool allow_reverse = false;
+  // Touching a continuous line is out of road (not in the Parking Lot).
+  bool continuous_lines_are_limits = true;
+  // Weight of the speed reward 0.1 * v_kmh / 80 (0 in Tollgate, SPEC 1.7).
+  double speed_reward = 0.1;
+  // Tollgate: roads forming the toll block, the stop time and speed rule (SPEC 1.4).
+  std::vector<int> toll_roads;
+  int toll_min_steps = 30;
+  double toll_speed_kmh = 3.0;
+  double toll_speed_penalty = 0.5;
+};
+
+struct ScenarioMap {
+  std::string name;
+  RoadNetwork net;
+  int default_agents = 0;
+  double default_lidar_range = 40.0;
+  std::vector<SpawnRoad> spawn_roads;
+  std::vector<StaticBox> booths;
+  std::vector<ParkingSpace> spaces;
+  ScenarioRules rules;
+  // Extra observation entries beyond the 91 of SPEC 1.6 (Tollgate: 2 flags).
+  int extra_obs = 0;
+
+  // Number of spawn slots over all spawn roads (the cap on num_agents).
+  int SpawnCapacity() const;
+};
+
+using ScenarioBuilder = std::function<std::unique_ptr<ScenarioMap>()>;
+
+// Registry of scenarios by name.
+void RegisterScenario(const std::string& name, ScenarioBuilder builder);
+std::vector<std::string> ScenarioNames();
+// Builds the named scenario; nullptr for an unknown name.
+std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name);
+
+// Builders of the paper's five scenarios (SPEC 1.4).
+std::unique_ptr<ScenarioMap> BuildRoundabout();
+std::unique_ptr<ScenarioMap> BuildIntersection();
+std::unique_ptr<ScenarioMap> BuildTollgate();
+std::unique_ptr<ScenarioMap> BuildBottleneck();
+std::unique_ptr<ScenarioMap> BuildParkingLot();
+
+}  // namespace copo::sim
