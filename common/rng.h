@@ -36,7 +36,8 @@ class Rng {
 
   // Uniform integer in [0, n); n > 0. Lemire's multiply-shift, bias below 2^-64 * n.
   uint64_t Below(uint64_t n) {
-    return static_cast<uint64_t>((static_cast<unsigned __int128>(NextU64()) * n) >> 64);
+    __extension__ using U128 = unsigned __int128;
+    return static_cast<uint64_t>((static_cast<U128>(NextU64()) * n) >> 64);
   }
 
   // Standard normal by the Box-Muller transform (pairs cached).

@@ -4,6 +4,10 @@ add_library(copo_sim STATIC
   geometry.cc
   road_network.cc
   scenario.cc
+  vehicle.cc
+  collision.cc
+  lidar.cc
+  env.cc
   ${COPO_SCENARIO_SRCS}
 )
 

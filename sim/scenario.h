@@ -28,6 +28,8 @@ struct SpawnRoad {
   std::vector<int> destinations;
   // Parking Lot: this spawn road is a parking space (index into ScenarioMap::spaces).
   int space = -1;
+  // Used when every destination is a parking space reserved by another agent.
+  std::vector<int> fallback_destinations;
 };
 
 // Parking Lot: a space is a destination that one agent at a time may reserve.

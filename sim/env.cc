@@ -1,0 +1,583 @@
+#include "sim/env.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "common/hash.h"
+#include "sim/collision.h"
+
+namespace copo::sim {
+namespace {
+
+constexpr int kSubsteps = 5;          // SPEC 1.1
+constexpr double kSubstepDt = 0.02;   // s
+constexpr double kStepDt = kSubsteps * kSubstepDt;
+constexpr double kSlotSpacing = 8.0;  // SPEC 1.5
+constexpr double kFirstSlot = 4.0;
+constexpr double kLineWidth = 0.15;
+constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
+constexpr int kNavFeatures = 10;
+constexpr int kEgoFeatures = 9;
+
+float Unit(double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); }
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+std::string JoinNames() {
+  std::string s;
+  for (const auto& n : ScenarioNames()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+const char* EventName(Event e) {
+  switch (e) {
+    case Event::kNone: return "none";
+    case Event::kSuccess: return "success";
+    case Event::kCrashVehicle: return "crash_vehicle";
+    case Event::kCrashObject: return "crash_object";
+    case Event::kOutOfRoad: return "out_of_road";
+    case Event::kHorizon: return "horizon";
+  }
+  return "?";
+}
+
+void StepBatch::Clear() {
+  ids.clear();
+  obs.clear();
+  reward.clear();
+  terminated.clear();
+  truncated.clear();
+  info.clear();
+}
+
+MultiAgentEnv::~MultiAgentEnv() = default;
+
+StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvConfig& config) {
+  std::unique_ptr<ScenarioMap> map = BuildScenario(config.scenario());
+  if (!map)
+    return Status::Invalid("unknown scenario '" + config.scenario() + "'; valid: " + JoinNames());
+  auto range_error = [](const std::string& name, const std::string& range, double value) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%g", value);
+    return Status::Invalid(name + " = " + buf + " is out of range; allowed: " + range);
+  };
+  const int capacity = map->SpawnCapacity();
+  const int agents = config.num_agents() == 0 ? map->default_agents : config.num_agents();
+  if (config.num_agents() < 0) return range_error("num_agents", "1 .. capacity", agents);
+  if (agents > capacity)
+    return Status::Invalid("num_agents = " + std::to_string(agents) + " exceeds the spawn capacity " +
+                           std::to_string(capacity) + " of scenario '" + map->name + "'");
+  const double range = config.lidar_range_m() == 0 ? map->default_lidar_range : config.lidar_range_m();
+  if (!(range > 0 && range <= 200)) return range_error("lidar_range_m", "(0, 200]", range);
+  if (config.horizon() < 1 || config.horizon() > 100000)
+    return range_error("horizon", "1 .. 100000", config.horizon());
+  if (config.respawn_until_step() < 0 || config.respawn_until_step() > 100000)
+    return range_error("respawn_until_step", "0 .. 100000", config.respawn_until_step());
+  if (config.max_episode_steps() < 1 || config.max_episode_steps() > 1000000)
+    return range_error("max_episode_steps", "1 .. 1000000", config.max_episode_steps());
+  if (!(config.dead_vehicle_time_s() >= 0 && config.dead_vehicle_time_s() <= 60))
+    return range_error("dead_vehicle_time_s", "[0, 60]", config.dead_vehicle_time_s());
+  if (!(config.neighbour_radius_m() > 0 && config.neighbour_radius_m() <= 1000))
+    return range_error("neighbour_radius_m", "(0, 1000]", config.neighbour_radius_m());
+  if (config.lidar_beams() < 1 || config.lidar_beams() > 720)
+    return range_error("lidar_beams", "1 .. 720", config.lidar_beams());
+
+  std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
+  env->config_ = config;
+  env->config_.set_num_agents(agents);
+  env->config_.set_lidar_range_m(range);
+  env->map_ = std::move(map);
+  env->num_agents_ = agents;
+  env->lidar_range_ = range;
+  env->dead_steps_ = static_cast<int>(std::lround(config.dead_vehicle_time_s() / kStepDt));
+  env->obs_dim_ = kEgoFeatures + kNavFeatures + config.lidar_beams() + env->map_->extra_obs;
+  const VehicleParams& p = env->params_;
+  env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
+  env->BuildStatics();
+
+  const RoadNetwork& net = env->map_->net;
+  const ScenarioMap& m = *env->map_;
+  // Spawn slots and respawn points (SPEC 1.5).
+  for (int i = 0; i < static_cast<int>(m.spawn_roads.size()); ++i) {
+    const SpawnRoad& sr = m.spawn_roads[i];
+    for (int lane = 0; lane < static_cast<int>(net.road(sr.road).lanes.size()); ++lane)
+      for (int k = 0; k < sr.slots_per_lane; ++k) {
+        if (k == 0) env->first_slots_.push_back(static_cast<int>(env->slots_.size()));
+        env->slots_.push_back({i, lane, k});
+      }
+  }
+  // Routes from every spawn road to each of its destinations, computed once.
+  env->route_ids_.resize(m.spawn_roads.size());
+  for (int i = 0; i < static_cast<int>(m.spawn_roads.size()); ++i) {
+    const SpawnRoad& sr = m.spawn_roads[i];
+    std::vector<int> dests = sr.destinations;
+    dests.insert(dests.end(), sr.fallback_destinations.begin(), sr.fallback_destinations.end());
+    for (int dest : dests) {
+      std::vector<int> route = net.ShortestRoute(sr.road, dest);
+      if (route.empty())
+        return Status::Invalid("scenario '" + m.name + "': no route from road " +
+                               net.road(sr.road).name + " to " + net.road(dest).name);
+      env->route_ids_[i].push_back({dest, static_cast<int>(env->routes_.size())});
+      env->routes_.push_back(std::move(route));
+    }
+  }
+  // Navigation features per road (SPEC 1.6).
+  for (const Road& r : net.roads()) {
+    RoadNav nav;
+    nav.end_middle = net.RoadEndMiddle(r.id);
+    const LaneShape& shape = net.lane(r.lanes[0]).shape;
+    if (shape.is_arc()) {
+      nav.radius = Unit(shape.radius() / (60.0 + r.lanes.size() * kLaneWidth));
+      nav.direction = shape.sweep() < 0 ? 1.0f : 0.0f;
+      nav.angle = Unit(std::fabs(shape.sweep()) / Deg(135));
+    }
+    env->road_nav_.push_back(nav);
+  }
+  env->is_toll_road_.assign(net.num_roads(), 0);
+  for (int r : m.rules.toll_roads) env->is_toll_road_[r] = 1;
+  env->space_of_road_.assign(net.num_roads(), -1);
+  for (int i = 0; i < static_cast<int>(m.spaces.size()); ++i) env->space_of_road_[m.spaces[i].road] = i;
+  env->space_owner_.assign(m.spaces.size(), -1);
+  env->Reset(0);
+  return env;
+}
+
+void MultiAgentEnv::BuildStatics() {
+  const RoadNetwork& net = map_->net;
+  // A boundary at lateral offset d of a lane becomes a chain of thin boxes.
+  auto add_chain = [&](const Lane& lane, double d, BodyKind kind, double width, double height) {
+    const LaneShape& sh = lane.shape;
+    const int n = sh.is_arc() ? std::max(1, static_cast<int>(std::ceil(sh.length() / kSegmentLength))) : 1;
+    for (int i = 0; i < n; ++i) {
+      const Vec2 a = sh.Position(sh.length() * i / n, d);
+      const Vec2 b = sh.Position(sh.length() * (i + 1) / n, d);
+      const Vec2 ab = b - a;
+      collision_->AddStaticBox(kind, (a + b) * 0.5, std::atan2(ab.y, ab.x), ab.Norm(), width,
+                               height);
+    }
+  };
+  const double curb_d = kLaneWidth / 2 + kCurbOffset + kCurbWidth / 2;
+  for (const Lane& lane : net.lanes()) {
+    if (map_->rules.continuous_lines_are_limits) {
+      if (IsContinuous(lane.left)) add_chain(lane, lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+      if (IsContinuous(lane.right)) add_chain(lane, -lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+    }
+    if (lane.curb_left) add_chain(lane, curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
+    if (lane.curb_right) add_chain(lane, -curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
+  }
+  for (const StaticBox& b : map_->booths)
+    collision_->AddStaticBox(BodyKind::kBooth, b.center, b.heading, b.length, b.width, 2.5);
+}
+
+int MultiAgentEnv::RouteId(int spawn_road_index, int destination_road) {
+  for (auto [dest, id] : route_ids_[spawn_road_index])
+    if (dest == destination_road) return id;
+  return -1;
+}
+
+bool MultiAgentEnv::SlotFree(const Slot& slot) const {
+  const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
+  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
+  const LaneShape& sh = map_->net.lane(map_->net.road(sr.road).lanes[slot.lane]).shape;
+  const double s = kFirstSlot + kSlotSpacing * slot.k;
+  const Box2 box{sh.Position(s, 0), sh.HeadingAt(s), kSlotSpacing / 2, 1.5};
+  for (const Vehicle& v : vehicles_) {
+    const Box2 vb{v.state.pos, v.state.heading, params_.length / 2, params_.width / 2};
+    if (BoxesOverlap(box, vb)) return false;
+  }
+  return true;
+}
+
+bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter) {
+  if (static_cast<int>(vehicles_.size()) >= num_agents_ || free_slots_.empty()) return false;
+  const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
+  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
+  // Destination: uniform among the spawn road's, skipping reserved parking spaces.
+  std::vector<int> choices;
+  for (int d : sr.destinations)
+    if (space_of_road_[d] < 0 || space_owner_[space_of_road_[d]] == -1) choices.push_back(d);
+  if (choices.empty()) choices = sr.fallback_destinations;
+  if (choices.empty()) return false;
+  const int dest = choices[rng_.Below(choices.size())];
+
+  const int lane_id = map_->net.road(sr.road).lanes[slot.lane];
+  const LaneShape& sh = map_->net.lane(lane_id).shape;
+  double s = kFirstSlot + kSlotSpacing * slot.k;
+  double d = 0;
+  if (jitter) {
+    s += rng_.Uniform(-1.0, 1.0);
+    d = rng_.Uniform(-0.25, 0.25);
+  }
+  Vehicle v;
+  v.id = next_id_++;
+  v.slot = free_slots_.back();
+  free_slots_.pop_back();
+  v.state.pos = sh.Position(s, d);
+  v.state.heading = sh.HeadingAt(s);
+  v.prev_pos = v.state.pos;
+  v.prev_heading = v.state.heading;
+  v.route = routes_[RouteId(slot.road_index, dest)];
+  v.ref_lane = lane_id;
+  v.ref_s = s;
+  v.ref_d = d;
+  if (sr.space >= 0) {
+    v.spawn_space = sr.space;
+    space_owner_[sr.space] = v.id;
+  }
+  if (space_of_road_[dest] >= 0) {
+    v.space = space_of_road_[dest];
+    space_owner_[v.space] = v.id;
+  }
+  collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
+  vehicles_.push_back(std::move(v));
+  return true;
+}
+
+void MultiAgentEnv::Reset(uint64_t seed) {
+  rng_.Seed(seed);
+  collision_->RemoveAllVehicles();
+  vehicles_.clear();
+  free_slots_.clear();
+  for (int i = num_agents_ - 1; i >= 0; --i) free_slots_.push_back(i);
+  std::fill(space_owner_.begin(), space_owner_.end(), -1);
+  next_id_ = 0;
+  step_ = 0;
+  done_ = false;
+  timing_ = {};
+  batch_.Clear();
+
+  // num_agents distinct slots, drawn uniformly (a partial Fisher-Yates shuffle); a slot
+  // that cannot take a vehicle (a reserved parking space) is skipped.
+  std::vector<int> order(slots_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  for (size_t i = 0; i < order.size() && static_cast<int>(vehicles_.size()) < num_agents_; ++i) {
+    const size_t j = i + rng_.Below(order.size() - i);
+    std::swap(order[i], order[j]);
+    SpawnAt(slots_[order[i]], /*jitter=*/true);
+  }
+  RebuildBoxes();
+  active_ids_.clear();
+  active_index_.clear();
+  active_obs_.assign(vehicles_.size() * obs_dim_, 0.0f);
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
+    active_ids_.push_back(vehicles_[i].id);
+    active_index_.push_back(i);
+    ComputeObservation(i, &active_obs_[i * obs_dim_]);
+  }
+}
+
+void MultiAgentEnv::RebuildBoxes() {
+  boxes_.clear();
+  box_owner_.clear();
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
+    const Vehicle& v = vehicles_[i];
+    boxes_.push_back({v.state.pos, v.state.heading, params_.length / 2, params_.width / 2});
+    box_owner_.push_back(i);
+  }
+  for (const StaticBox& b : map_->booths) {
+    boxes_.push_back({b.center, b.heading, b.length / 2, b.width / 2});
+    box_owner_.push_back(-1);
+  }
+}
+
+double MultiAgentEnv::UpdateReference(Vehicle* v) {
+  const RoadNetwork& net = map_->net;
+  LanePoint lp = net.NearestLaneOfRoad(v->route[v->route_index], v->state.pos);
+  while (lp.s > net.lane(lp.lane).shape.length() &&
+         v->route_index + 1 < static_cast<int>(v->route.size())) {
+    ++v->route_index;
+    lp = net.NearestLaneOfRoad(v->route[v->route_index], v->state.pos);
+  }
+  double prev_s, prev_d;
+  net.lane(lp.lane).shape.LocalCoordinates(v->prev_pos, &prev_s, &prev_d);
+  v->ref_lane = lp.lane;
+  v->ref_s = lp.s;
+  v->ref_d = lp.d;
+  return lp.s - prev_s;
+}
+
+void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
+  const Vehicle& v = vehicles_[vi];
+  const RoadNetwork& net = map_->net;
+  const Lane& lane = net.lane(v.ref_lane);
+  const Road& road = net.road(lane.road);
+  const VehicleState& st = v.state;
+
+  // Ego state (SPEC 1.6).
+  const Lane& left_lane = net.lane(road.lanes.front());
+  const Lane& right_lane = net.lane(road.lanes.back());
+  double s0, d0, sn, dn;
+  left_lane.shape.LocalCoordinates(st.pos, &s0, &d0);
+  right_lane.shape.LocalCoordinates(st.pos, &sn, &dn);
+  const double s_clamped = std::clamp(v.ref_s, 0.0, lane.shape.length());
+  const double heading_error = WrapAngle(st.heading - lane.shape.HeadingAt(s_clamped));
+  out[0] = Unit((left_lane.width / 2 - d0) / 18.0);
+  out[1] = Unit((right_lane.width / 2 + dn) / 18.0);
+  out[2] = Unit((heading_error / M_PI + 1) / 2);
+  out[3] = Unit((st.speed * 3.6 + 1) / 81.0);
+  out[4] = Unit((st.steer + 1) / 2);
+  out[5] = Unit((v.last_action[0] + 1) / 2);
+  out[6] = Unit((v.last_action[1] + 1) / 2);
+  out[7] = Unit((std::clamp(v.yaw_rate, -1.0, 1.0) + 1) / 2);
+  out[8] = Unit((v.ref_d / 2.25 + 1) / 2);
+
+  // Navigation: the ends of the current and the next route road.
+  const int last = static_cast<int>(v.route.size()) - 1;
+  for (int c = 0; c < 2; ++c) {
+    const RoadNav& nav = road_nav_[v.route[std::min(v.route_index + c, last)]];
+    Vec2 rel = (nav.end_middle - st.pos).Rotated(-st.heading);
+    const double norm = rel.Norm();
+    if (norm > 50.0) rel = rel * (50.0 / norm);
+    float* o = out + kEgoFeatures + 5 * c;
+    o[0] = Unit((rel.x / 50 + 1) / 2);
+    o[1] = Unit((rel.y / 50 + 1) / 2);
+    o[2] = nav.radius;
+    o[3] = nav.direction;
+    o[4] = nav.angle;
+  }
+
+  // Lidar; the ego's own box is skipped.
+  const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
+  float* lidar = out + kEgoFeatures + kNavFeatures;
+  CastLidar(st.pos, st.heading, lidar_range_, boxes_, std::span<float>(lidar, config_.lidar_beams()),
+            vi);
+  if (timing_enabled_) const_cast<Timing&>(timing_).lidar_s += Seconds(t0, Clock::now());
+
+  if (map_->extra_obs >= 2) {
+    float* extra = lidar + config_.lidar_beams();
+    extra[0] = is_toll_road_[lane.road] ? 1.0f : 0.0f;
+    extra[1] = v.toll_steps >= map_->rules.toll_min_steps ? 1.0f : 0.0f;
+  }
+}
+
+void MultiAgentEnv::ReleaseVehicle(int vi) {
+  Vehicle& v = vehicles_[vi];
+  collision_->RemoveVehicle(v.slot);
+  free_slots_.push_back(v.slot);
+}
+
+const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
+  const auto t_start = Clock::now();
+  const ScenarioRules& rules = map_->rules;
+  const size_t n = active_ids_.size();
+  batch_.Clear();
+  if (done_) return batch_;
+
+  // Physics: hold the action for 5 substeps; contacts are checked after each (SPEC 1.1).
+  for (size_t a = 0; a < n; ++a) {
+    Vehicle& v = vehicles_[active_index_[a]];
+    v.prev_pos = v.state.pos;
+    v.prev_heading = v.state.heading;
+    v.last_action[0] = std::clamp(actions[2 * a], -1.0f, 1.0f);
+    v.last_action[1] = std::clamp(actions[2 * a + 1], -1.0f, 1.0f);
+    v.hit_vehicle = v.hit_booth = v.hit_line = v.hit_curb = false;
+  }
+  auto touched = [](const Vehicle& v) {
+    return v.hit_vehicle || v.hit_booth || v.hit_line || v.hit_curb;
+  };
+  for (int sub = 0; sub < kSubsteps; ++sub) {
+    for (size_t a = 0; a < n; ++a) {
+      Vehicle& v = vehicles_[active_index_[a]];
+      if (touched(v)) continue;  // a crashed vehicle stays where it crashed
+      StepVehicle(params_, rules.allow_reverse, v.last_action[0], v.last_action[1], kSubstepDt,
+                  &v.state);
+      collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
+    }
+    collision_->Detect(&contacts_);
+    // Collision slots map back to vehicles.
+    for (const Contact& c : contacts_) {
+      auto find = [&](int slot) -> Vehicle* {
+        for (Vehicle& v : vehicles_)
+          if (v.slot == slot) return &v;
+        return nullptr;
+      };
+      Vehicle* va = find(c.vehicle);
+      if (!va) continue;
+      switch (c.other_kind) {
+        case BodyKind::kVehicle: {
+          Vehicle* vb = find(c.other);
+          if (!va->dead) va->hit_vehicle = true;
+          if (vb && !vb->dead) vb->hit_vehicle = true;
+          break;
+        }
+        case BodyKind::kBooth: va->hit_booth = true; break;
+        case BodyKind::kLine: va->hit_line = true; break;
+        case BodyKind::kCurb: va->hit_curb = true; break;
+      }
+    }
+  }
+  for (size_t a = 0; a < n; ++a) {
+    Vehicle& v = vehicles_[active_index_[a]];
+    if (touched(v)) v.state.speed = 0;
+  }
+  const auto t_physics = Clock::now();
+
+  // Per-agent events and rewards (SPEC 1.4, 1.7).
+  ++step_;
+  const bool hard_cap = step_ >= config_.max_episode_steps();
+  batch_.ids.resize(n);
+  batch_.reward.resize(n);
+  batch_.terminated.resize(n);
+  batch_.truncated.resize(n);
+  batch_.info.resize(n);
+  const RoadNetwork& net = map_->net;
+  for (size_t a = 0; a < n; ++a) {
+    Vehicle& v = vehicles_[active_index_[a]];
+    ++v.steps;
+    v.yaw_rate = WrapAngle(v.state.heading - v.prev_heading) / kStepDt;
+    const int road_before = v.route[v.route_index];
+    const double progress = UpdateReference(&v);
+    const int road_now = v.route[v.route_index];
+    const bool in_toll = is_toll_road_[road_now];
+    if (in_toll) ++v.toll_steps;
+    if (is_toll_road_[road_before] && !in_toll && v.toll_steps < rules.toll_min_steps)
+      v.toll_left_early = true;
+
+    const double v_kmh = v.state.speed * 3.6;
+    const Lane& lane = net.lane(v.ref_lane);
+    const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
+    const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&
+                         std::fabs(v.ref_d) <= lane.width / 2;
+    const bool out_of_road = v.hit_line || v.hit_curb || v.toll_left_early ||
+                             !net.OnSurface(v.state.pos);
+
+    Event e = Event::kNone;
+    if (v.hit_vehicle) e = Event::kCrashVehicle;
+    else if (v.hit_booth) e = Event::kCrashObject;
+    else if (out_of_road) e = Event::kOutOfRoad;
+    else if (success) e = Event::kSuccess;
+    else if (v.steps >= config_.horizon() || hard_cap) e = Event::kHorizon;
+
+    double r;
+    if (e == Event::kSuccess) {
+      r = 10.0;
+    } else if (IsFailure(e)) {
+      r = -10.0;
+    } else {
+      double drive = progress;
+      if (in_toll && v_kmh > rules.toll_speed_kmh) drive = -rules.toll_speed_penalty * v_kmh / 80.0;
+      r = drive + rules.speed_reward * v_kmh / 80.0;
+    }
+    v.event = e;
+    batch_.ids[a] = v.id;
+    batch_.reward[a] = static_cast<float>(r);
+    batch_.terminated[a] = e == Event::kSuccess || IsFailure(e);
+    batch_.truncated[a] = e == Event::kHorizon;
+    batch_.info[a] = {v.state.pos, v.state.heading, v.state.speed, e, v.steps};
+  }
+  const auto t_events = Clock::now();
+
+  // Final observations of the agents that acted, with every vehicle still in place.
+  RebuildBoxes();
+  batch_.obs.resize(n * obs_dim_);
+  for (size_t a = 0; a < n; ++a) ComputeObservation(active_index_[a], &batch_.obs[a * obs_dim_]);
+  const auto t_obs = Clock::now();
+
+  // Ended agents: successes and truncations leave at once, failures stay as obstacles.
+  for (Vehicle& v : vehicles_) {
+    if (v.dead && --v.dead_steps_left < 0) v.dead_steps_left = 0;
+  }
+  for (size_t a = 0; a < n; ++a) {
+    Vehicle& v = vehicles_[active_index_[a]];
+    if (v.event == Event::kNone) continue;
+    for (int* sp : {&v.space, &v.spawn_space})
+      if (*sp >= 0 && space_owner_[*sp] == v.id) space_owner_[*sp] = -1;
+    if (IsFailure(v.event)) {
+      v.dead = true;
+      v.dead_steps_left = dead_steps_;
+    }
+  }
+  std::vector<int> keep;
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
+    const Vehicle& v = vehicles_[i];
+    const bool gone = (v.event == Event::kSuccess || v.event == Event::kHorizon) ||
+                      (v.dead && v.dead_steps_left <= 0);
+    if (gone) ReleaseVehicle(i);
+    else keep.push_back(i);
+  }
+  // Next agent list: the live vehicles that remain, in their order.
+  std::vector<Vehicle> remaining;
+  remaining.reserve(keep.size());
+  for (int i : keep) remaining.push_back(std::move(vehicles_[i]));
+  vehicles_ = std::move(remaining);
+
+  // Respawn: at most one per step, at a free first slot (SPEC 1.5).
+  int spawned = 0;
+  if (config_.respawn() && step_ < config_.respawn_until_step() && !hard_cap &&
+      static_cast<int>(vehicles_.size()) < num_agents_) {
+    std::vector<int> order = first_slots_;
+    for (size_t i = 0; i < order.size(); ++i) {
+      const size_t j = i + rng_.Below(order.size() - i);
+      std::swap(order[i], order[j]);
+      if (SlotFree(slots_[order[i]]) && SpawnAt(slots_[order[i]], /*jitter=*/false)) {
+        spawned = 1;
+        break;
+      }
+    }
+  }
+
+  // The agent list for the next step; continuing agents reuse their final observation.
+  std::vector<float> next_obs;
+  std::vector<AgentId> next_ids;
+  std::vector<int> next_index;
+  size_t a = 0;
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
+    const Vehicle& v = vehicles_[i];
+    if (v.dead) continue;
+    while (a < n && batch_.ids[a] != v.id) ++a;
+    next_ids.push_back(v.id);
+    next_index.push_back(i);
+    if (a < n) {
+      next_obs.insert(next_obs.end(), batch_.obs.begin() + a * obs_dim_,
+                      batch_.obs.begin() + (a + 1) * obs_dim_);
+    } else {
+      if (spawned) {
+        RebuildBoxes();
+        spawned = 0;
+      }
+      next_obs.resize(next_obs.size() + obs_dim_);
+      ComputeObservation(i, &next_obs[next_obs.size() - obs_dim_]);
+    }
+  }
+  active_ids_ = std::move(next_ids);
+  active_index_ = std::move(next_index);
+  active_obs_ = std::move(next_obs);
+  done_ = hard_cap || (active_ids_.empty() && (step_ >= config_.respawn_until_step() ||
+                                               !config_.respawn()));
+  // With respawning on, an empty road before the respawn deadline waits for new agents.
+  if (timing_enabled_) {
+    const auto t_end = Clock::now();
+    timing_.physics_s += Seconds(t_start, t_physics);
+    timing_.observation_s += Seconds(t_events, t_obs);
+    timing_.other_s += Seconds(t_physics, t_events) + Seconds(t_obs, t_end);
+  }
+  return batch_;
+}
+
+const Vehicle* MultiAgentEnv::FindVehicle(AgentId id) const {
+  for (const Vehicle& v : vehicles_)
+    if (v.id == id) return &v;
+  return nullptr;
+}
+
+uint64_t HashStep(uint64_t h, const StepBatch& step) {
+  Fnv1a f;
+  f.Add(h);
+  for (size_t i = 0; i < step.ids.size(); ++i) {
+    f.Add(step.ids[i]);
+    f.Add(step.info[i].pos.x);
+    f.Add(step.info[i].pos.y);
+    f.Add(step.info[i].heading);
+    f.Add(step.reward[i]);
+    f.Add(static_cast<uint8_t>(step.info[i].event));
+  }
+  return f.digest();
+}
+
+}  // namespace copo::sim

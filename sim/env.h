@@ -1,0 +1,186 @@
+// The multi-agent environment: reset(seed) and step(actions) over a scenario, with
+// vehicles that spawn, respawn and end within an episode (SPEC 1.1, 1.5 - 1.7).
+//
+// Arrays are flat and agent-major. After Reset or Step, agent_ids() lists the agents
+// that need an action, in order, and observations() holds their observations; Step takes
+// one (steer, throttle) pair per listed agent, in the same order. A step's outcome for
+// every agent that acted (including those that ended) is in last_step().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/rng.h"
+#include "common/status.h"
+#include "proto/env_config.pb.h"
+#include "sim/lidar.h"
+#include "sim/scenario.h"
+#include "sim/vehicle.h"
+
+namespace copo::sim {
+
+using AgentId = int64_t;
+
+// How an agent's life ended (SPEC 1.7).
+enum class Event : uint8_t {
+  kNone = 0,        // still driving
+  kSuccess,         // reached its destination
+  kCrashVehicle,    // touched a live or dead vehicle
+  kCrashObject,     // touched a booth
+  kOutOfRoad,       // left the surface, touched a continuous line or curb, toll rule
+  kHorizon,         // its 1000 steps ran out (truncation, not failure)
+};
+const char* EventName(Event e);
+inline bool IsFailure(Event e) {
+  return e == Event::kCrashVehicle || e == Event::kCrashObject || e == Event::kOutOfRoad;
+}
+
+struct AgentInfo {
+  Vec2 pos;
+  double heading = 0;
+  double speed = 0;  // m/s, signed
+  Event event = Event::kNone;
+  int steps = 0;     // env steps the agent has lived
+};
+
+// The outcome of one env step for the agents that acted, agent-major.
+struct StepBatch {
+  std::vector<AgentId> ids;
+  std::vector<float> obs;         // ids.size() x obs_dim, the observation after the step
+  std::vector<float> reward;
+  std::vector<uint8_t> terminated;  // success or failure
+  std::vector<uint8_t> truncated;   // horizon, or the episode's hard cap
+  std::vector<AgentInfo> info;
+  void Clear();
+};
+
+// A vehicle as the engine keeps it. Read-only outside the engine (heuristic driver,
+// renderer, rollout worker).
+struct Vehicle {
+  AgentId id = -1;
+  int slot = -1;  // collision slot
+  VehicleState state;
+  bool dead = false;       // crashed or out of road: an obstacle until removed
+  int dead_steps_left = 0;
+  Event event = Event::kNone;
+  std::vector<int> route;  // road ids, spawn road to destination
+  int route_index = 0;
+  int ref_lane = -1;
+  double ref_s = 0, ref_d = 0;
+  int steps = 0;
+  float last_action[2] = {0, 0};
+  double yaw_rate = 0;
+  int toll_steps = 0;      // env steps inside the toll block
+  bool toll_left_early = false;
+  int space = -1;          // Parking Lot: reserved destination space
+  int spawn_space = -1;    // Parking Lot: the space it started in
+  Vec2 prev_pos;           // at the start of the current step
+  double prev_heading = 0;
+  // Contacts found during the current step's substeps.
+  bool hit_vehicle = false, hit_booth = false, hit_line = false, hit_curb = false;
+
+  int destination() const { return route.back(); }
+};
+
+class MultiAgentEnv {
+ public:
+  // Validates the config against the scenario (SPEC defaults fill zero fields).
+  static StatusOr<std::unique_ptr<MultiAgentEnv>> Create(const proto::EnvConfig& config);
+  ~MultiAgentEnv();
+
+  void Reset(uint64_t seed);
+  // REQUIRES: actions.size() == 2 * agent_ids().size().
+  const StepBatch& Step(std::span<const float> actions);
+
+  std::span<const AgentId> agent_ids() const { return active_ids_; }
+  std::span<const float> observations() const { return active_obs_; }
+  const StepBatch& last_step() const { return batch_; }
+  bool done() const { return done_; }
+  int episode_step() const { return step_; }
+
+  int obs_dim() const { return obs_dim_; }
+  int num_agents() const { return num_agents_; }
+  double lidar_range() const { return lidar_range_; }
+  const proto::EnvConfig& config() const { return config_; }
+  const ScenarioMap& map() const { return *map_; }
+  const VehicleParams& vehicle_params() const { return params_; }
+  // Vehicles present now (live and dead).
+  const std::vector<Vehicle>& vehicles() const { return vehicles_; }
+  const Vehicle* FindVehicle(AgentId id) const;
+  // Agents that have taken part in this episode so far.
+  int64_t agents_spawned() const { return next_id_; }
+
+  // Per-step timing of the engine's parts, summed since Reset (benchmarks).
+  struct Timing {
+    double physics_s = 0, lidar_s = 0, observation_s = 0, other_s = 0;
+  };
+  const Timing& timing() const { return timing_; }
+  void set_timing_enabled(bool on) { timing_enabled_ = on; }
+
+ private:
+  MultiAgentEnv() = default;
+  struct Slot {
+    int road_index;  // into map_->spawn_roads
+    int lane;
+    int k;           // slot number along the lane
+  };
+  void BuildStatics();
+  bool SpawnAt(const Slot& slot, bool jitter);
+  bool SlotFree(const Slot& slot) const;
+  // Moves the vehicle's reference lane along its route; returns the progress along the
+  // route since the start of the step, metres (SPEC 1.7).
+  double UpdateReference(Vehicle* v);
+  void ComputeObservation(int vehicle_index, float* out) const;
+  void RebuildBoxes();
+  void ReleaseVehicle(int vehicle_index);
+  int RouteId(int spawn_road_index, int destination_road);
+
+  proto::EnvConfig config_;
+  std::unique_ptr<ScenarioMap> map_;
+  VehicleParams params_;
+  std::unique_ptr<class CollisionWorld> collision_;
+  Rng rng_;
+
+  int num_agents_ = 0;
+  double lidar_range_ = 40;
+  int obs_dim_ = 0;
+  int dead_steps_ = 20;
+
+  std::vector<Slot> slots_;          // every spawn slot
+  std::vector<int> first_slots_;     // respawn points: index into slots_
+  std::vector<std::vector<int>> routes_;  // precomputed routes, indexed by route id
+  std::vector<std::vector<std::pair<int, int>>> route_ids_;  // per spawn road: (dest, id)
+  // Navigation features of each road (SPEC 1.6), fixed for the map.
+  struct RoadNav {
+    Vec2 end_middle;
+    float radius = 0, direction = 0.5f, angle = 0;
+  };
+  std::vector<RoadNav> road_nav_;
+  std::vector<uint8_t> is_toll_road_;
+  std::vector<int> space_of_road_;  // Parking Lot: space index of a destination road, or -1
+
+  std::vector<Vehicle> vehicles_;
+  std::vector<int> free_slots_;      // collision slots not in use
+  std::vector<AgentId> space_owner_;  // Parking Lot reservations, -1 free
+  AgentId next_id_ = 0;
+  int step_ = 0;
+  bool done_ = false;
+
+  std::vector<AgentId> active_ids_;
+  std::vector<int> active_index_;   // vehicles_ index of each active id
+  std::vector<float> active_obs_;
+  StepBatch batch_;
+  std::vector<Box2> boxes_;          // lidar-visible boxes, rebuilt per step
+  std::vector<int> box_owner_;       // vehicle index per box, -1 for booths
+  std::vector<struct Contact> contacts_;
+  Timing timing_;
+  bool timing_enabled_ = false;
+};
+
+// Hash of an episode's trajectory, fed one step at a time (determinism checks).
+uint64_t HashStep(uint64_t seed_hash, const StepBatch& step);
+
+}  // namespace copo::sim

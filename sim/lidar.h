@@ -1,0 +1,35 @@
+// The 72-beam lidar of SPEC 1.6 as an analytic 2D ray cast against oriented boxes.
+//
+// Why not Bullet's rayTest: one costs about 0.9 us here, so 40 agents x 72 beams would
+// cap the Roundabout near 390 env steps/s. Beams see only boxes (vehicles and booths),
+// so each candidate box within range is projected to the angular interval it covers,
+// and only the beams inside that interval are tested against it (a slab test).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "sim/geometry.h"
+
+namespace copo::sim {
+
+struct Box2 {
+  Vec2 center;
+  double heading = 0;
+  double half_length = 0, half_width = 0;
+};
+
+// Distance along the ray origin + t * dir (|dir| = 1) to the box, or a negative number
+// when the ray misses. An origin inside the box gives 0.
+double RayBoxDistance(Vec2 origin, Vec2 dir, const Box2& box);
+
+// Fills `out` (size = beams) with hit distance / range, 1 where nothing is within range.
+// Beam k points at heading + k * 2pi / beams (counter-clockwise). Box `skip` (the ego
+// vehicle's own box) is ignored.
+void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> boxes,
+               std::span<float> out, int skip = -1);
+
+// True when two boxes overlap (separating axis test).
+bool BoxesOverlap(const Box2& a, const Box2& b);
+
+}  // namespace copo::sim
