@@ -8,6 +8,7 @@ add_library(copo_sim STATIC
   collision.cc
   lidar.cc
   env.cc
+  heuristic_driver.cc
   ${COPO_SCENARIO_SRCS}
 )
 

@@ -1,0 +1,286 @@
+#include "sim/heuristic_driver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace copo::sim {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPathStep = 1.0;       // m between path samples
+constexpr double kPathLength = 40.0;    // m of route ahead that the driver plans over
+constexpr double kEngineAccel = 4 * 800.0 / 1100.0;  // SPEC 1.2, m/s^2 at full throttle
+
+}  // namespace
+
+HeuristicDriver::HeuristicDriver(const MultiAgentEnv& env, HeuristicParams params)
+    : p_(params), net_(&env.map().net) {
+  // A lane is blocked when a booth stands on its centre line.
+  lane_blocked_.assign(net_->num_lanes(), 0);
+  for (const Lane& lane : net_->lanes()) {
+    for (const StaticBox& b : env.map().booths) {
+      const Box2 box{b.center, b.heading, b.length / 2, b.width / 2};
+      for (double s = 0; s <= lane.shape.length(); s += 1.0) {
+        const Box2 probe{lane.shape.Position(s, 0), lane.shape.HeadingAt(s), 0.1, 0.1};
+        if (BoxesOverlap(box, probe)) lane_blocked_[lane.id] = 1;
+      }
+    }
+  }
+}
+
+bool HeuristicDriver::LaneUsable(const Vehicle& v, int k, int lane) const {
+  if (lane_blocked_[lane]) return false;
+  if (k + 1 >= static_cast<int>(v.route.size())) return true;
+  for (int n : net_->lane(lane).next)
+    if (net_->lane(n).road == v.route[k + 1] && LaneUsable(v, k + 1, n)) return true;
+  return false;
+}
+
+int HeuristicDriver::ChooseLane(const MultiAgentEnv& env, const Vehicle& v) const {
+  const int k = v.route_index;
+  const Road& road = net_->road(v.route[k]);
+  const int n = static_cast<int>(road.lanes.size());
+  const int cur = net_->lane(v.ref_lane).index;
+  // A lane change is possible only across a broken line.
+  auto crossable = [&](int from, int to) {
+    const Lane& a = net_->lane(road.lanes[from]);
+    return !IsContinuous(to < from ? a.left : a.right);
+  };
+  // Is the neighbouring lane free around us (-8 m .. +10 m along it)?
+  auto safe = [&](int lane_index) {
+    const LaneShape& sh = net_->lane(road.lanes[lane_index]).shape;
+    double s0, d0;
+    sh.LocalCoordinates(v.state.pos, &s0, &d0);
+    for (const Vehicle& o : env.vehicles()) {
+      if (o.id == v.id) continue;
+      double s, d;
+      sh.LocalCoordinates(o.state.pos, &s, &d);
+      if (std::fabs(d) < 2.5 && s - s0 > -8 && s - s0 < 10) return false;
+    }
+    return true;
+  };
+  std::vector<int> usable;
+  for (int i = 0; i < n; ++i)
+    if (LaneUsable(v, k, road.lanes[i])) usable.push_back(i);
+  if (usable.empty()) return cur;
+  if (std::find(usable.begin(), usable.end(), cur) == usable.end()) {
+    // Move one lane towards the nearest usable lane.
+    int best = usable[0];
+    for (int i : usable)
+      if (std::abs(i - cur) < std::abs(best - cur)) best = i;
+    const int next = cur + (best > cur ? 1 : -1);
+    return crossable(cur, next) && safe(next) ? next : cur;
+  }
+  // MOBIL-style: change when a usable neighbour lane offers a clearly longer free gap.
+  double dummy;
+  BuildPath(v, road.lanes[cur], kPathLength, &path_);
+  const double gap_here = LeaderGap(env, v, path_, &dummy);
+  if (gap_here > 30) return cur;
+  int best = cur;
+  double best_gap = gap_here + p_.lane_change_gain;
+  for (int next : {cur - 1, cur + 1}) {
+    if (next < 0 || next >= n || !crossable(cur, next)) continue;
+    if (std::find(usable.begin(), usable.end(), next) == usable.end() || !safe(next)) continue;
+    BuildPath(v, road.lanes[next], kPathLength, &path_);
+    const double g = LeaderGap(env, v, path_, &dummy);
+    if (g > best_gap) {
+      best = next;
+      best_gap = g;
+    }
+  }
+  return best;
+}
+
+void HeuristicDriver::BuildPath(const Vehicle& v, int lane_id, double length,
+                                std::vector<PathPoint>* path) const {
+  path->clear();
+  int k = v.route_index;
+  const Lane* lane = &net_->lane(lane_id);
+  double s, d;
+  lane->shape.LocalCoordinates(v.state.pos, &s, &d);
+  s = std::clamp(s, 0.0, lane->shape.length());
+  double travelled = 0;
+  while (travelled <= length) {
+    if (s > lane->shape.length()) {
+      // Continue on a usable successor in the next route road; spread agents over
+      // equally good successors by id.
+      if (k + 1 >= static_cast<int>(v.route.size())) break;
+      std::vector<int> options;
+      for (int n : lane->next)
+        if (net_->lane(n).road == v.route[k + 1] && LaneUsable(v, k + 1, n)) options.push_back(n);
+      if (options.empty()) break;
+      const double overshoot = s - lane->shape.length();
+      lane = &net_->lane(options[static_cast<size_t>(v.id) % options.size()]);
+      ++k;
+      double s_new, d_new;
+      lane->shape.LocalCoordinates(path->empty() ? v.state.pos : path->back().pos, &s_new, &d_new);
+      s = std::max(0.0, s_new) + overshoot;
+    }
+    path->push_back({lane->shape.Position(s, 0), lane->shape.HeadingAt(s), travelled,
+                     lane->shape.Curvature()});
+    s += kPathStep;
+    travelled += kPathStep;
+  }
+  (void)d;
+}
+
+double HeuristicDriver::LeaderGap(const MultiAgentEnv& env, const Vehicle& self,
+                                  const std::vector<PathPoint>& path, double* leader_speed) const {
+  const VehicleParams& vp = env.vehicle_params();
+  double best = kInf;
+  *leader_speed = 0;
+  for (const Vehicle& o : env.vehicles()) {
+    if (o.id == self.id) continue;
+    const Vec2 rel = o.state.pos - self.state.pos;
+    if (rel.Dot(rel) > (kPathLength + 5) * (kPathLength + 5)) continue;
+    // The first path sample the other vehicle's box covers (with a small margin).
+    for (const PathPoint& p : path) {
+      if (p.s >= best) break;
+      const Vec2 q = (p.pos - o.state.pos).Rotated(-o.state.heading);
+      if (std::fabs(q.x) < vp.length / 2 + 0.3 && std::fabs(q.y) < vp.width / 2 + 0.9) {
+        best = p.s;
+        *leader_speed = o.dead ? 0.0 : o.state.speed * std::cos(o.state.heading - p.heading);
+        break;
+      }
+    }
+  }
+  return best == kInf ? kInf : std::max(0.0, best - vp.length / 2);
+}
+
+bool HeuristicDriver::MustYield(const MultiAgentEnv& env, const Vehicle& self) const {
+  // Predict both vehicles for 3 s (self along its planned path, the other straight on);
+  // where they would meet, the one farther from the meeting point gives way.
+  const double v_self = std::max(self.state.speed, 3.0);
+  for (const Vehicle& o : env.vehicles()) {
+    if (o.id == self.id || o.dead) continue;
+    const Vec2 rel = o.state.pos - self.state.pos;
+    if (rel.Dot(rel) > 35.0 * 35.0) continue;
+    if (std::fabs(WrapAngle(o.state.heading - self.state.heading)) < Deg(25)) continue;
+    const double v_other = std::max(o.state.speed, 0.0);
+    for (double t = 0.25; t <= 3.0; t += 0.25) {
+      const double s = v_self * t;
+      const size_t idx = std::min(path_.size() - 1, static_cast<size_t>(s / kPathStep));
+      if (path_.empty()) return false;
+      const Vec2 mine = path_[idx].pos;
+      const Vec2 theirs = o.state.pos + Heading(o.state.heading) * (v_other * t);
+      if ((mine - theirs).Norm() > 4.0) continue;
+      const double d_self = (mine - self.state.pos).Norm();
+      const double d_other = (mine - o.state.pos).Norm();
+      const bool both_slow = self.state.speed < 0.5 && v_other < 0.5;
+      if (both_slow) {
+        if (self.id > o.id) return true;
+      } else if (d_self > d_other + 0.5 || (std::fabs(d_self - d_other) <= 0.5 && self.id > o.id)) {
+        return true;
+      }
+      break;
+    }
+  }
+  return false;
+}
+
+void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* action) {
+  const VehicleParams& vp = env.vehicle_params();
+  const ScenarioRules& rules = env.map().rules;
+  const int lane = net_->road(v.route[v.route_index]).lanes[ChooseLane(env, v)];
+  BuildPath(v, lane, kPathLength, &path_);
+  if (path_.empty()) {
+    action[0] = 0;
+    action[1] = -1;
+    return;
+  }
+
+  // Steering: the path's curvature a little ahead (feedforward) plus a Stanley-like
+  // correction of heading and lateral error; pure pursuit would cut tight bends.
+  const double speed = std::max(v.state.speed, 0.0);
+  const PathPoint& here = path_.front();
+  const PathPoint& ahead = path_[std::min(path_.size() - 1, static_cast<size_t>(1 + speed * 0.3))];
+  const Vec2 offset = (here.pos - v.state.pos).Rotated(-here.heading);
+  const double lateral = std::clamp(offset.y, -1.5, 1.5);  // path left of us: positive
+  const double wheelbase = vp.front_axle + vp.rear_axle;
+  // The centre moves along heading + slip angle, not along the heading.
+  const double beta = std::atan(vp.rear_axle / wheelbase * std::tan(v.state.steer * vp.max_steer));
+  const double heading_error = WrapAngle(here.heading - v.state.heading - beta);
+  const double delta = std::atan(wheelbase * ahead.curvature) + heading_error +
+                       std::atan(2.0 * lateral / (speed + 1.0));
+  action[0] = static_cast<float>(std::clamp(delta / vp.max_steer, -1.0, 1.0));
+
+  // Desired speed: bends ahead, the toll stop, and the route's end.
+  const bool toll_pending = v.toll_steps < rules.toll_min_steps;
+  double v_des = p_.max_speed;
+  int k = v.route_index;
+  for (const PathPoint& p : path_) {
+    double limit = p.curvature != 0 ? std::sqrt(p_.lateral_accel / std::fabs(p.curvature)) : kInf;
+    (void)k;
+    v_des = std::min(v_des, std::sqrt(limit * limit + 2 * p_.idm_decel * 0.5 * p.s));
+  }
+  if (!rules.toll_roads.empty() && toll_pending) {
+    // Slow to the toll speed before the block, and stop before leaving it too early.
+    for (const PathPoint& p : path_) {
+      std::vector<LanePoint> here;
+      net_->LanesAt(p.pos, &here);
+      bool in_toll = false;
+      for (const LanePoint& lp : here)
+        for (int r : rules.toll_roads) in_toll |= net_->lane(lp.lane).road == r;
+      if (in_toll) {
+        v_des = std::min(v_des, std::sqrt(p_.toll_speed * p_.toll_speed + 2 * p_.idm_decel * 0.5 * p.s));
+      } else if (p.s > 0 && v_des <= p_.toll_speed + 1e-9) {
+        // Past the block: stop there until the toll time is served.
+        const double room = std::max(0.0, p.s - vp.length / 2 - 0.5);
+        v_des = std::min(v_des, std::sqrt(2 * p_.idm_decel * 0.5 * room));
+        break;
+      }
+    }
+  }
+
+  // IDM towards the leader on the path, or a virtual stopped leader when yielding.
+  double leader_speed = 0;
+  double gap = LeaderGap(env, v, path_, &leader_speed);
+  if (MustYield(env, v)) {
+    gap = std::min(gap, 1.0);
+    leader_speed = 0;
+  }
+  const double a = p_.idm_accel, b = p_.idm_decel;
+  double accel;
+  if (v_des < 0.05) {
+    accel = -b;
+  } else {
+    accel = a * (1 - std::pow(speed / v_des, 4));
+  }
+  if (gap < kInf) {
+    const double s_star = p_.idm_min_gap + std::max(0.0, speed * p_.idm_headway +
+                                                             speed * (speed - leader_speed) /
+                                                                 (2 * std::sqrt(a * b)));
+    accel -= a * (s_star / std::max(gap, 0.1)) * (s_star / std::max(gap, 0.1));
+  }
+
+  // Emergency stop on a short lidar distance straight ahead (beams within +-15 deg).
+  const std::span<const float> ids_obs = env.observations();
+  const auto ids = env.agent_ids();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (ids[i] != v.id) continue;
+    const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
+    const int beams = env.config().lidar_beams();
+    const int span = std::max(1, beams / 24);
+    double front = kInf;
+    for (int j = -span; j <= span; ++j)
+      front = std::min(front, lidar[(j + beams) % beams] * env.lidar_range());
+    if (front - vp.length / 2 < p_.emergency_distance + 0.4 * speed) accel = -8.0;
+  }
+
+  const double resist = 0.15 + 0.0004 * speed * speed;
+  double throttle = accel >= 0 ? (accel + resist) / kEngineAccel : accel / vp.max_brake_decel;
+  action[1] = static_cast<float>(std::clamp(throttle, -1.0, 1.0));
+}
+
+void HeuristicDriver::Act(const MultiAgentEnv& env, std::span<const uint8_t> mask,
+                          std::span<float> actions) {
+  const auto ids = env.agent_ids();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (!mask.empty() && !mask[i]) continue;
+    const Vehicle* v = env.FindVehicle(ids[i]);
+    if (v) ActOne(env, *v, &actions[2 * i]);
+  }
+}
+
+}  // namespace copo::sim
