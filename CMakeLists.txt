@@ -35,6 +35,8 @@ include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(sim)
+add_subdirectory(render)
+add_subdirectory(rollout_worker)
 add_subdirectory(coordinator)
 
 enable_testing()

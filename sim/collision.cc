@@ -2,6 +2,8 @@
 
 #include <btBulletCollisionCommon.h>
 
+#include <chrono>
+
 namespace copo::sim {
 
 namespace {
@@ -119,6 +121,45 @@ void CollisionWorld::Detect(std::vector<Contact>* out) {
     if (kind_b == BodyKind::kVehicle && vb < va) std::swap(va, vb);
     out->push_back({va, kind_b, vb});
   }
+}
+
+}  // namespace copo::sim
+
+namespace copo::sim {
+
+double MeasureBulletRayTestNs(int boxes, double range, int rays) {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btCollisionWorld world(&dispatcher, &broadphase, &config);
+  btBoxShape shape(btVector3(4.515 / 2, 1.852 / 2, 1.19 / 2));
+  std::vector<std::unique_ptr<btCollisionObject>> objects;
+  uint64_t x = 12345;
+  auto next = [&x]() {  // a tiny LCG: the layout only needs to be fixed, not good
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(x >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < boxes; ++i) {
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(&shape);
+    obj->setWorldTransform(Pose({next() * 100 - 50, next() * 100 - 50}, next() * 6.28, 1.2));
+    world.addCollisionObject(obj.get());
+    objects.push_back(std::move(obj));
+  }
+  world.updateAabbs();
+  int hits = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < rays; ++i) {
+    const Vec2 o{next() * 100 - 50, next() * 100 - 50};
+    const Vec2 e = o + Heading(next() * 6.28) * range;
+    btVector3 from(o.x, o.y, 1.2), to(e.x, e.y, 1.2);
+    btCollisionWorld::ClosestRayResultCallback cb(from, to);
+    world.rayTest(from, to, cb);
+    hits += cb.hasHit();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (auto& o : objects) world.removeCollisionObject(o.get());
+  return hits >= 0 ? s * 1e9 / rays : 0.0;
 }
 
 }  // namespace copo::sim

@@ -46,3 +46,11 @@ class CollisionWorld {
 };
 
 }  // namespace copo::sim
+
+namespace copo::sim {
+
+// The machine's reference figure for `copo bench sim`: nanoseconds per Bullet rayTest of
+// `range` metres in a world of `boxes` vehicle-sized boxes scattered over 100 m x 100 m.
+double MeasureBulletRayTestNs(int boxes, double range, int rays);
+
+}  // namespace copo::sim

@@ -239,7 +239,7 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter) {
   return true;
 }
 
-void MultiAgentEnv::Reset(uint64_t seed) {
+void MultiAgentEnv::ClearEpisode(uint64_t seed) {
   rng_.Seed(seed);
   collision_->RemoveAllVehicles();
   vehicles_.clear();
@@ -251,16 +251,9 @@ void MultiAgentEnv::Reset(uint64_t seed) {
   done_ = false;
   timing_ = {};
   batch_.Clear();
+}
 
-  // num_agents distinct slots, drawn uniformly (a partial Fisher-Yates shuffle); a slot
-  // that cannot take a vehicle (a reserved parking space) is skipped.
-  std::vector<int> order(slots_.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  for (size_t i = 0; i < order.size() && static_cast<int>(vehicles_.size()) < num_agents_; ++i) {
-    const size_t j = i + rng_.Below(order.size() - i);
-    std::swap(order[i], order[j]);
-    SpawnAt(slots_[order[i]], /*jitter=*/true);
-  }
+void MultiAgentEnv::FinishReset() {
   RebuildBoxes();
   active_ids_.clear();
   active_index_.clear();
@@ -270,6 +263,62 @@ void MultiAgentEnv::Reset(uint64_t seed) {
     active_index_.push_back(i);
     ComputeObservation(i, &active_obs_[i * obs_dim_]);
   }
+}
+
+void MultiAgentEnv::Reset(uint64_t seed) {
+  ClearEpisode(seed);
+  // num_agents distinct slots, drawn uniformly (a partial Fisher-Yates shuffle); a slot
+  // that cannot take a vehicle (a reserved parking space) is skipped.
+  std::vector<int> order(slots_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  for (size_t i = 0; i < order.size() && static_cast<int>(vehicles_.size()) < num_agents_; ++i) {
+    const size_t j = i + rng_.Below(order.size() - i);
+    std::swap(order[i], order[j]);
+    SpawnAt(slots_[order[i]], /*jitter=*/true);
+  }
+  FinishReset();
+}
+
+Status MultiAgentEnv::ResetWith(uint64_t seed, std::span<const PlacedVehicle> placed) {
+  ClearEpisode(seed);
+  const RoadNetwork& net = map_->net;
+  if (static_cast<int>(placed.size()) > num_agents_)
+    return Status::Invalid("more placed vehicles than num_agents");
+  for (const PlacedVehicle& p : placed) {
+    if (p.lane < 0 || p.lane >= net.num_lanes() || p.destination < 0 ||
+        p.destination >= net.num_roads()) {
+      ClearEpisode(seed);
+      return Status::Invalid("placed vehicle: lane or destination out of range");
+    }
+    const Lane& lane = net.lane(p.lane);
+    std::vector<int> route = net.ShortestRoute(lane.road, p.destination);
+    if (route.empty()) {
+      ClearEpisode(seed);
+      return Status::Invalid("placed vehicle: destination not reachable from its lane");
+    }
+    Vehicle v;
+    v.id = next_id_++;
+    v.slot = free_slots_.back();
+    free_slots_.pop_back();
+    v.state.pos = lane.shape.Position(p.s, p.d);
+    v.state.heading = WrapAngle(lane.shape.HeadingAt(std::clamp(p.s, 0.0, lane.shape.length())) +
+                                p.heading_offset);
+    v.state.speed = p.speed;
+    v.prev_pos = v.state.pos;
+    v.prev_heading = v.state.heading;
+    v.route = std::move(route);
+    v.ref_lane = p.lane;
+    v.ref_s = p.s;
+    v.ref_d = p.d;
+    if (space_of_road_[p.destination] >= 0) {
+      v.space = space_of_road_[p.destination];
+      space_owner_[v.space] = v.id;
+    }
+    collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
+    vehicles_.push_back(std::move(v));
+  }
+  FinishReset();
+  return Status::Ok();
 }
 
 void MultiAgentEnv::RebuildBoxes() {

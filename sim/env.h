@@ -85,6 +85,16 @@ struct Vehicle {
   int destination() const { return route.back(); }
 };
 
+// A vehicle placed by hand (tests, custom starts): on `lane` at (s, d), at rest unless
+// `speed` is set, heading along the lane plus `heading_offset`, bound for `destination`.
+struct PlacedVehicle {
+  int lane = -1;
+  double s = 0, d = 0;
+  double speed = 0;           // m/s
+  double heading_offset = 0;  // radians
+  int destination = -1;       // a road reachable from the lane's road
+};
+
 class MultiAgentEnv {
  public:
   // Validates the config against the scenario (SPEC defaults fill zero fields).
@@ -92,6 +102,9 @@ class MultiAgentEnv {
   ~MultiAgentEnv();
 
   void Reset(uint64_t seed);
+  // Starts an episode with exactly these vehicles instead of random slots (respawning
+  // still follows the config). Fails, leaving no vehicles, when a placement is invalid.
+  Status ResetWith(uint64_t seed, std::span<const PlacedVehicle> vehicles);
   // REQUIRES: actions.size() == 2 * agent_ids().size().
   const StepBatch& Step(std::span<const float> actions);
 
@@ -136,6 +149,8 @@ class MultiAgentEnv {
   void ComputeObservation(int vehicle_index, float* out) const;
   void RebuildBoxes();
   void ReleaseVehicle(int vehicle_index);
+  void ClearEpisode(uint64_t seed);
+  void FinishReset();
   int RouteId(int spawn_road_index, int destination_road);
 
   proto::EnvConfig config_;

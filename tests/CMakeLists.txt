@@ -1,1 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One executable per module, mirroring the source folders.
+add_executable(sim_test
+  sim/geometry_test.cc
+  sim/lidar_test.cc
+  sim/env_rules_test.cc
+  sim/spawn_test.cc
+  sim/conformance_test.cc
+)
+target_link_libraries(sim_test PRIVATE copo_sim GTest::gtest_main)
+gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)
+
+add_executable(driver_test sim/heuristic_driver_test.cc)
+target_link_libraries(driver_test PRIVATE copo_worker GTest::gtest_main)
+gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)

@@ -19,12 +19,12 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
 
   constexpr double kArmLength = 60.0;
   constexpr double kBendRadius = 10.0;
-  constexpr double kRingOuter = 38.0;                        // centre of ring lane 1
-  constexpr double kRingInner = kRingOuter - kLaneWidth;     // centre of ring lane 0
-  const double c_dist = kRingOuter + kBendRadius;            // |C|
-  const double c_off = 1.5 * kLaneWidth + kBendRadius;       // C's offset from the arm axis
+  constexpr double kRingOuter = 38.0;                     // centre of ring lane 1
+  constexpr double kRingInner = kRingOuter - kLaneWidth;  // centre of ring lane 0
+  const double c_dist = kRingOuter + kBendRadius;         // |C|
+  const double c_off = 1.5 * kLaneWidth + kBendRadius;    // C's offset from the arm axis
   const double alpha = std::asin(c_off / c_dist);
-  const double c_x = c_dist * std::cos(alpha);               // where arms meet the bends
+  const double c_x = c_dist * std::cos(alpha);  // where arms meet the bends
   const double bend_sweep = M_PI / 2 - alpha;
 
   struct ArmNodes {
@@ -32,8 +32,7 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
   };
   ArmNodes nodes[4];
   for (auto& n : nodes) {
-    n = {net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(),
-         net.AddNode()};
+    n = {net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode()};
   }
   const LineType kYellow = LineType::kContinuousYellow;
   const LineType kBroken = LineType::kBrokenWhite;
@@ -54,9 +53,8 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
                                 -bend_sweep, 2, LineType::kNone, kBroken, kEdge, true);
     net.AddRoad(n.bend_in, n.merge, arm + "_entry", entry);
     // Exit bend: a right turn off the ring, mirror image on the outbound side.
-    auto exit = ConcentricArcs(rot({c_x, -c_off}), kBendRadius + kLaneWidth,
-                               theta + M_PI - alpha, -bend_sweep, 2, LineType::kNone, kBroken,
-                               kEdge, true);
+    auto exit = ConcentricArcs(rot({c_x, -c_off}), kBendRadius + kLaneWidth, theta + M_PI - alpha,
+                               -bend_sweep, 2, LineType::kNone, kBroken, kEdge, true);
     net.AddRoad(n.exit, n.arm_out, arm + "_exit", exit);
     const int out = net.AddRoad(
         n.arm_out, n.outer_out, arm + "_out",
@@ -68,8 +66,8 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
                                LineType::kNone, false);
     pass[0].curb_left = true;
     net.AddRoad(n.exit, n.merge, arm + "_ring_pass", pass);
-    auto between = ConcentricArcs({0, 0}, kRingInner, theta + alpha, M_PI / 2 - 2 * alpha, 2,
-                                  kEdge, kBroken, kEdge, true);
+    auto between = ConcentricArcs({0, 0}, kRingInner, theta + alpha, M_PI / 2 - 2 * alpha, 2, kEdge,
+                                  kBroken, kEdge, true);
     between[0].curb_left = true;
     net.AddRoad(n.merge, nodes[(k + 1) % 4].exit, arm + "_ring", between);
 

@@ -1,0 +1,34 @@
+// `copo eval` and `copo render`: whole episodes with a built-in policy.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/status.h"
+
+namespace copo::coordinator {
+
+struct EvalOptions {
+  std::string scenario;
+  std::string policy;
+  int episodes = 5;
+  uint64_t seed = 0;
+  int agents = 0;
+  bool json = false;
+};
+Status RunEval(const EvalOptions& opt);
+
+struct RenderCommandOptions {
+  std::string scenario;
+  std::string policy;
+  uint64_t seed = 0;
+  int agents = 0;
+  std::string png;
+  std::string mp4;
+  std::string snapshot_png;
+  int snapshot_step = 100;
+  int max_steps = 0;
+};
+Status RunRender(const RenderCommandOptions& opt);
+
+}  // namespace copo::coordinator

@@ -1,0 +1,69 @@
+// The user-facing `copo` command.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "coordinator/bench_sim.h"
+#include "coordinator/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace copo::coordinator;
+  CLI::App app{"copo: CoPO traffic simulation and multi-agent learning"};
+  app.require_subcommand(1);
+
+  EvalOptions eval;
+  CLI::App* eval_cmd = app.add_subcommand("eval", "run whole episodes and print SPEC 3 metrics");
+  eval_cmd->add_option("--env", eval.scenario, "scenario name")->required();
+  eval_cmd->add_option("--policy", eval.policy, "heuristic | random")->required();
+  eval_cmd->add_option("--episodes", eval.episodes, "episodes to run")
+      ->check(CLI::Range(1, 100000));
+  eval_cmd->add_option("--seed", eval.seed, "seed of the first episode (then seed + 1, ...)");
+  eval_cmd->add_option("--agents", eval.agents, "num_agents (0: the scenario's default)");
+  eval_cmd->add_flag("--json", eval.json, "one JSON object per episode and a summary");
+
+  RenderCommandOptions render;
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "draw one episode: trajectories PNG, optional MP4");
+  render_cmd->add_option("--env", render.scenario, "scenario name")->required();
+  render_cmd->add_option("--policy", render.policy, "heuristic | random")->required();
+  render_cmd->add_option("--seed", render.seed, "episode seed");
+  render_cmd->add_option("--agents", render.agents, "num_agents (0: the scenario's default)");
+  render_cmd->add_option("--out", render.png, "trajectories picture (.png)")->required();
+  render_cmd->add_option("--video", render.mp4, "also write the episode as a video (.mp4)");
+  render_cmd->add_option("--snapshot", render.snapshot_png,
+                         "also write the 25-past / 25-future view at --snapshot-step (.png)");
+  render_cmd->add_option("--snapshot-step", render.snapshot_step, "step of the snapshot view");
+  render_cmd->add_option("--max-steps", render.max_steps,
+                         "stop the episode after this many env steps (0: run it whole)");
+
+  CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks");
+  bench_cmd->require_subcommand(1);
+  BenchSimOptions bench;
+  CLI::App* bench_sim = bench_cmd->add_subcommand("sim", "single-thread simulator throughput");
+  bench_sim->add_option("--env", bench.scenario, "scenario name");
+  bench_sim->add_option("--agents", bench.agents, "num_agents (0: the scenario's default)");
+  bench_sim->add_option("--steps", bench.steps, "env steps to time")->check(CLI::Range(1, 10000000));
+  bench_sim->add_flag("--json", bench.json, "print one JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "copo: error: %s (see --help)\n", e.what());
+    return 2;
+  }
+
+  copo::Status status;
+  if (*eval_cmd) status = RunEval(eval);
+  else if (*render_cmd) status = RunRender(render);
+  else if (*bench_sim) status = RunBenchSim(bench);
+  if (!status.ok()) {
+    std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
+    return 1;
+  }
+  return 0;
+}
