@@ -82,9 +82,8 @@ void CollisionWorld::PlaceVehicle(int slot, Vec2 pos, double heading) {
   if (!impl_->present[slot]) {
     impl_->world.addCollisionObject(obj, kGroupVehicle, kGroupVehicle | kGroupStatic);
     impl_->present[slot] = true;
-  } else {
-    impl_->world.updateSingleAabb(obj);
   }
+  // Bounds are refreshed by the next Detect (kinematic objects stay active).
 }
 
 void CollisionWorld::RemoveVehicle(int slot) {

@@ -32,8 +32,14 @@ HeuristicDriver::HeuristicDriver(const MultiAgentEnv& env, HeuristicParams param
 bool HeuristicDriver::LaneUsable(const Vehicle& v, int k, int lane) const {
   if (lane_blocked_[lane]) return false;
   if (k + 1 >= static_cast<int>(v.route.size())) return true;
-  for (int n : net_->lane(lane).next)
-    if (net_->lane(n).road == v.route[k + 1] && LaneUsable(v, k + 1, n)) return true;
+  const LaneShape& sh = net_->lane(lane).shape;
+  for (int n : net_->lane(lane).next) {
+    const Lane& next = net_->lane(n);
+    // A sharp kink into the successor (outer lanes of a narrowing taper) makes the car's
+    // corner sweep over the edge: such lanes are left early.
+    const double kink = std::fabs(WrapAngle(next.shape.HeadingAt(0) - sh.HeadingAt(sh.length())));
+    if (next.road == v.route[k + 1] && kink < Deg(15) && LaneUsable(v, k + 1, n)) return true;
+  }
   return false;
 }
 
@@ -134,6 +140,8 @@ double HeuristicDriver::LeaderGap(const MultiAgentEnv& env, const Vehicle& self,
     if (o.id == self.id) continue;
     const Vec2 rel = o.state.pos - self.state.pos;
     if (rel.Dot(rel) > (kPathLength + 5) * (kPathLength + 5)) continue;
+    // Only vehicles ahead lead; alongside, the one slightly ahead goes first (zipper merge).
+    if (rel.Dot(Heading(self.state.heading)) < 0.5) continue;
     // The first path sample the other vehicle's box covers (with a small margin).
     for (const PathPoint& p : path) {
       if (p.s >= best) break;

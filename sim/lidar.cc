@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace copo::sim {
 
@@ -33,40 +34,66 @@ void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> 
   const int beams = static_cast<int>(out.size());
   const double step = 2 * M_PI / beams;
   std::fill(out.begin(), out.end(), 1.0f);
+  // Beam directions by rotating one step at a time from the heading: no trig per beam.
+  thread_local std::vector<Vec2> dirs;
+  dirs.resize(beams);
+  const Vec2 rot = Heading(step);
+  dirs[0] = Heading(heading);
+  for (int k = 1; k < beams; ++k)
+    dirs[k] = {dirs[k - 1].x * rot.x - dirs[k - 1].y * rot.y,
+               dirs[k - 1].x * rot.y + dirs[k - 1].y * rot.x};
   for (int b = 0; b < static_cast<int>(boxes.size()); ++b) {
     if (b == skip) continue;
     const Box2& box = boxes[b];
     const Vec2 to = box.center - origin;
     const double reach = range + box.half_length + box.half_width;
-    if (to.x * to.x + to.y * to.y > reach * reach) continue;
-    // Angular interval of the box's corners around the direction to its centre.
-    const double centre_angle = std::atan2(to.y, to.x);
-    const Vec2 ax = Heading(box.heading) * box.half_length;
-    const Vec2 ay = Heading(box.heading + M_PI / 2) * box.half_width;
-    double lo = 0, hi = 0;
-    bool inside = true;
-    const Vec2 corners[4] = {to + ax + ay, to + ax - ay, to - ax + ay, to - ax - ay};
-    for (const Vec2& c : corners) {
-      const double off = WrapAngle(std::atan2(c.y, c.x) - centre_angle);
-      lo = std::min(lo, off);
-      hi = std::max(hi, off);
-    }
-    // A box around the origin (overlapping the ego vehicle) covers every beam.
-    inside = std::fabs(to.Rotated(-box.heading).x) <= box.half_length &&
-             std::fabs(to.Rotated(-box.heading).y) <= box.half_width;
-    int k_lo, k_hi;
-    if (inside || hi - lo >= M_PI) {
-      k_lo = 0;
-      k_hi = beams - 1;
-    } else {
-      const double rel = centre_angle - heading;
-      k_lo = static_cast<int>(std::ceil((rel + lo) / step));
-      k_hi = static_cast<int>(std::floor((rel + hi) / step));
+    const double dist2 = to.Dot(to);
+    if (dist2 > reach * reach) continue;
+    const Vec2 axis = Heading(box.heading);
+    // The ray origin in the box frame.
+    const double ox = -(to.x * axis.x + to.y * axis.y);
+    const double oy = -(-to.x * axis.y + to.y * axis.x);
+    const bool inside = std::fabs(ox) <= box.half_length && std::fabs(oy) <= box.half_width;
+    int k_lo = 0, k_hi = beams - 1;
+    if (!inside) {
+      // Angular interval of the corners around the direction to the box centre.
+      const double centre_angle = std::atan2(to.y, to.x);
+      const Vec2 ax = axis * box.half_length;
+      const Vec2 ay = Vec2{-axis.y, axis.x} * box.half_width;
+      double lo = 0, hi = 0;
+      const Vec2 corners[4] = {to + ax + ay, to + ax - ay, to - ax + ay, to - ax - ay};
+      for (const Vec2& c : corners) {
+        const double off = WrapAngle(std::atan2(c.y, c.x) - centre_angle);
+        lo = std::min(lo, off);
+        hi = std::max(hi, off);
+      }
+      if (hi - lo < M_PI) {
+        const double rel = WrapAngle(centre_angle - heading);
+        k_lo = static_cast<int>(std::ceil((rel + lo) / step));
+        k_hi = static_cast<int>(std::floor((rel + hi) / step));
+      }
     }
     for (int k = k_lo; k <= k_hi; ++k) {
       const int beam = ((k % beams) + beams) % beams;
-      const double t = RayBoxDistance(origin, Heading(heading + beam * step), box);
-      if (t >= 0 && t < range) out[beam] = std::min(out[beam], static_cast<float>(t / range));
+      const Vec2 d = dirs[beam];
+      // Slab test in the box frame (see RayBoxDistance).
+      const double dx = d.x * axis.x + d.y * axis.y;
+      const double dy = -d.x * axis.y + d.y * axis.x;
+      double t_enter = 0, t_exit = range;
+      bool hit = true;
+      const double o2[2] = {ox, oy}, d2[2] = {dx, dy}, h2[2] = {box.half_length, box.half_width};
+      for (int a = 0; a < 2 && hit; ++a) {
+        if (std::fabs(d2[a]) < 1e-12) {
+          hit = std::fabs(o2[a]) <= h2[a];
+          continue;
+        }
+        double t1 = (-h2[a] - o2[a]) / d2[a], t2 = (h2[a] - o2[a]) / d2[a];
+        if (t1 > t2) std::swap(t1, t2);
+        t_enter = std::max(t_enter, t1);
+        t_exit = std::min(t_exit, t2);
+        hit = t_enter <= t_exit;
+      }
+      if (hit && t_enter < range) out[beam] = std::min(out[beam], static_cast<float>(t_enter / range));
     }
   }
 }

@@ -20,11 +20,11 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
   const LineType kBroken = LineType::kBrokenWhite;
   const Corridor corridor =
       BuildCorridor(&net, {
-                              {"road_w", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
-                              {"taper_w", 20.0, kRoadLanes, kNeckLanes, kOpen, kBroken},
+                              {"entry", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
+                              {"narrow", 20.0, kRoadLanes, kNeckLanes, kOpen, kBroken},
                               {"neck", 20.0, kNeckLanes, kNeckLanes, kOpen, kBroken},
-                              {"taper_e", 20.0, kNeckLanes, kRoadLanes, kOpen, kBroken},
-                              {"road_e", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
+                              {"widen", 20.0, kNeckLanes, kRoadLanes, kOpen, kBroken},
+                              {"exit", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
                           });
 
   // Each direction spawns on its 60 m entry road and drives to the far end.

@@ -9,22 +9,20 @@ namespace {
 // Distance from the centre line to the centre of `lane` at an end with `lanes` lanes.
 double CenterOffset(int lane, int lanes) { return kLaneWidth * (0.5 + std::min(lane, lanes - 1)); }
 
-// Lanes of one section driven from x_from to x_to.
-std::vector<LaneSpec> SectionLanes(const CorridorSection& section, double x_from, double x_to,
-                                   int lanes_from, int lanes_to) {
-  // Right-hand traffic: eastbound lanes lie at y < 0, westbound ones at y > 0.
-  const double right_y = x_to > x_from ? -1.0 : 1.0;
-  const int n = std::max(lanes_from, lanes_to);
+// Lanes of one section for a car driving along +x from u0 to u1, in a frame where the
+// centre line is y = 0 and the lanes lie at y < 0 (right-hand traffic).
+std::vector<LaneSpec> SectionLanes(const CorridorSection& section, double u0, double u1) {
+  const int n = std::max(section.lanes_in, section.lanes_out);
   std::vector<LaneSpec> lanes;
   for (int i = 0; i < n; ++i) {
-    Vec2 start = {x_from, right_y * CenterOffset(i, lanes_from)};
-    Vec2 end = {x_to, right_y * CenterOffset(i, lanes_to)};
+    Vec2 start = {u0, -CenterOffset(i, section.lanes_in)};
+    Vec2 end = {u1, -CenterOffset(i, section.lanes_out)};
     // A slanted lane's square end leaves a wedge uncovered against the wide end's cross
-    // section (the car's centre there would read as off the road); running the lane on by
+    // section (a car's centre there would read as off the road); running the lane on by
     // half its width times the slope closes it. Lane successors tolerate the overlap.
     const Vec2 dir = (end - start) * (1.0 / (end - start).Norm());
     const double overrun = kLaneWidth / 2 * std::fabs(dir.y / dir.x);
-    if (lanes_to > lanes_from) {
+    if (section.lanes_out > section.lanes_in) {
       end = end + dir * overrun;
     } else {
       start = start - dir * overrun;
@@ -40,30 +38,32 @@ std::vector<LaneSpec> SectionLanes(const CorridorSection& section, double x_from
   return lanes;
 }
 
+// `lanes` turned by 180 degrees about (length / 2, 0).
+std::vector<LaneSpec> TurnedAround(std::vector<LaneSpec> lanes, double length) {
+  auto turn = [length](Vec2 p) { return Vec2{length - p.x, -p.y}; };
+  for (LaneSpec& spec : lanes)
+    spec.shape = LaneShape::Straight(turn(spec.shape.start()), turn(spec.shape.end()));
+  return lanes;
+}
+
 }  // namespace
 
 Corridor BuildCorridor(RoadNetwork* net, const std::vector<CorridorSection>& sections) {
-  const int n = static_cast<int>(sections.size());
-  std::vector<double> x = {0.0};  // section boundaries
-  for (const CorridorSection& s : sections) x.push_back(x.back() + s.length);
-  // Separate nodes per direction so that no route can turn around.
-  std::vector<int> east_nodes, west_nodes;
-  for (int i = 0; i <= n; ++i) {
-    east_nodes.push_back(net->AddNode());
-    west_nodes.push_back(net->AddNode());
-  }
+  double length = 0;
+  for (const CorridorSection& s : sections) length += s.length;
+  // Separate nodes per direction, so that no route turns around.
+  int east_node = net->AddNode(), west_node = net->AddNode();
   Corridor corridor;
-  for (int i = 0; i < n; ++i) {
-    const CorridorSection& s = sections[i];
-    corridor.eastbound.push_back(
-        net->AddRoad(east_nodes[i], east_nodes[i + 1], s.name + "_eb",
-                     SectionLanes(s, x[i], x[i + 1], s.lanes_west, s.lanes_east)));
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    const CorridorSection& s = sections[i];
+  double u = 0;
+  for (const CorridorSection& s : sections) {
+    const std::vector<LaneSpec> lanes = SectionLanes(s, u, u + s.length);
+    const int east_next = net->AddNode(), west_next = net->AddNode();
+    corridor.eastbound.push_back(net->AddRoad(east_node, east_next, s.name + "_eb", lanes));
     corridor.westbound.push_back(
-        net->AddRoad(west_nodes[i + 1], west_nodes[i], s.name + "_wb",
-                     SectionLanes(s, x[i + 1], x[i], s.lanes_east, s.lanes_west)));
+        net->AddRoad(west_node, west_next, s.name + "_wb", TurnedAround(lanes, length)));
+    east_node = east_next;
+    west_node = west_next;
+    u += s.length;
   }
   return corridor;
 }

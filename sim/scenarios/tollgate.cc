@@ -1,7 +1,7 @@
 // Tollgate (SPEC 1.4): a 70 m road of 3 lanes per direction widens to 8 lanes over 35 m,
 // runs 2 m and then through a 10 m toll block, narrows back to 3 lanes over 35 m and ends in
-// a 70 m exit (222 m). The westbound half mirrors the eastbound one across the centre line,
-// so both toll blocks share x = 107..117.
+// a 70 m exit (222 m). Traffic runs both ways and each direction meets the same sequence,
+// so the eastbound toll block lies at x = 107..117 and the westbound one at x = 115..105.
 //
 // In the toll block continuous lines separate the lanes and a booth fills every other lane,
 // leaving 4 drivable lanes per direction; the engine applies the stop-time and speed rules
@@ -26,20 +26,17 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
   const LineType kYellow = LineType::kContinuousYellow;
   const LineType kBroken = LineType::kBrokenWhite;
   const std::vector<CorridorSection> sections = {
-      {"road_w", 70.0, kRoadLanes, kRoadLanes, kYellow, kBroken},
-      {"taper_w", 35.0, kRoadLanes, kTollLanes, kYellow, kBroken},
+      {"entry", 70.0, kRoadLanes, kRoadLanes, kYellow, kBroken},
+      {"widen", 35.0, kRoadLanes, kTollLanes, kYellow, kBroken},
       {"apron", 2.0, kTollLanes, kTollLanes, kYellow, kBroken},
       {"toll", kBoothLength, kTollLanes, kTollLanes, kYellow, LineType::kContinuousWhite},
-      {"taper_e", 35.0, kTollLanes, kRoadLanes, kYellow, kBroken},
-      {"road_e", 70.0, kRoadLanes, kRoadLanes, kYellow, kBroken},
+      {"narrow", 35.0, kTollLanes, kRoadLanes, kYellow, kBroken},
+      {"exit", 70.0, kRoadLanes, kRoadLanes, kYellow, kBroken},
   };
   constexpr int kTollSection = 3;
   const Corridor corridor = BuildCorridor(&net, sections);
-  const int last = static_cast<int>(sections.size()) - 1;
 
-  const int toll_roads[2] = {corridor.eastbound[kTollSection],
-                             corridor.westbound[last - kTollSection]};
-  for (int road : toll_roads) {
+  for (int road : {corridor.eastbound[kTollSection], corridor.westbound[kTollSection]}) {
     map->rules.toll_roads.push_back(road);
     // Booths on the odd lanes, so lanes 0, 2, 4 and 6 stay open.
     for (int i = 1; i < kTollLanes; i += 2) {
