@@ -1,0 +1,266 @@
+// Scenario dimensions against SPEC 1.4, and the scenario-specific rules.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "tests/sim/test_util.h"
+
+namespace copo::sim {
+namespace {
+
+using testing::HoldSpeedThrottle;
+using testing::MakeEnv;
+
+int RoadByName(const ScenarioMap& map, const std::string& name) {
+  for (const Road& r : map.net.roads())
+    if (r.name == name) return r.id;
+  ADD_FAILURE() << "no road named " << name;
+  return 0;
+}
+
+double RouteLength(const RoadNetwork& net, const std::vector<int>& route) {
+  double total = 0;
+  for (int r : route) total += net.RoadLength(r);
+  return total;
+}
+
+TEST(Dimensions, Roundabout) {
+  auto map = BuildRoundabout();
+  const RoadNetwork& net = map->net;
+  int ring_roads = 0;
+  for (const Road& r : net.roads()) {
+    if (r.name.find("_ring") == std::string::npos) continue;
+    ++ring_roads;
+    ASSERT_EQ(r.lanes.size(), 2u);
+    const LaneShape& outer = net.lane(r.lanes[1]).shape;
+    ASSERT_TRUE(outer.is_arc());
+    EXPECT_NEAR(outer.center().Norm(), 0, 1e-9);
+    EXPECT_NEAR(outer.radius(), 38.0, 1e-9);  // outer lane centre about 38 m out
+    EXPECT_GT(outer.sweep(), 0);               // counter-clockwise (right-hand traffic)
+  }
+  EXPECT_EQ(ring_roads, 8);  // per arm: the stretch it touches and the one to the next arm
+  for (int k = 0; k < 4; ++k) {
+    const std::string arm = "arm" + std::to_string(k);
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), 60.0, 1e-9);
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_out")), 60.0, 1e-9);
+    // Entry and exit bends: the outer lane on radius 10 m.
+    for (const char* bend : {"_entry", "_exit"}) {
+      const LaneShape& l = net.lane(net.road(RoadByName(*map, arm + bend)).lanes[1]).shape;
+      EXPECT_NEAR(l.radius(), 10.0, 1e-9) << arm << bend;
+    }
+  }
+  (void)map;
+}
+
+TEST(Dimensions, Intersection) {
+  auto map = BuildIntersection();
+  const RoadNetwork& net = map->net;
+  auto radius = [&](const std::string& road, int lane) {
+    return net.lane(net.road(RoadByName(*map, road)).lanes[lane]).shape.radius();
+  };
+  for (int k = 0; k < 4; ++k) {
+    const std::string arm = "arm" + std::to_string(k);
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), 60.0, 1e-9);
+    EXPECT_EQ(net.road(RoadByName(*map, arm + "_in")).lanes.size(), 2u);
+    EXPECT_NEAR(radius(arm + "_right", 1), 10.0, 1e-9);
+    EXPECT_NEAR(radius(arm + "_left", 0), 17.0, 1e-9);
+    EXPECT_NEAR(radius(arm + "_left", 1), 20.5, 1e-9);
+    // Every outbound arm is reachable, U-turn included.
+    for (int j = 0; j < 4; ++j)
+      EXPECT_FALSE(net.ShortestRoute(RoadByName(*map, arm + "_in"),
+                                     RoadByName(*map, "arm" + std::to_string(j) + "_out"))
+                       .empty());
+  }
+}
+
+TEST(Dimensions, TollgateLanesBoothsAndLength) {
+  auto map = BuildTollgate();
+  const RoadNetwork& net = map->net;
+  ASSERT_EQ(map->rules.toll_roads.size(), 2u);
+  for (int r : map->rules.toll_roads) {
+    EXPECT_EQ(net.road(r).lanes.size(), 8u);
+    EXPECT_NEAR(net.RoadLength(r), 10.0, 1e-9);
+  }
+  ASSERT_EQ(map->booths.size(), 8u);  // 4 per direction, on every other toll lane
+  for (const StaticBox& b : map->booths) {
+    EXPECT_EQ(b.length, 10.0);
+    EXPECT_EQ(b.width, 3.5);
+  }
+  for (const SpawnRoad& s : map->spawn_roads) {
+    EXPECT_EQ(net.road(s.road).lanes.size(), 3u);
+    EXPECT_NEAR(net.RoadLength(s.road), 70.0, 1e-9);
+    const auto route = net.ShortestRoute(s.road, s.destinations.at(0));
+    EXPECT_NEAR(RouteLength(net, route), 222.0, 1e-6);
+  }
+  EXPECT_EQ(map->rules.speed_reward, 0.0);
+}
+
+TEST(Dimensions, BottleneckNeck) {
+  auto map = BuildBottleneck();
+  const RoadNetwork& net = map->net;
+  for (const SpawnRoad& s : map->spawn_roads) {
+    EXPECT_EQ(net.road(s.road).lanes.size(), 4u);
+    const auto route = net.ShortestRoute(s.road, s.destinations.at(0));
+    EXPECT_NEAR(RouteLength(net, route), 180.0, 1e-6);
+    int necks = 0;
+    for (int r : route) {
+      if (net.road(r).lanes.size() != 1 || net.lane(net.road(r).lanes[0]).shape.is_arc()) continue;
+      const Lane& neck = net.lane(net.road(r).lanes[0]);
+      // A 20 m neck whose one lane is 3.5 m wide, next to a broken centre line.
+      EXPECT_NEAR(neck.shape.length(), 20.0, 1e-9);
+      EXPECT_EQ(neck.width, 3.5);
+      EXPECT_EQ(neck.left, LineType::kBrokenYellow);
+      ++necks;
+    }
+    EXPECT_EQ(necks, 1);
+  }
+}
+
+TEST(Dimensions, ParkingLotSpaces) {
+  auto map = BuildParkingLot();
+  const RoadNetwork& net = map->net;
+  ASSERT_EQ(map->spaces.size(), 8u);
+  std::set<int> roads;
+  for (const ParkingSpace& s : map->spaces) {
+    const Lane& lane = net.lane(net.road(s.road).lanes[0]);
+    EXPECT_NEAR(lane.shape.length(), 8.0, 1e-9);  // 8 m deep
+    EXPECT_EQ(lane.width, 3.5);                    // 3.5 m wide
+    EXPECT_NEAR(net.SuccessFromS(s.road), 3.0, 1e-9);
+    roads.insert(s.road);
+  }
+  EXPECT_EQ(roads.size(), 8u);
+  EXPECT_TRUE(map->rules.allow_reverse);
+  EXPECT_FALSE(map->rules.continuous_lines_are_limits);
+}
+
+// Tollgate: a car on the toll block's lane 0 at a constant speed.
+struct TollRun {
+  int steps_in_toll = 0;
+  Event event = Event::kNone;
+  float reward_inside = 0;
+  bool flag_in_toll = false, flag_satisfied_inside = false;
+};
+TollRun DriveThroughToll(double speed) {
+  auto env = MakeEnv("tollgate", 1, /*respawn=*/false);
+  const ScenarioMap& map = env->map();
+  const int toll = map.rules.toll_roads[0];
+  PlacedVehicle p{map.net.road(toll).lanes[0], 0.5, 0, speed, 0,
+                  map.spawn_roads[0].destinations[0]};
+  EXPECT_TRUE(env->ResetWith(1, {&p, 1}).ok());
+  const float hold = HoldSpeedThrottle(env->vehicle_params(), speed);
+  TollRun run;
+  const int obs_dim = env->obs_dim();
+  for (int t = 0; t < 60 && !env->agent_ids().empty(); ++t) {
+    const float a[2] = {0, hold};
+    const StepBatch& b = env->Step(a);
+    const Vehicle* v = env->FindVehicle(b.ids[0]);
+    if (v && v->route[v->route_index] == toll) {
+      run.reward_inside = b.reward[0];
+      run.flag_in_toll = b.obs[obs_dim - 2] == 1.0f;
+      run.flag_satisfied_inside |= b.obs[obs_dim - 1] == 1.0f;
+    }
+    run.steps_in_toll = v ? v->toll_steps : run.steps_in_toll;
+    if (b.info[0].event != Event::kNone) {
+      run.event = b.info[0].event;
+      break;
+    }
+  }
+  return run;
+}
+
+TEST(Tollgate, LeavingBeforeThreeSecondsIsAFailure) {
+  const TollRun run = DriveThroughToll(5.0);  // 9.5 m in about 1.9 s
+  EXPECT_EQ(run.event, Event::kOutOfRoad);
+  EXPECT_LT(run.steps_in_toll, 30);
+  EXPECT_GE(run.steps_in_toll, 18);
+  EXPECT_TRUE(run.flag_in_toll);
+  EXPECT_FALSE(run.flag_satisfied_inside);
+  // Inside, above 3 km/h: -0.5 x v_kmh / 80 replaces the progress reward (SPEC 1.4).
+  EXPECT_NEAR(run.reward_inside, -0.5 * 18.0 / 80.0, 1e-4);
+}
+
+TEST(Tollgate, ThreeSecondsInsidePasses) {
+  const TollRun run = DriveThroughToll(2.9);  // 9.5 m in about 3.3 s
+  EXPECT_EQ(run.event, Event::kNone);
+  EXPECT_GE(run.steps_in_toll, 30);
+  EXPECT_TRUE(run.flag_satisfied_inside);
+}
+
+// Steers gently left for `steps` steps from lane 0 of `lane`; returns the first event.
+Event DriftLeft(const std::string& scenario, int lane, int destination, double s, int steps) {
+  auto env = MakeEnv(scenario, 1, /*respawn=*/false);
+  PlacedVehicle p{lane, s, 0, 4.0, 0, destination};
+  EXPECT_TRUE(env->ResetWith(1, {&p, 1}).ok());
+  const float hold = HoldSpeedThrottle(env->vehicle_params(), 4.0);
+  for (int t = 0; t < steps && !env->agent_ids().empty(); ++t) {
+    const float a[2] = {t < 8 ? 0.25f : -0.1f, hold};
+    const StepBatch& b = env->Step(a);
+    if (b.info[0].event != Event::kNone) return b.info[0].event;
+  }
+  return Event::kNone;
+}
+
+TEST(OutOfRoad, BottleneckCentreLineSolidOnTheRoadBrokenInTheNeck) {
+  auto env = MakeEnv("bottleneck");
+  const RoadNetwork& net = env->map().net;
+  const SpawnRoad& sr = env->map().spawn_roads[0];
+  const auto route = net.ShortestRoute(sr.road, sr.destinations[0]);
+  int neck = -1;
+  for (int r : route)
+    if (net.road(r).lanes.size() == 1) neck = r;
+  ASSERT_GE(neck, 0);
+  EXPECT_EQ(DriftLeft("bottleneck", net.road(sr.road).lanes[0], sr.destinations[0], 20, 20),
+            Event::kOutOfRoad);
+  EXPECT_EQ(DriftLeft("bottleneck", net.road(neck).lanes[0], sr.destinations[0], 2, 12),
+            Event::kNone);
+}
+
+TEST(OutOfRoad, ParkingLotLinesMayBeCrossed) {
+  auto env = MakeEnv("parkinglot");
+  const RoadNetwork& net = env->map().net;
+  const int entry = testing::RoadByName(*env, "entry_in");
+  const int dest = env->map().spaces[0].road;
+  EXPECT_EQ(DriftLeft("parkinglot", net.road(entry).lanes[0], dest, 3, 12), Event::kNone);
+  // The same drift on the Roundabout's arm crosses a continuous line: out of road.
+  auto ra = MakeEnv("roundabout");
+  EXPECT_EQ(DriftLeft("roundabout", ra->map().net.road(testing::RoadByName(*ra, "arm0_in")).lanes[0],
+                      testing::RoadByName(*ra, "arm2_out"), 10, 12),
+            Event::kOutOfRoad);
+}
+
+TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
+  // From the ring's outer lane where the bends attach (no edge line there) straight out
+  // into the island between the entry and exit bends.
+  auto env = MakeEnv("roundabout", 1, /*respawn=*/false);
+  const int pass = testing::RoadByName(*env, "arm0_ring_pass");
+  const int outer = env->map().net.road(pass).lanes[1];
+  const double half = env->map().net.lane(outer).shape.length() / 2;  // on the arm's axis
+  PlacedVehicle p{outer, half, 0, 6, -M_PI / 2,
+                  testing::RoadByName(*env, "arm2_out")};
+  ASSERT_TRUE(env->ResetWith(1, {&p, 1}).ok());
+  const float a[2] = {0, 0.2f};
+  Event e = Event::kNone;
+  for (int t = 0; t < 20 && e == Event::kNone; ++t) e = env->Step(a).info[0].event;
+  EXPECT_EQ(e, Event::kOutOfRoad);
+  ASSERT_EQ(env->vehicles().size(), 1u);
+  EXPECT_FALSE(env->vehicles()[0].hit_line);  // it was the surface test, not a line
+  EXPECT_FALSE(env->map().net.OnSurface(env->vehicles()[0].state.pos));
+}
+
+TEST(Success, AtTheDestinationEndTheAgentIsRemovedAtOnce) {
+  auto env = MakeEnv("roundabout", 1, /*respawn=*/false);
+  const int out = testing::RoadByName(*env, "arm1_out");
+  PlacedVehicle p{env->map().net.road(out).lanes[0], 50, 0, 10, 0, testing::RoadByName(*env, "arm1_out")};
+  ASSERT_TRUE(env->ResetWith(1, {&p, 1}).ok());
+  // It reaches its destination's success zone first: success, removed at once.
+  const float a[2] = {0, 0.2f};
+  Event e = Event::kNone;
+  for (int t = 0; t < 20 && e == Event::kNone; ++t) e = env->Step(a).info[0].event;
+  EXPECT_EQ(e, Event::kSuccess);
+  EXPECT_TRUE(env->vehicles().empty());
+}
+
+}  // namespace
+}  // namespace copo::sim
