@@ -69,7 +69,8 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   };
   const int capacity = map->SpawnCapacity();
   const int agents = config.num_agents() == 0 ? map->default_agents : config.num_agents();
-  if (config.num_agents() < 0) return range_error("num_agents", "1 .. capacity", agents);
+  if (config.num_agents() < 0)
+    return range_error("num_agents", "1 .. " + std::to_string(capacity), agents);
   if (agents > capacity)
     return Status::Invalid("num_agents = " + std::to_string(agents) + " exceeds the spawn capacity " +
                            std::to_string(capacity) + " of scenario '" + map->name + "'");

@@ -16,3 +16,10 @@ gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)
 add_executable(driver_test sim/heuristic_driver_test.cc)
 target_link_libraries(driver_test PRIVATE copo_worker GTest::gtest_main)
 gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh
+         $<TARGET_FILE:copo>)
+
+add_executable(render_test render/render_test.cc)
+target_link_libraries(render_test PRIVATE copo_render copo_worker PkgConfig::CAIRO GTest::gtest_main)
+gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)

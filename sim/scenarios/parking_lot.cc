@@ -92,7 +92,51 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
                 ParallelStraight({x1, 0}, {x0, 0}, 1, LineType::kBrokenYellow, kNone, edge));
   }
 
+  // T-junction at the aisle's end: exits along x = kJunctionX, out of a box that reaches
+  // kJunctionHalf from the aisle axis.
+  const int north_out_start = net.AddNode(), north_out_end = net.AddNode();
+  const int north_in_start = net.AddNode(), north_in_end = net.AddNode();
+  const int south_out_start = net.AddNode(), south_out_end = net.AddNode();
+  const int south_in_start = net.AddNode(), south_in_end = net.AddNode();
+  const Vec2 north_mouth = {kJunctionX, kJunctionHalf},
+             north_end = {kJunctionX, kJunctionHalf + kExitLength};
+  const Vec2 south_mouth = {kJunctionX, -kJunctionHalf},
+             south_end = {kJunctionX, -kJunctionHalf - kExitLength};
+  const int north_out =
+      net.AddRoad(north_out_start, north_out_end, "north_exit_out",
+                  ParallelStraight(north_mouth, north_end, 1, kYellow, kNone, true));
+  const int north_in =
+      net.AddRoad(north_in_start, north_in_end, "north_exit_in",
+                  ParallelStraight(north_end, north_mouth, 1, kYellow, kNone, true));
+  const int south_out =
+      net.AddRoad(south_out_start, south_out_end, "south_exit_out",
+                  ParallelStraight(south_mouth, south_end, 1, kYellow, kNone, true));
+  const int south_in =
+      net.AddRoad(south_in_start, south_in_end, "south_exit_in",
+                  ParallelStraight(south_end, south_mouth, 1, kYellow, kNone, true));
+  const int aisle_in = east_nodes.back(), aisle_out = west_nodes.back();
+  const Vec2 north_corner = {kAisleEnd, kJunctionHalf}, south_corner = {kAisleEnd, -kJunctionHalf};
+  const double left_radius = kJunctionHalf + kLaneWidth / 2;
+  // Right turns hug the sidewalk corners; the far side of the box is the through lane's edge.
+  net.AddRoad(aisle_in, south_out_start, "junction_aisle_south",
+              ConcentricArcs(south_corner, kNearRadius, M_PI / 2, -M_PI / 2, 1, kNone, kNone,
+                             LineType::kContinuousWhite, true));
+  net.AddRoad(aisle_in, north_out_start, "junction_aisle_north",
+              ConcentricArcs(north_corner, left_radius, -M_PI / 2, M_PI / 2, 1, kNone, kNone, kNone,
+                             false));
+  net.AddRoad(north_in_end, aisle_out, "junction_north_aisle",
+              ConcentricArcs(north_corner, kNearRadius, 0.0, -M_PI / 2, 1, kNone, kNone,
+                             LineType::kContinuousWhite, true));
+  net.AddRoad(
+      south_in_end, aisle_out, "junction_south_aisle",
+      ConcentricArcs(south_corner, left_radius, 0.0, M_PI / 2, 1, kNone, kNone, kNone, false));
+  net.AddRoad(north_in_end, south_out_start, "junction_north_south",
+              ParallelStraight(north_mouth, south_mouth, 1, kNone, kNone, false));
+  net.AddRoad(south_in_end, north_out_start, "junction_south_north",
+              ParallelStraight(south_mouth, north_mouth, 1, kNone, kNone, true));
+
   // Spaces: side -1 is south of the aisle, +1 north.
+  const std::vector<int> exits = {entry_out, north_out, south_out};
   std::vector<int> space_in_roads;
   for (int side : {-1, 1}) {
     for (int k = 0; k < kSpacesPerSide; ++k) {
@@ -122,6 +166,8 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
 
       // Bends to and from the eastbound (heading +1) and westbound (-1) aisle lanes. The turn
       // between heading h along x and heading `side` along y is a left one when h * side > 0.
+      // Centres lie level with where the bends meet the space lanes, so an in-bend starts on
+      // the aisle lane straight across from its centre and an out-bend level with it.
       for (int heading : {1, -1}) {
         const double turn = heading * side;
         const double radius = kTurnDepth + turn * kLaneWidth / 2;
@@ -143,54 +189,12 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
       spawn.road = out_road;
       spawn.slots_per_lane = 1;
       spawn.space = static_cast<int>(map->spaces.size()) - 1;
+      spawn.destinations = exits;  // leaving a space: any way out
       map->spawn_roads.push_back(spawn);
     }
   }
 
-  // T-junction: exits along x = kJunctionX; the box spans kJunctionHalf around the axis.
-  const int north_out_start = net.AddNode(), north_out_end = net.AddNode();
-  const int north_in_start = net.AddNode(), north_in_end = net.AddNode();
-  const int south_out_start = net.AddNode(), south_out_end = net.AddNode();
-  const int south_in_start = net.AddNode(), south_in_end = net.AddNode();
-  const Vec2 north_mouth = {kJunctionX, kJunctionHalf},
-             north_end = {kJunctionX, kJunctionHalf + kExitLength};
-  const Vec2 south_mouth = {kJunctionX, -kJunctionHalf},
-             south_end = {kJunctionX, -kJunctionHalf - kExitLength};
-  const int north_out =
-      net.AddRoad(north_out_start, north_out_end, "north_exit_out",
-                  ParallelStraight(north_mouth, north_end, 1, kYellow, kNone, true));
-  const int north_in =
-      net.AddRoad(north_in_start, north_in_end, "north_exit_in",
-                  ParallelStraight(north_end, north_mouth, 1, kYellow, kNone, true));
-  const int south_out =
-      net.AddRoad(south_out_start, south_out_end, "south_exit_out",
-                  ParallelStraight(south_mouth, south_end, 1, kYellow, kNone, true));
-  const int south_in =
-      net.AddRoad(south_in_start, south_in_end, "south_exit_in",
-                  ParallelStraight(south_end, south_mouth, 1, kYellow, kNone, true));
-  const int aisle_in = east_nodes.back(), aisle_out = west_nodes.back();
-  const Vec2 north_corner = {kAisleEnd, kJunctionHalf}, south_corner = {kAisleEnd, -kJunctionHalf};
-  const double far_radius = kJunctionHalf + kLaneWidth / 2;
-  // Right turns hug the sidewalk corners; the far side of the box is the through lane's edge.
-  net.AddRoad(aisle_in, south_out_start, "junction_aisle_south",
-              ConcentricArcs(south_corner, kNearRadius, M_PI / 2, -M_PI / 2, 1, kNone, kNone,
-                             LineType::kContinuousWhite, true));
-  net.AddRoad(
-      aisle_in, north_out_start, "junction_aisle_north",
-      ConcentricArcs(north_corner, far_radius, -M_PI / 2, M_PI / 2, 1, kNone, kNone, kNone, false));
-  net.AddRoad(north_in_end, aisle_out, "junction_north_aisle",
-              ConcentricArcs(north_corner, kNearRadius, 0.0, -M_PI / 2, 1, kNone, kNone,
-                             LineType::kContinuousWhite, true));
-  net.AddRoad(
-      south_in_end, aisle_out, "junction_south_aisle",
-      ConcentricArcs(south_corner, far_radius, 0.0, M_PI / 2, 1, kNone, kNone, kNone, false));
-  net.AddRoad(north_in_end, south_out_start, "junction_north_south",
-              ParallelStraight(north_mouth, south_mouth, 1, kNone, kNone, false));
-  net.AddRoad(south_in_end, north_out_start, "junction_south_north",
-              ParallelStraight(south_mouth, north_mouth, 1, kNone, kNone, true));
-
-  // Cars arriving by road look for a space; cars leaving a space head for any exit.
-  for (SpawnRoad& s : map->spawn_roads) s.destinations = {entry_out, north_out, south_out};
+  // Cars arriving by road look for a space.
   for (int road : {entry_in, north_in, south_in}) {
     SpawnRoad spawn;
     spawn.road = road;
