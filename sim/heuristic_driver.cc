@@ -158,21 +158,25 @@ double HeuristicDriver::LeaderGap(const MultiAgentEnv& env, const Vehicle& self,
 
 bool HeuristicDriver::MustYield(const MultiAgentEnv& env, const Vehicle& self) const {
   // Predict both vehicles for 3 s (self along its planned path, the other straight on);
-  // where they would meet, the one farther from the meeting point gives way.
+  // where their boxes would meet, the one farther from the meeting point gives way.
+  if (path_.empty()) return false;
+  const VehicleParams& vp = env.vehicle_params();
   const double v_self = std::max(self.state.speed, 3.0);
   for (const Vehicle& o : env.vehicles()) {
     if (o.id == self.id || o.dead) continue;
     const Vec2 rel = o.state.pos - self.state.pos;
     if (rel.Dot(rel) > 35.0 * 35.0) continue;
     if (std::fabs(WrapAngle(o.state.heading - self.state.heading)) < Deg(25)) continue;
+    // Vehicles behind us give way to us.
+    if (rel.Dot(Heading(self.state.heading)) < -vp.length / 2) continue;
     const double v_other = std::max(o.state.speed, 0.0);
     for (double t = 0.25; t <= 3.0; t += 0.25) {
-      const double s = v_self * t;
-      const size_t idx = std::min(path_.size() - 1, static_cast<size_t>(s / kPathStep));
-      if (path_.empty()) return false;
+      const size_t idx = std::min(path_.size() - 1, static_cast<size_t>(v_self * t / kPathStep));
       const Vec2 mine = path_[idx].pos;
       const Vec2 theirs = o.state.pos + Heading(o.state.heading) * (v_other * t);
-      if ((mine - theirs).Norm() > 4.0) continue;
+      // Their predicted centre inside our predicted box, grown by a margin.
+      const Vec2 q = (theirs - mine).Rotated(-path_[idx].heading);
+      if (std::fabs(q.x) > vp.length + 0.5 || std::fabs(q.y) > vp.width + 0.6) continue;
       const double d_self = (mine - self.state.pos).Norm();
       const double d_other = (mine - o.state.pos).Norm();
       const bool both_slow = self.state.speed < 0.5 && v_other < 0.5;
@@ -202,7 +206,10 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
   // correction of heading and lateral error; pure pursuit would cut tight bends.
   const double speed = std::max(v.state.speed, 0.0);
   const PathPoint& here = path_.front();
-  const PathPoint& ahead = path_[std::min(path_.size() - 1, static_cast<size_t>(1 + speed * 0.3))];
+  // Feedforward from just ahead: looking further unwinds the steering too early at the end
+  // of tight bends (the U-turns, radius 3.5 m).
+  const PathPoint& ahead =
+      path_[std::min(path_.size() - 1, static_cast<size_t>(0.5 + speed * 0.15))];
   const Vec2 offset = (here.pos - v.state.pos).Rotated(-here.heading);
   const double lateral = std::clamp(offset.y, -1.5, 1.5);  // path left of us: positive
   const double wheelbase = vp.front_axle + vp.rear_axle;
@@ -241,13 +248,26 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     }
   }
 
-  // IDM towards the leader on the path, or a virtual stopped leader when yielding.
+  // IDM towards the leader on the path, or a virtual stopped leader when yielding or
+  // when the lane ends before the car could change out of it.
   double leader_speed = 0;
   double gap = LeaderGap(env, v, path_, &leader_speed);
-  if (MustYield(env, v)) {
+  if (!LaneUsable(v, v.route_index, lane)) {
+    const LaneShape& sh = net_->lane(lane).shape;
+    double s, d;
+    sh.LocalCoordinates(v.state.pos, &s, &d);
+    gap = std::min(gap, std::max(0.0, sh.length() - s - vp.length / 2 - 1.0));
+  }
+  int& waited = stopped_steps_[v.id];
+  waited = v.state.speed < 0.1 ? waited + 1 : 0;
+  // A car that has stood for 4 s stops giving way (a deadlock breaker); its IDM leader and
+  // the emergency stop still hold it back from real obstacles.
+  const bool yielding = waited < 40 && MustYield(env, v);
+  if (yielding) {
     gap = std::min(gap, 1.0);
     leader_speed = 0;
   }
+  decision_ = {lane, v_des, gap, yielding, false};
   const double a = p_.idm_accel, b = p_.idm_decel;
   double accel;
   if (v_des < 0.05) {
@@ -262,22 +282,30 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     accel -= a * (s_star / std::max(gap, 0.1)) * (s_star / std::max(gap, 0.1));
   }
 
-  // Emergency stop on a short lidar distance straight ahead (beams within +-15 deg).
+  // Emergency stop when a lidar hit lies in the corridor straight ahead.
   const std::span<const float> ids_obs = env.observations();
   const auto ids = env.agent_ids();
   for (size_t i = 0; i < ids.size(); ++i) {
     if (ids[i] != v.id) continue;
     const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
     const int beams = env.config().lidar_beams();
-    const int span = std::max(1, beams / 24);
     double front = kInf;
-    for (int j = -span; j <= span; ++j)
-      front = std::min(front, lidar[(j + beams) % beams] * env.lidar_range());
-    if (front - vp.length / 2 < p_.emergency_distance + 0.4 * speed) accel = -8.0;
+    for (int k = 0; k < beams; ++k) {
+      const double angle = 2 * M_PI * k / beams;
+      if (lidar[k] >= 1.0f || std::cos(angle) <= 0) continue;
+      const double r = lidar[k] * env.lidar_range();
+      if (std::fabs(r * std::sin(angle)) < vp.width / 2 + 0.3) front = std::min(front, r * std::cos(angle));
+    }
+    if (front - vp.length / 2 < p_.emergency_distance + 0.4 * speed) {
+      accel = -8.0;
+      decision_.emergency = true;
+    }
   }
 
   const double resist = 0.15 + 0.0004 * speed * speed;
   double throttle = accel >= 0 ? (accel + resist) / kEngineAccel : accel / vp.max_brake_decel;
+  // Braking at a standstill would reverse where reversing is allowed: just stand.
+  if (throttle < 0 && v.state.speed < 0.3 && rules.allow_reverse) throttle = 0;
   action[1] = static_cast<float>(std::clamp(throttle, -1.0, 1.0));
 }
 

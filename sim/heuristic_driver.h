@@ -4,6 +4,7 @@
 #pragma once
 
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "sim/env.h"
@@ -32,6 +33,16 @@ class HeuristicDriver {
   // One agent.
   void ActOne(const MultiAgentEnv& env, const Vehicle& v, float* action);
 
+  // Why the last ActOne chose what it did (inspection and tests).
+  struct Decision {
+    int lane = -1;          // target lane
+    double desired_speed = 0;
+    double gap = 0;         // to the leader or stop point, metres (inf: none)
+    bool yielding = false;
+    bool emergency = false;
+  };
+  const Decision& last_decision() const { return decision_; }
+
  private:
   struct PathPoint {
     Vec2 pos;
@@ -52,6 +63,8 @@ class HeuristicDriver {
   const RoadNetwork* net_;
   std::vector<uint8_t> lane_blocked_;  // a booth stands on the lane
   mutable std::vector<PathPoint> path_;
+  Decision decision_;
+  std::unordered_map<AgentId, int> stopped_steps_;  // env steps each agent has stood still
 };
 
 }  // namespace copo::sim

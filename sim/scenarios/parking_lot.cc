@@ -194,12 +194,17 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
     }
   }
 
-  // Cars arriving by road look for a space.
-  for (int road : {entry_in, north_in, south_in}) {
+  // Cars arriving by road look for a space; when every space is taken (cars waiting in
+  // them hold theirs until they leave) they drive through to one of the other exits.
+  const std::pair<int, int> road_ends[] = {
+      {entry_in, entry_out}, {north_in, north_out}, {south_in, south_out}};
+  for (const auto& [in, out] : road_ends) {
     SpawnRoad spawn;
-    spawn.road = road;
+    spawn.road = in;
     spawn.slots_per_lane = 1;
     spawn.destinations = space_in_roads;
+    for (int exit : exits)
+      if (exit != out) spawn.fallback_destinations.push_back(exit);
     map->spawn_roads.push_back(spawn);
   }
   net.Finalize();

@@ -169,9 +169,8 @@ TEST(Vehicle, ReversingOnlyInTheParkingLot) {
   }
   {
     auto env = MakeEnv("parkinglot", 1, /*respawn=*/false);
-    const SpawnRoad& entry = env->map().spawn_roads[0];
-    const int lane = env->map().net.road(entry.road).lanes[0];
-    PlacedVehicle p{lane, 8, 0, 0, 0, entry.destinations[0]};
+    const int lane = LaneOf(*env, "entry_in", 0);
+    PlacedVehicle p{lane, 8, 0, 0, 0, env->map().spaces[0].road};
     ASSERT_TRUE(env->ResetWith(1, {&p, 1}).ok());
     const Vec2 start = env->vehicles()[0].state.pos;
     const double heading = env->vehicles()[0].state.heading;
