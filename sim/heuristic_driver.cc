@@ -10,6 +10,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPathStep = 1.0;       // m between path samples
 constexpr double kPathLength = 40.0;    // m of route ahead that the driver plans over
+constexpr double kPlanStep = 2.0;       // m between the points of a shared plan
 constexpr double kEngineAccel = 4 * 800.0 / 1100.0;  // SPEC 1.2, m/s^2 at full throttle
 
 }  // namespace
@@ -156,45 +157,79 @@ double HeuristicDriver::LeaderGap(const MultiAgentEnv& env, const Vehicle& self,
   return best == kInf ? kInf : std::max(0.0, best - vp.length / 2);
 }
 
-bool HeuristicDriver::MustYield(const MultiAgentEnv& env, const Vehicle& self) const {
-  // Predict both vehicles for 3 s (self along its planned path, the other straight on);
-  // where their boxes would meet, the one farther from the meeting point gives way.
-  if (path_.empty()) return false;
-  const VehicleParams& vp = env.vehicle_params();
-  const double v_self = std::max(self.state.speed, 3.0);
-  for (const Vehicle& o : env.vehicles()) {
-    if (o.id == self.id || o.dead) continue;
-    const Vec2 rel = o.state.pos - self.state.pos;
-    if (rel.Dot(rel) > 35.0 * 35.0) continue;
-    if (std::fabs(WrapAngle(o.state.heading - self.state.heading)) < Deg(25)) continue;
-    // Vehicles behind us give way to us.
-    if (rel.Dot(Heading(self.state.heading)) < -vp.length / 2) continue;
-    const double v_other = std::max(o.state.speed, 0.0);
-    for (double t = 0.25; t <= 3.0; t += 0.25) {
-      const size_t idx = std::min(path_.size() - 1, static_cast<size_t>(v_self * t / kPathStep));
-      const Vec2 mine = path_[idx].pos;
-      const Vec2 theirs = o.state.pos + Heading(o.state.heading) * (v_other * t);
-      // Their predicted centre inside our predicted box, grown by a margin.
-      const Vec2 q = (theirs - mine).Rotated(-path_[idx].heading);
-      if (std::fabs(q.x) > vp.length + 0.5 || std::fabs(q.y) > vp.width + 0.6) continue;
-      const double d_self = (mine - self.state.pos).Norm();
-      const double d_other = (mine - o.state.pos).Norm();
-      const bool both_slow = self.state.speed < 0.5 && v_other < 0.5;
-      if (both_slow) {
-        if (self.id > o.id) return true;
-      } else if (d_self > d_other + 0.5 || (std::fabs(d_self - d_other) <= 0.5 && self.id > o.id)) {
-        return true;
-      }
-      break;
+void HeuristicDriver::PlanAll(const MultiAgentEnv& env, std::span<const uint8_t> mask) {
+  plans_.clear();
+  const auto ids = env.agent_ids();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const Vehicle* v = env.FindVehicle(ids[i]);
+    if (!v) continue;
+    Plan plan;
+    plan.id = v->id;
+    plan.speed = std::max(v->state.speed, 0.0);
+    plan.controlled = mask.empty() || mask[i];
+    if (plan.controlled) {
+      plan.lane = net_->road(v->route[v->route_index]).lanes[ChooseLane(env, *v)];
+      BuildPath(*v, plan.lane, kPathLength, &path_);
+      for (size_t k = 0; k < path_.size(); k += static_cast<size_t>(kPlanStep / kPathStep))
+        plan.points.push_back(path_[k].pos);
+    } else {
+      // Someone else drives it: assume it keeps going straight for 3 s.
+      const double reach = std::max(6.0, 3.0 * plan.speed);
+      for (double s = 0; s <= reach; s += kPlanStep)
+        plan.points.push_back(v->state.pos + Heading(v->state.heading) * s);
     }
+    plans_.push_back(std::move(plan));
   }
-  return false;
+  plans_step_ = env.episode_step();
+  plans_env_ = &env;
+  plans_epoch_ = static_cast<uint64_t>(env.agents_spawned());
+}
+
+const HeuristicDriver::Plan* HeuristicDriver::FindPlan(AgentId id) const {
+  for (const Plan& p : plans_)
+    if (p.id == id) return &p;
+  return nullptr;
+}
+
+double HeuristicDriver::YieldDistance(const MultiAgentEnv& env, const Vehicle& self,
+                                      const Plan& mine) const {
+  constexpr double kConflict = 3.0;  // m between centres where two cars would touch
+  double best = kInf;
+  for (const Plan& other : plans_) {
+    if (other.id == self.id || other.points.empty() || mine.points.empty()) continue;
+    if ((other.points[0] - mine.points[0]).Norm() > 2 * kPathLength + 10) continue;
+    // The first point of our path that comes near theirs.
+    int hit_i = -1, hit_j = -1;
+    for (int i = 0; i < static_cast<int>(mine.points.size()) && hit_i < 0; ++i)
+      for (int j = 0; j < static_cast<int>(other.points.size()); ++j)
+        if ((mine.points[i] - other.points[j]).Norm() < kConflict) {
+          hit_i = i;
+          hit_j = j;
+          break;
+        }
+    if (hit_i < 0) continue;
+    // They stand where our path goes: a leader for IDM, not a conflict to negotiate.
+    if (hit_j == 0) continue;
+    // Our own spot is on their path: we are in the way and must clear it.
+    if (hit_i == 0) continue;
+    const double s_mine = hit_i * kPlanStep, s_other = hit_j * kPlanStep;
+    const double t_mine = s_mine / std::max(mine.speed, 2.0);
+    const double t_other = s_other / std::max(other.speed, 2.0);
+    const bool give_way = t_mine > t_other + 0.3 || (std::fabs(t_mine - t_other) <= 0.3 && self.id > other.id);
+    if (give_way) best = std::min(best, s_mine);
+  }
+  return best;
 }
 
 void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* action) {
   const VehicleParams& vp = env.vehicle_params();
   const ScenarioRules& rules = env.map().rules;
-  const int lane = net_->road(v.route[v.route_index]).lanes[ChooseLane(env, v)];
+  if (plans_env_ != &env || plans_step_ != env.episode_step() ||
+      plans_epoch_ != static_cast<uint64_t>(env.agents_spawned()) || !FindPlan(v.id))
+    PlanAll(env, {});
+  const Plan& plan = *FindPlan(v.id);
+  const int lane = plan.lane >= 0 ? plan.lane
+                                  : net_->road(v.route[v.route_index]).lanes[ChooseLane(env, v)];
   BuildPath(v, lane, kPathLength, &path_);
   if (path_.empty()) {
     action[0] = 0;
@@ -262,9 +297,11 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
   waited = v.state.speed < 0.1 ? waited + 1 : 0;
   // A car that has stood for 4 s stops giving way (a deadlock breaker); its IDM leader and
   // the emergency stop still hold it back from real obstacles.
-  const bool yielding = waited < 40 && MustYield(env, v);
+  const double yield_at = waited < 40 ? YieldDistance(env, v, plan) : kInf;
+  const bool yielding = yield_at < kInf;
   if (yielding) {
-    gap = std::min(gap, 1.0);
+    // Stop short of the conflict point.
+    gap = std::min(gap, std::max(0.0, yield_at - vp.length));
     leader_speed = 0;
   }
   decision_ = {lane, v_des, gap, yielding, false};
@@ -311,6 +348,7 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
 
 void HeuristicDriver::Act(const MultiAgentEnv& env, std::span<const uint8_t> mask,
                           std::span<float> actions) {
+  PlanAll(env, mask);
   const auto ids = env.agent_ids();
   for (size_t i = 0; i < ids.size(); ++i) {
     if (!mask.empty() && !mask[i]) continue;

@@ -57,13 +57,30 @@ class HeuristicDriver {
   // Distance along `path` to the nearest vehicle in it (bumper to bumper) and its speed.
   double LeaderGap(const MultiAgentEnv& env, const Vehicle& self,
                    const std::vector<PathPoint>& path, double* leader_speed) const;
-  bool MustYield(const MultiAgentEnv& env, const Vehicle& self) const;
+  // Every live vehicle's intended path for this step: planned for the vehicles this
+  // driver controls (mask), straight on for the others.
+  struct Plan {
+    AgentId id = -1;
+    int lane = -1;             // chosen lane (controlled vehicles)
+    std::vector<Vec2> points;  // every kPlanStep metres from the vehicle
+    double speed = 0;
+    bool controlled = false;
+  };
+  void PlanAll(const MultiAgentEnv& env, std::span<const uint8_t> mask);
+  const Plan* FindPlan(AgentId id) const;
+  // Distance along our path to the first conflict where we must give way (first come,
+  // first served by arrival time, ties to the lower id), or infinity.
+  double YieldDistance(const MultiAgentEnv& env, const Vehicle& self, const Plan& mine) const;
 
   HeuristicParams p_;
   const RoadNetwork* net_;
   std::vector<uint8_t> lane_blocked_;  // a booth stands on the lane
   mutable std::vector<PathPoint> path_;
   Decision decision_;
+  std::vector<Plan> plans_;
+  int plans_step_ = -1;
+  const MultiAgentEnv* plans_env_ = nullptr;
+  uint64_t plans_epoch_ = 0;  // the env's agents_spawned() when planned, to spot a reset
   std::unordered_map<AgentId, int> stopped_steps_;  // env steps each agent has stood still
 };
 

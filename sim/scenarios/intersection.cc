@@ -22,7 +22,7 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
 
   constexpr double kArmLength = 60.0;
   constexpr double kHalfBox = 15.25;
-  constexpr double kUturnLead = 4.0;  // straight into the box before the U-turn
+  constexpr double kUturnLead = 9.0;  // straight into the box before the U-turn
   constexpr double kUturnRadius = kLaneWidth;
   const double right_radius0 = kHalfBox - kLaneWidth / 2;  // 13.5
   const double left_radius0 = kHalfBox + kLaneWidth / 2;   // 17
