@@ -319,23 +319,28 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     accel -= a * (s_star / std::max(gap, 0.1)) * (s_star / std::max(gap, 0.1));
   }
 
-  // Emergency stop when a lidar hit lies in the corridor straight ahead.
+  // Emergency stop when a lidar hit lies in the corridor of the path just ahead (the path,
+  // not the heading: in a tight turn the straight-ahead corridor is not where we go).
   const std::span<const float> ids_obs = env.observations();
   const auto ids = env.agent_ids();
   for (size_t i = 0; i < ids.size(); ++i) {
     if (ids[i] != v.id) continue;
     const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
     const int beams = env.config().lidar_beams();
-    double front = kInf;
-    for (int k = 0; k < beams; ++k) {
-      const double angle = 2 * M_PI * k / beams;
-      if (lidar[k] >= 1.0f || std::cos(angle) <= 0) continue;
+    const double reach = vp.length / 2 + p_.emergency_distance + 0.4 * speed;
+    for (int k = 0; k < beams && !decision_.emergency; ++k) {
+      if (lidar[k] >= 1.0f) continue;
       const double r = lidar[k] * env.lidar_range();
-      if (std::fabs(r * std::sin(angle)) < vp.width / 2 + 0.3) front = std::min(front, r * std::cos(angle));
-    }
-    if (front - vp.length / 2 < p_.emergency_distance + 0.4 * speed) {
-      accel = -8.0;
-      decision_.emergency = true;
+      if (r > reach + vp.width) continue;
+      const Vec2 hit = v.state.pos + Heading(v.state.heading + 2 * M_PI * k / beams) * r;
+      for (const PathPoint& p : path_) {
+        if (p.s > reach) break;
+        if ((hit - p.pos).Norm() < vp.width / 2 + 0.3 && (hit - v.state.pos).Dot(Heading(p.heading)) > 0) {
+          accel = -8.0;
+          decision_.emergency = true;
+          break;
+        }
+      }
     }
   }
 
