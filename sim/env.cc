@@ -195,17 +195,32 @@ bool MultiAgentEnv::SlotFree(const Slot& slot) const {
   return true;
 }
 
-bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter) {
-  if (static_cast<int>(vehicles_.size()) >= num_agents_ || free_slots_.empty()) return false;
-  const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
-  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
-  // Destination: uniform among the spawn road's, skipping reserved parking spaces.
+bool MultiAgentEnv::PickDestination(int spawn_road_index, int* dest) {
+  const SpawnRoad& sr = map_->spawn_roads[spawn_road_index];
+  // Uniform among the spawn road's destinations, skipping reserved parking spaces.
   std::vector<int> choices;
   for (int d : sr.destinations)
     if (space_of_road_[d] < 0 || space_owner_[space_of_road_[d]] == -1) choices.push_back(d);
   if (choices.empty()) choices = sr.fallback_destinations;
   if (choices.empty()) return false;
-  const int dest = choices[rng_.Below(choices.size())];
+  *dest = choices[rng_.Below(choices.size())];
+  return true;
+}
+
+void MultiAgentEnv::SetDestination(Vehicle* v, int spawn_road_index, int dest) {
+  v->route = routes_[RouteId(spawn_road_index, dest)];
+  if (space_of_road_[dest] >= 0) {
+    v->space = space_of_road_[dest];
+    space_owner_[v->space] = v->id;
+  }
+}
+
+bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destination) {
+  if (static_cast<int>(vehicles_.size()) >= num_agents_ || free_slots_.empty()) return false;
+  const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
+  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
+  int dest = -1;
+  if (assign_destination && !PickDestination(slot.road_index, &dest)) return false;
 
   const int lane_id = map_->net.road(sr.road).lanes[slot.lane];
   const LaneShape& sh = map_->net.lane(lane_id).shape;
@@ -219,11 +234,12 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter) {
   v.id = next_id_++;
   v.slot = free_slots_.back();
   free_slots_.pop_back();
+  v.spawn_road = slot.road_index;
   v.state.pos = sh.Position(s, d);
   v.state.heading = sh.HeadingAt(s);
   v.prev_pos = v.state.pos;
   v.prev_heading = v.state.heading;
-  v.route = routes_[RouteId(slot.road_index, dest)];
+  v.route = {sr.road};
   v.ref_lane = lane_id;
   v.ref_s = s;
   v.ref_d = d;
@@ -231,10 +247,7 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter) {
     v.spawn_space = sr.space;
     space_owner_[sr.space] = v.id;
   }
-  if (space_of_road_[dest] >= 0) {
-    v.space = space_of_road_[dest];
-    space_owner_[v.space] = v.id;
-  }
+  if (assign_destination) SetDestination(&v, slot.road_index, dest);
   collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
   vehicles_.push_back(std::move(v));
   return true;
@@ -275,7 +288,20 @@ void MultiAgentEnv::Reset(uint64_t seed) {
   for (size_t i = 0; i < order.size() && static_cast<int>(vehicles_.size()) < num_agents_; ++i) {
     const size_t j = i + rng_.Below(order.size() - i);
     std::swap(order[i], order[j]);
-    SpawnAt(slots_[order[i]], /*jitter=*/true);
+    SpawnAt(slots_[order[i]], /*jitter=*/true, /*assign_destination=*/false);
+  }
+  // Destinations once everyone stands: a car waiting in a parking space already holds it,
+  // so arrivals only pick spaces that are really free (SPEC 1.4).
+  for (size_t i = 0; i < vehicles_.size();) {
+    int dest;
+    if (PickDestination(vehicles_[i].spawn_road, &dest)) {
+      SetDestination(&vehicles_[i], vehicles_[i].spawn_road, dest);
+      ++i;
+    } else {
+      ReleaseVehicle(static_cast<int>(i));
+      if (vehicles_[i].spawn_space >= 0) space_owner_[vehicles_[i].spawn_space] = -1;
+      vehicles_.erase(vehicles_.begin() + i);
+    }
   }
   FinishReset();
 }
@@ -565,7 +591,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     for (size_t i = 0; i < order.size(); ++i) {
       const size_t j = i + rng_.Below(order.size() - i);
       std::swap(order[i], order[j]);
-      if (SlotFree(slots_[order[i]]) && SpawnAt(slots_[order[i]], /*jitter=*/false)) {
+      if (SlotFree(slots_[order[i]]) &&
+          SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
         spawned = 1;
         break;
       }

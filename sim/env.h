@@ -75,6 +75,7 @@ struct Vehicle {
   double yaw_rate = 0;
   int toll_steps = 0;      // env steps inside the toll block
   bool toll_left_early = false;
+  int spawn_road = -1;     // index into ScenarioMap::spawn_roads (-1: placed by hand)
   int space = -1;          // Parking Lot: reserved destination space
   int spawn_space = -1;    // Parking Lot: the space it started in
   Vec2 prev_pos;           // at the start of the current step
@@ -141,7 +142,9 @@ class MultiAgentEnv {
     int k;           // slot number along the lane
   };
   void BuildStatics();
-  bool SpawnAt(const Slot& slot, bool jitter);
+  bool SpawnAt(const Slot& slot, bool jitter, bool assign_destination);
+  bool PickDestination(int spawn_road_index, int* dest);
+  void SetDestination(Vehicle* v, int spawn_road_index, int dest);
   bool SlotFree(const Slot& slot) const;
   // Moves the vehicle's reference lane along its route; returns the progress along the
   // route since the start of the step, metres (SPEC 1.7).
