@@ -344,6 +344,32 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     }
   }
 
+  // Parking Lot deadlock: two cars nose to nose wait for each other forever. After 5 s the
+  // one with the higher id backs up for 1.5 s, if there is room behind it.
+  int& reversing = reverse_steps_[v.id];
+  if (rules.allow_reverse && reversing == 0 && waited >= 50 && decision_.emergency) {
+    for (const Vehicle& o : env.vehicles()) {
+      const Vec2 rel = o.state.pos - v.state.pos;
+      if (o.id < v.id && !o.dead && rel.Norm() < 8.0 && rel.Dot(Heading(v.state.heading)) > 0)
+        reversing = 15;
+    }
+  }
+  if (reversing > 0) {
+    --reversing;
+    waited = 0;
+    double rear = kInf;
+    for (size_t i = 0; i < ids.size(); ++i) {
+      if (ids[i] != v.id) continue;
+      const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
+      const int beams = env.config().lidar_beams();
+      for (int k = beams * 5 / 12; k <= beams * 7 / 12; ++k)
+        rear = std::min(rear, lidar[k] * env.lidar_range());
+    }
+    action[0] = 0;
+    action[1] = rear > vp.length / 2 + 2.0 ? -0.5f : 0.0f;
+    return;
+  }
+
   const double resist = 0.15 + 0.0004 * speed * speed;
   double throttle = accel >= 0 ? (accel + resist) / kEngineAccel : accel / vp.max_brake_decel;
   // Braking at a standstill would reverse where reversing is allowed: just stand.

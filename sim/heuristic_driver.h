@@ -82,6 +82,7 @@ class HeuristicDriver {
   const MultiAgentEnv* plans_env_ = nullptr;
   uint64_t plans_epoch_ = 0;  // the env's agents_spawned() when planned, to spot a reset
   std::unordered_map<AgentId, int> stopped_steps_;  // env steps each agent has stood still
+  std::unordered_map<AgentId, int> reverse_steps_;  // Parking Lot: steps left backing up
 };
 
 }  // namespace copo::sim
