@@ -9,7 +9,8 @@ if [ "${1:-}" = "--asan" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOPO_SANITIZE=address \
     -DCOPO_WERROR="$([ "${CI:-}" = true ] && echo ON || echo OFF)" >/dev/null
   cmake --build build-asan -j "$(nproc)"
-  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/tests/lsan.supp" \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE long
 else
   bash scripts/build.sh

@@ -68,6 +68,9 @@ void CollisionWorld::AddStaticBox(BodyKind kind, Vec2 center, double heading, do
   obj->setUserIndex(static_cast<int>(kind));
   obj->setUserIndex2(static_cast<int>(impl_->statics.size()));
   obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+  // Asleep, so that updateAabbs skips it: it never moves (callgrind showed the statics'
+  // bounds recomputed every substep as half of the step's cost).
+  obj->setActivationState(ISLAND_SLEEPING);
   // Statics only ever meet vehicles.
   impl_->world.addCollisionObject(obj.get(), kGroupStatic, kGroupVehicle);
   impl_->static_shapes.push_back(std::move(shape));
