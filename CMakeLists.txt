@@ -37,6 +37,7 @@ add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(rollout_worker)
+add_subdirectory(learner)
 add_subdirectory(coordinator)
 
 enable_testing()

@@ -1,3 +1,16 @@
-# Shared by every process: status, rng, hashing (later: nn, transport, config).
-add_library(copo_common INTERFACE)
-target_include_directories(copo_common INTERFACE ${CMAKE_SOURCE_DIR})
+# Shared by every process: status, rng, hashing, the neural networks (later: transport,
+# config).
+find_package(Eigen3 CONFIG REQUIRED)
+find_library(OPENBLAS_LIB openblas REQUIRED)
+
+add_library(copo_common STATIC
+  nn/mlp.cc
+  nn/adam.cc
+  nn/gaussian.cc
+  nn/serialize.cc
+  nn/blas_bench.cc
+)
+target_include_directories(copo_common PUBLIC ${CMAKE_SOURCE_DIR})
+# Eigen hands its large products to OpenBLAS's sgemm / sgemv.
+target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
+target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} copo_proto)

@@ -24,3 +24,15 @@ add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inp
 add_executable(render_test render/render_test.cc)
 target_link_libraries(render_test PRIVATE copo_render copo_worker PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)
+
+add_executable(nn_test common/nn_test.cc)
+target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
+gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
+
+add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc)
+target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
+gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
+
+add_executable(ppo_learns_test learner/ppo_learns_test.cc)
+target_link_libraries(ppo_learns_test PRIVATE copo_learner GTest::gtest_main)
+gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)

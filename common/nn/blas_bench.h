@@ -1,0 +1,21 @@
+// OpenBLAS controls and a reference sgemm figure, so benchmarks can print the machine's
+// own GEMM throughput next to the network's (STYLE 12).
+#pragma once
+
+#include <string>
+
+namespace copo::nn {
+
+// Threads OpenBLAS uses for every later call in this process.
+void SetBlasThreads(int threads);
+int BlasThreads();
+
+// OpenBLAS's name for the CPU kernel it picked (e.g. "Haswell", "SkylakeX").
+std::string BlasCoreName();
+
+// GFLOP/s (2 m n k per product) of C (m x n) = A (m x k) * B (k x n) in float on
+// `threads` threads, timed for about `seconds` after one warm-up product. Restores the
+// previous thread count.
+double MeasureSgemmGflops(int m, int n, int k, int threads, double seconds);
+
+}  // namespace copo::nn

@@ -1,0 +1,3 @@
+# The learning algorithms (SPEC section 2); later also the learner process.
+add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc)
+target_link_libraries(copo_learner PUBLIC copo_common copo_proto)

@@ -1,0 +1,414 @@
+#include "learner/algorithm.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "common/nn/gaussian.h"
+#include "learner/gae.h"
+#include "learner/losses.h"
+
+namespace copo::learner {
+namespace {
+
+using nn::MatrixF;
+using nn::VectorF;
+
+constexpr double kHalfPi = M_PI / 2;
+
+const std::vector<AlgorithmTraits>& AllTraits() {
+  static const auto* all = new std::vector<AlgorithmTraits>{
+      // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field
+      {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false},
+      {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false},
+      {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true},
+      {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false},
+      {"copo_fixed_lcf", Objective::kCoordinated, LcfMode::kFixed, true, true, false, false},
+      {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false},
+      {"ipo_neighbour", Objective::kNeighbour, LcfMode::kNone, false, false, false, false},
+      {"ipo_lcf_sweep", Objective::kCoordinated, LcfMode::kUniform, true, true, false, false},
+  };
+  return *all;
+}
+
+// Columns idx of x (rows x n) into out (rows x idx.size()).
+void Gather(const MatrixF& x, std::span<const int> idx, MatrixF* out) {
+  out->resize(x.rows(), static_cast<Eigen::Index>(idx.size()));
+  for (size_t j = 0; j < idx.size(); ++j) out->col(static_cast<Eigen::Index>(j)) = x.col(idx[j]);
+}
+
+void Standardize(std::vector<float>* v, double* mean_out = nullptr, double* std_out = nullptr) {
+  double mean = 0, var = 0;
+  for (float x : *v) mean += x;
+  mean /= std::max<size_t>(1, v->size());
+  for (float x : *v) var += (x - mean) * (x - mean);
+  const double sd = std::sqrt(var / std::max<size_t>(1, v->size())) + 1e-8;
+  for (float& x : *v) x = static_cast<float>((x - mean) / sd);
+  if (mean_out) *mean_out = mean;
+  if (std_out) *std_out = sd;
+}
+
+}  // namespace
+
+std::vector<std::string> AlgorithmNames() {
+  std::vector<std::string> names;
+  for (const auto& t : AllTraits()) names.push_back(t.name);
+  return names;
+}
+
+StatusOr<AlgorithmTraits> TraitsOf(const std::string& name) {
+  for (const auto& t : AllTraits())
+    if (t.name == name) return t;
+  std::string valid;
+  for (const auto& n : AlgorithmNames()) valid += (valid.empty() ? "" : ", ") + n;
+  return Status::Invalid("unknown algorithm '" + name + "'; valid: " + valid);
+}
+
+StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmConfig& config,
+                                                       int obs_dim, int extra_dim) {
+  auto traits = TraitsOf(config.name());
+  if (!traits.ok()) return traits.status();
+  auto bad = [](const std::string& what) { return Status::Invalid(what); };
+  if (obs_dim <= 0) return bad("obs_dim must be positive");
+  if (config.hidden_units() < 1 || config.hidden_layers() < 1)
+    return bad("hidden_units and hidden_layers must be at least 1");
+  if (config.sgd_epochs() < 1 || config.minibatch_size() < 1)
+    return bad("sgd_epochs and minibatch_size must be at least 1");
+  if (!(config.learning_rate() > 0) || !(config.lcf_learning_rate() > 0))
+    return bad("learning rates must be positive");
+  if (!(config.clip_epsilon() > 0 && config.clip_epsilon() < 1))
+    return bad("clip_epsilon must be in (0, 1)");
+  if (!(config.gae_lambda() >= 0 && config.gae_lambda() <= 1) ||
+      !(config.gamma() >= 0 && config.gamma() <= 1) ||
+      !(config.gamma_global() >= 0 && config.gamma_global() <= 1))
+    return bad("gamma, gamma_global and gae_lambda must be in [0, 1]");
+  if (!(config.lcf_sigma_initial() > 0) || std::fabs(config.lcf_mu_initial()) >= 1)
+    return bad("lcf_sigma_initial must be positive and |lcf_mu_initial| < 1");
+
+  std::unique_ptr<Algorithm> a(new Algorithm());
+  a->config_ = config;
+  a->traits_ = traits.value();
+  a->obs_dim_ = obs_dim;
+  const std::string& mf = config.mfpo_critic();
+  if (a->traits_.mean_field_critic) {
+    const int need = mf == "mean_field_actions" ? obs_dim + 2
+                     : mf == "mean_field"       ? obs_dim
+                     : mf == "concat"           ? config.mfpo_neighbours() * (obs_dim + 2)
+                                                : -1;
+    if (need < 0)
+      return bad("unknown mfpo_critic '" + mf + "'; valid: mean_field_actions, mean_field, concat");
+    if (extra_dim != need)
+      return bad("mfpo_critic " + mf + " needs " + std::to_string(need) +
+                 " critic extras per transition, the batch has " + std::to_string(extra_dim));
+    a->extra_dim_ = extra_dim;
+  } else {
+    a->extra_dim_ = 0;
+  }
+  // Separate streams, so that algorithms with more networks still shuffle alike.
+  a->rng_.Seed(config.seed());
+  a->shuffle_rng_.Seed(config.seed() ^ 0x5b0ff1eULL);
+  a->lcf_rng_.Seed(config.seed() ^ 0x1cf1cfULL);
+  if (a->traits_.lcf != LcfMode::kNone && !config.lcf_in_observation()) a->traits_.lcf_in_obs = false;
+  if (a->traits_.lcf == LcfMode::kLearned && !config.lcf_meta_update()) a->meta_update_ = false;
+  const int lcf_in = a->traits_.lcf_in_obs ? 1 : 0;
+  std::vector<int> hidden(config.hidden_layers(), config.hidden_units());
+  auto sizes = [&](int in, int out) {
+    std::vector<int> s = {in};
+    s.insert(s.end(), hidden.begin(), hidden.end());
+    s.push_back(out);
+    return s;
+  };
+  nn::AdamConfig adam;
+  adam.lr = config.learning_rate();
+  a->policy_ = nn::Mlp(sizes(obs_dim + lcf_in, 2 * a->act_dim_));
+  a->policy_.Init(a->rng_);
+  a->policy_opt_ = nn::Adam(a->policy_.num_params(), adam);
+  a->has_critic_[1] = a->traits_.neighbour_critic || a->traits_.objective == Objective::kNeighbour;
+  a->has_critic_[2] = a->traits_.global_critic || a->traits_.objective == Objective::kGlobal;
+  for (int k = 0; k < 3; ++k) {
+    if (!a->has_critic_[k]) continue;
+    a->critics_[k] = nn::Mlp(sizes(obs_dim + lcf_in + a->extra_dim_, 1));
+    a->critics_[k].Init(a->rng_);
+    a->critic_opt_[k] = nn::Adam(a->critics_[k].num_params(), adam);
+  }
+  a->lcf_ = LcfDistribution::FromMuSigma(config.lcf_mu_initial(), config.lcf_sigma_initial());
+  nn::AdamConfig lcf_adam;
+  lcf_adam.lr = config.lcf_learning_rate();
+  a->lcf_opt_ = nn::Adam(2, lcf_adam);
+  a->kl_coeff_ = config.kl_coeff_initial();
+  return a;
+}
+
+double Algorithm::DrawLcf(Rng& rng) const {
+  switch (traits_.lcf) {
+    case LcfMode::kNone: return 0.0;
+    case LcfMode::kLearned: return lcf_.Draw(rng);
+    case LcfMode::kFixed: return LcfDistribution::FromMuSigma(0.0, 0.1).Draw(rng);
+    case LcfMode::kUniform: return rng.Uniform();
+  }
+  return 0.0;
+}
+
+void Algorithm::BuildInputs(const TrainBatch& b, MatrixF* policy_in, MatrixF* critic_in,
+                            MatrixF* bootstrap_in) const {
+  const int n = b.size(), frags = b.num_fragments();
+  const int lcf_in = traits_.lcf_in_obs ? 1 : 0;
+  policy_in->resize(obs_dim_ + lcf_in, n);
+  policy_in->topRows(obs_dim_) = nn::ConstMapF(b.obs.data(), obs_dim_, n);
+  if (lcf_in)
+    for (int i = 0; i < n; ++i) (*policy_in)(obs_dim_, i) = (b.lcf[i] + 1.0f) / 2;  // SPEC 1.6
+  critic_in->resize(obs_dim_ + lcf_in + extra_dim_, n);
+  critic_in->topRows(obs_dim_ + lcf_in) = *policy_in;
+  if (extra_dim_)
+    critic_in->bottomRows(extra_dim_) = nn::ConstMapF(b.critic_extra.data(), extra_dim_, n);
+  bootstrap_in->resize(critic_in->rows(), frags);
+  bootstrap_in->topRows(obs_dim_) = nn::ConstMapF(b.bootstrap_obs.data(), obs_dim_, frags);
+  for (int f = 0; f < frags; ++f) {
+    if (lcf_in) (*bootstrap_in)(obs_dim_, f) = (b.lcf[b.fragment_begin[f + 1] - 1] + 1.0f) / 2;
+  }
+  if (extra_dim_)
+    bootstrap_in->bottomRows(extra_dim_) = nn::ConstMapF(b.bootstrap_extra.data(), extra_dim_, frags);
+}
+
+void Algorithm::PolicyHeads(std::span<const float> obs, std::span<const float> lcf, int n,
+                            MatrixF* heads) const {
+  const int lcf_in = traits_.lcf_in_obs ? 1 : 0;
+  MatrixF in(obs_dim_ + lcf_in, n);
+  in.topRows(obs_dim_) = nn::ConstMapF(obs.data(), obs_dim_, n);
+  if (lcf_in)
+    for (int i = 0; i < n; ++i) in(obs_dim_, i) = (lcf[i] + 1.0f) / 2;
+  nn::Workspace ws;
+  *heads = policy_.Forward(in, &ws);
+}
+
+StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (Status s = batch.Validate(); !s.ok()) {
+    ++rejected_;
+    return s;
+  }
+  if (batch.obs_dim != obs_dim_ || batch.act_dim != act_dim_ || batch.extra_dim != extra_dim_) {
+    ++rejected_;
+    return Status::Invalid("batch shape (obs " + std::to_string(batch.obs_dim) + ", extras " +
+                           std::to_string(batch.extra_dim) + ") does not match the algorithm (obs " +
+                           std::to_string(obs_dim_) + ", extras " + std::to_string(extra_dim_) + ")");
+  }
+  const int n = batch.size();
+  UpdateStats stats;
+  stats.samples = n;
+  MatrixF policy_in, critic_in, bootstrap_in;
+  BuildInputs(batch, &policy_in, &critic_in, &bootstrap_in);
+
+  // Values and GAE per critic, each with its own reward and gamma (SPEC 2.2, 2.3).
+  const std::vector<float>* rewards[3] = {&batch.reward, &batch.reward_neighbour,
+                                          &batch.reward_global};
+  const float gammas[3] = {config_.gamma(), config_.gamma(), config_.gamma_global()};
+  std::vector<float> values[3], returns[3], adv[3];
+  for (int k = 0; k < 3; ++k) {
+    if (!has_critic_[k]) continue;
+    nn::Workspace ws;
+    const MatrixF v = critics_[k].Forward(critic_in, &ws);
+    const MatrixF vb = critics_[k].Forward(bootstrap_in, &ws);
+    values[k].assign(v.data(), v.data() + n);
+    // The global value of CoPO is discounted with gamma 1; as the single critic of the
+    // IPO-on-global ablation it keeps IPO's gamma.
+    const float gamma = (k == 2 && traits_.objective == Objective::kGlobal) ? config_.gamma()
+                                                                            : gammas[k];
+    GaeResult g = ComputeGae(*rewards[k], values[k], batch.terminated, batch.fragment_begin,
+                             std::span<const float>(vb.data(), vb.size()), gamma,
+                             config_.gae_lambda());
+    adv[k] = std::move(g.advantages);
+    returns[k] = std::move(g.returns);
+  }
+
+  // The advantage PPO maximises.
+  std::vector<float> a_policy;
+  switch (traits_.objective) {
+    case Objective::kIndividual: a_policy = adv[0]; break;
+    case Objective::kNeighbour: a_policy = adv[1]; break;
+    case Objective::kGlobal: a_policy = adv[2]; break;
+    case Objective::kCoordinated:
+      // A_C = cos(phi pi/2) A_I + sin(phi pi/2) A_N, each agent its own phi (SPEC 2.3).
+      a_policy.resize(n);
+      for (int i = 0; i < n; ++i) {
+        const double angle = batch.lcf[i] * kHalfPi;
+        a_policy[i] = static_cast<float>(std::cos(angle) * adv[0][i] + std::sin(angle) * adv[1][i]);
+      }
+      break;
+  }
+  Standardize(&a_policy);
+
+  const std::vector<float> theta_old(policy_.params().begin(), policy_.params().end());
+  const nn::ConstMapF actions(batch.actions.data(), act_dim_, n);
+  const nn::ConstMapF behaviour(batch.behaviour_dist.data(), 2 * act_dim_, n);
+  const float eps = config_.clip_epsilon(), vclip = config_.value_clip();
+  const int mb = std::min(config_.minibatch_size(), n);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<float> grad;
+  MatrixF in_mb, act_mb, beh_mb, cin_mb;
+  std::vector<float> logp_mb(mb), adv_mb(mb), old_mb(mb), target_mb(mb);
+  nn::Workspace ws;
+  double kl_sum = 0, policy_loss_sum = 0, entropy_sum = 0, vloss_sum[3] = {0, 0, 0};
+  int last_epoch_batches = 0;
+
+  for (int epoch = 0; epoch < config_.sgd_epochs(); ++epoch) {
+    // Reshuffled each epoch (SPEC 2.2), reproducible from the seed.
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[shuffle_rng_.Below(i + 1)]);
+    const bool last_epoch = epoch == config_.sgd_epochs() - 1;
+    for (int start = 0; start + mb <= n; start += mb) {
+      const std::span<const int> idx(order.data() + start, mb);
+      Gather(policy_in, idx, &in_mb);
+      Gather(actions, idx, &act_mb);
+      Gather(behaviour, idx, &beh_mb);
+
+      // Policy: clipped surrogate plus the adaptive KL penalty (SPEC 2.2).
+      const MatrixF& head = policy_.Forward(in_mb, &ws);
+      for (int j = 0; j < mb; ++j) {
+        logp_mb[j] = batch.behaviour_logp[idx[j]];
+        adv_mb[j] = a_policy[idx[j]];
+      }
+      const PolicyLoss pl =
+          ClippedSurrogateLoss(head, act_mb, beh_mb, logp_mb, adv_mb, eps, kl_coeff_);
+      if (last_epoch) {
+        kl_sum += pl.kl;
+        policy_loss_sum += pl.loss;
+        entropy_sum += nn::GaussianEntropy(head).mean();
+        ++last_epoch_batches;
+      }
+      grad.assign(policy_.num_params(), 0.0f);
+      policy_.Backward(&ws, pl.d_head, grad);
+      policy_opt_.Step(policy_.params(), grad);
+
+      // Critics on their own GAE targets with value clipping (SPEC 2.2, 2.3).
+      Gather(critic_in, idx, &cin_mb);
+      for (int k = 0; k < 3; ++k) {
+        if (!has_critic_[k]) continue;
+        for (int j = 0; j < mb; ++j) {
+          old_mb[j] = values[k][idx[j]];
+          target_mb[j] = returns[k][idx[j]];
+        }
+        const MatrixF& v = critics_[k].Forward(cin_mb, &ws);
+        ValueLoss vl = ClippedValueLoss(v, old_mb, target_mb, vclip);
+        vl.d_v *= config_.value_loss_weight();
+        grad.assign(critics_[k].num_params(), 0.0f);
+        critics_[k].Backward(&ws, vl.d_v, grad);
+        critic_opt_[k].Step(critics_[k].params(), grad);
+        if (last_epoch) vloss_sum[k] += vl.loss;
+      }
+    }
+  }
+  const int batches = std::max(1, last_epoch_batches);
+  stats.kl = kl_sum / batches;
+  stats.policy_loss = policy_loss_sum / batches;
+  stats.entropy = entropy_sum / batches;
+  for (int k = 0; k < 3; ++k) stats.value_loss[k] = vloss_sum[k] / batches;
+  // Adaptive KL coefficient (SPEC 2.2).
+  if (stats.kl > 2 * config_.kl_target()) kl_coeff_ *= 1.5;
+  else if (stats.kl < config_.kl_target() / 2) kl_coeff_ *= 0.5;
+  stats.kl_coeff = kl_coeff_;
+
+  if (traits_.lcf == LcfMode::kLearned && meta_update_) MetaUpdate(batch, policy_in, theta_old, adv[0], adv[1], adv[2], &stats);
+  stats.lcf_mu = lcf_.mu();
+  stats.lcf_sigma = lcf_.sigma();
+  ++iterations_;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return stats;
+}
+
+void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
+                           const std::vector<float>& theta_old, const std::vector<float>& adv_i,
+                           const std::vector<float>& adv_n, const std::vector<float>& adv_g,
+                           UpdateStats* stats) {
+  // SPEC 2.3 / paper Eq. 10-12: J_LCF = mean_i c_i A_Phi(i), with
+  //   g   = grad_theta_new of the clipped surrogate on the standardised A_G,
+  //   c_i = g . grad_theta_old log pi_old(a_i | s_i)   (a Jacobian-vector product),
+  //   A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,  psi_i = (mu + sigma eps_i) pi/2.
+  const int n = batch.size();
+  std::vector<float> a_global = adv_g;
+  Standardize(&a_global);
+  // m and s: of the coordinated advantage over the whole batch, with each agent's phi.
+  double m = 0, s2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double angle = batch.lcf[i] * kHalfPi;
+    m += std::cos(angle) * adv_i[i] + std::sin(angle) * adv_n[i];
+  }
+  m /= n;
+  for (int i = 0; i < n; ++i) {
+    const double angle = batch.lcf[i] * kHalfPi;
+    const double c = std::cos(angle) * adv_i[i] + std::sin(angle) * adv_n[i] - m;
+    s2 += c * c;
+  }
+  const double s = std::sqrt(s2 / n) + 1e-8;
+
+  nn::Mlp old_policy = policy_;
+  std::copy(theta_old.begin(), theta_old.end(), old_policy.params().begin());
+  const nn::ConstMapF actions(batch.actions.data(), act_dim_, n);
+  const float eps = config_.clip_epsilon();
+  const int mb = std::min(config_.lcf_minibatch_size(), n);
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  MatrixF in_mb, act_mb;
+  std::vector<double> noise(mb);
+  std::vector<float> c_mb(mb), ai_mb(mb), an_mb(mb);
+  nn::Workspace ws_new, ws_old;
+  std::vector<float> g;
+  double objective_sum = 0;
+  int steps = 0;
+  for (int epoch = 0; epoch < config_.lcf_epochs(); ++epoch) {
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[lcf_rng_.Below(i + 1)]);
+    for (int start = 0; start + mb <= n; start += mb) {
+      const std::span<const int> idx(order.data() + start, mb);
+      Gather(policy_in, idx, &in_mb);
+      Gather(actions, idx, &act_mb);
+      // g: gradient of the surrogate objective on A_G at the updated policy.
+      const MatrixF& head_new = policy_.Forward(in_mb, &ws_new);
+      const VectorF logp_new = nn::GaussianLogProb(head_new, act_mb);
+      MatrixF d_head = nn::GaussianLogProbGrad(head_new, act_mb);
+      for (int j = 0; j < mb; ++j) {
+        const float ratio = std::exp(logp_new[j] - batch.behaviour_logp[idx[j]]);
+        const float a = a_global[idx[j]];
+        // d/d logp of the surrogate objective (not loss): the unclipped branch only.
+        const float unclipped = ratio * a, clipped = std::clamp(ratio, 1 - eps, 1 + eps) * a;
+        d_head.col(j) *= (unclipped <= clipped ? unclipped : 0.0f) / mb;
+      }
+      g.assign(policy_.num_params(), 0.0f);
+      policy_.Backward(&ws_new, d_head, g);
+      // c_i: the directional derivative of log pi_old(a_i | s_i) along g.
+      const MatrixF& head_old = old_policy.Forward(in_mb, &ws_old);
+      const MatrixF tangent = old_policy.Jvp(&ws_old, g);
+      const MatrixF dlogp_old = nn::GaussianLogProbGrad(head_old, act_mb);
+      const VectorF c = (dlogp_old.array() * tangent.array()).colwise().sum().transpose();
+
+      // Fresh reparameterised angles, then J and its gradient w.r.t. (p, q).
+      for (int j = 0; j < mb; ++j) {
+        noise[j] = lcf_rng_.Normal();
+        c_mb[j] = c[j];
+        ai_mb[j] = adv_i[idx[j]];
+        an_mb[j] = adv_n[idx[j]];
+      }
+      const LcfObjective lo = LcfObjectiveAndGrad(c_mb, ai_mb, an_mb, noise, m, s, lcf_.p, lcf_.q,
+                                                  config_.lcf_per_sample());
+      const double objective = lo.objective;
+      // Ascent: Adam descends the negated objective.
+      const float lcf_grad[2] = {static_cast<float>(-lo.d_p), static_cast<float>(-lo.d_q)};
+      float pq[2] = {static_cast<float>(lcf_.p), static_cast<float>(lcf_.q)};
+      lcf_opt_.Step(pq, lcf_grad);
+      lcf_.p = pq[0];
+      lcf_.q = pq[1];
+      lcf_.ClipQ();
+      objective_sum += objective;
+      ++steps;
+    }
+  }
+  stats->lcf_objective = steps ? objective_sum / steps : 0.0;
+}
+
+int CurriculumAgents(int num_agents, int64_t done, int64_t total) {
+  // SPEC 2.4: 4 equal phases of 25, 50, 75 and 100 % of the agents.
+  const int64_t phase = total > 0 ? std::min<int64_t>(3, done * 4 / total) : 3;
+  return std::max(1, static_cast<int>((num_agents * (phase + 1) + 3) / 4));
+}
+
+}  // namespace copo::learner

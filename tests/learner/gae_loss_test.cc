@@ -1,0 +1,137 @@
+// GAE by hand, and every loss gradient against finite differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "common/nn/gaussian.h"
+#include "common/rng.h"
+#include "learner/gae.h"
+#include "learner/losses.h"
+
+namespace copo::learner {
+namespace {
+
+using nn::MatrixF;
+
+TEST(Gae, HandComputedTerminationTruncationAndBootstrap) {
+  // Fragment 0: 3 steps ending in termination. Fragment 1: 2 steps cut (truncated), bootstrap 5.
+  const std::vector<float> r = {1, 0, 2, 1, 1};
+  const std::vector<float> v = {0.5, 1, 1.5, 2, 3};
+  const std::vector<uint8_t> term = {0, 0, 1, 0, 0};
+  const std::vector<int> frag = {0, 3, 5};
+  const std::vector<float> boot = {100, 5};  // fragment 0's bootstrap must be ignored
+  const float g = 0.9f, l = 0.5f;
+  const GaeResult out = ComputeGae(r, v, term, frag, boot, g, l);
+  // Fragment 0, backwards: d2 = 2 - 1.5 = 0.5; d1 = 0 + 0.9*1.5 - 1 = 0.35;
+  // d0 = 1 + 0.9*1 - 0.5 = 1.4.  A2 = 0.5, A1 = 0.35 + 0.45*0.5 = 0.575,
+  // A0 = 1.4 + 0.45*0.575 = 1.65875.
+  EXPECT_NEAR(out.advantages[2], 0.5, 1e-6);
+  EXPECT_NEAR(out.advantages[1], 0.575, 1e-6);
+  EXPECT_NEAR(out.advantages[0], 1.65875, 1e-6);
+  // Fragment 1: d4 = 1 + 0.9*5 - 3 = 2.5; d3 = 1 + 0.9*3 - 2 = 1.7; A3 = 1.7 + 0.45*2.5 = 2.825.
+  EXPECT_NEAR(out.advantages[4], 2.5, 1e-6);
+  EXPECT_NEAR(out.advantages[3], 2.825, 1e-6);
+  for (int t = 0; t < 5; ++t) EXPECT_NEAR(out.returns[t], out.advantages[t] + v[t], 1e-6);
+}
+
+TEST(Gae, GammaOneLambdaOneIsTheUndiscountedReturn) {
+  const std::vector<float> r = {1, 2, 3};
+  const std::vector<float> v = {7, -2, 4};
+  const std::vector<uint8_t> term = {0, 0, 1};
+  const std::vector<int> frag = {0, 3};
+  const std::vector<float> boot = {0};
+  const GaeResult out = ComputeGae(r, v, term, frag, boot, 1.0f, 1.0f);
+  EXPECT_NEAR(out.returns[0], 6, 1e-6);
+  EXPECT_NEAR(out.returns[1], 5, 1e-6);
+  EXPECT_NEAR(out.returns[2], 3, 1e-6);
+}
+
+MatrixF RandomMatrix(int rows, int cols, Rng& rng, double scale) {
+  MatrixF m(rows, cols);
+  for (int i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(rng.Normal() * scale);
+  return m;
+}
+
+TEST(Losses, ClippedSurrogateWithKlMatchesFiniteDifferences) {
+  Rng rng(3);
+  const int n = 16;
+  const MatrixF behaviour = RandomMatrix(4, n, rng, 0.3);
+  MatrixF head = behaviour + RandomMatrix(4, n, rng, 0.2);  // some ratios outside the clip
+  const MatrixF actions = nn::GaussianSample(behaviour, rng);
+  const nn::VectorF blogp = nn::GaussianLogProb(behaviour, actions);
+  std::vector<float> logp(blogp.data(), blogp.data() + n), adv(n);
+  for (float& a : adv) a = static_cast<float>(rng.Normal());
+  const PolicyLoss pl = ClippedSurrogateLoss(head, actions, behaviour, logp, adv, 0.3f, 0.7);
+  const double h = 1e-3;
+  int checked = 0;
+  for (int r = 0; r < 4; ++r)
+    for (int j = 0; j < n; ++j) {
+      MatrixF up = head, down = head;
+      up(r, j) += h;
+      down(r, j) -= h;
+      const double fd = (ClippedSurrogateLoss(up, actions, behaviour, logp, adv, 0.3f, 0.7).loss -
+                         ClippedSurrogateLoss(down, actions, behaviour, logp, adv, 0.3f, 0.7).loss) /
+                        (2 * h);
+      EXPECT_NEAR(pl.d_head(r, j), fd, 2e-3 + 2e-2 * std::fabs(fd)) << r << "," << j;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 4 * n);
+  // With the current policy equal to the behaviour one, the ratio is 1 and KL 0.
+  const PolicyLoss same = ClippedSurrogateLoss(behaviour, actions, behaviour, logp, adv, 0.3f, 0.7);
+  EXPECT_NEAR(same.kl, 0, 1e-6);
+  double mean_adv = 0;
+  for (float a : adv) mean_adv += a / n;
+  EXPECT_NEAR(same.surrogate, mean_adv, 1e-4);
+}
+
+TEST(Losses, ClippedValueLossMatchesFiniteDifferences) {
+  Rng rng(5);
+  const int n = 20;
+  MatrixF v = RandomMatrix(1, n, rng, 5);
+  std::vector<float> old(n), target(n);
+  for (int j = 0; j < n; ++j) {
+    old[j] = static_cast<float>(v(0, j) + rng.Normal() * 6);  // some beyond the clip of 4
+    target[j] = static_cast<float>(rng.Normal() * 5);
+  }
+  const ValueLoss vl = ClippedValueLoss(v, old, target, 4.0f);
+  const double h = 1e-3;
+  for (int j = 0; j < n; ++j) {
+    MatrixF up = v, down = v;
+    up(0, j) += h;
+    down(0, j) -= h;
+    const double fd = (ClippedValueLoss(up, old, target, 4.0f).loss -
+                       ClippedValueLoss(down, old, target, 4.0f).loss) / (2 * h);
+    EXPECT_NEAR(vl.d_v(0, j), fd, 1e-3 + 1e-2 * std::fabs(fd)) << j;
+  }
+}
+
+TEST(Losses, LcfObjectiveMatchesFiniteDifferencesInPAndQ) {
+  Rng rng(9);
+  const int n = 64;
+  std::vector<float> c(n), ai(n), an(n);
+  std::vector<double> noise(n);
+  for (int j = 0; j < n; ++j) {
+    c[j] = static_cast<float>(rng.Normal());
+    ai[j] = static_cast<float>(rng.Normal());
+    an[j] = static_cast<float>(rng.Normal() + 0.5 * c[j]);
+    noise[j] = rng.Normal();
+  }
+  for (bool per_sample : {true, false}) {
+    const double p = 0.2, q = std::log(0.3), m = 0.1, s = 1.3;
+    const LcfObjective lo = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, per_sample);
+    const double h = 1e-5;
+    const double fd_p = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p + h, q, per_sample).objective -
+                         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p - h, q, per_sample).objective) /
+                        (2 * h);
+    const double fd_q = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q + h, per_sample).objective -
+                         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q - h, per_sample).objective) /
+                        (2 * h);
+    EXPECT_NEAR(lo.d_p, fd_p, 1e-6 + 1e-4 * std::fabs(fd_p)) << per_sample;
+    EXPECT_NEAR(lo.d_q, fd_q, 1e-6 + 1e-4 * std::fabs(fd_q)) << per_sample;
+    EXPECT_NE(lo.d_p, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace copo::learner
