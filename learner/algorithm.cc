@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include "common/nn/gaussian.h"
 #include "learner/gae.h"
@@ -246,12 +247,73 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   const int mb = std::min(config_.minibatch_size(), n);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::vector<float> grad;
-  MatrixF in_mb, act_mb, beh_mb, cin_mb;
-  std::vector<float> logp_mb(mb), adv_mb(mb), old_mb(mb), target_mb(mb);
-  nn::Workspace ws;
   double kl_sum = 0, policy_loss_sum = 0, entropy_sum = 0, vloss_sum[3] = {0, 0, 0};
   int last_epoch_batches = 0;
+
+  // Each network updates on the minibatch independently of the others, so with two
+  // threads they are split in two groups (policy and V_I | V_N and V_G, or policy | V_I):
+  // the result is the same bit for bit whatever the thread count.
+  struct NetScratch {
+    MatrixF in, act, beh;
+    std::vector<float> a, b;
+    std::vector<float> grad;
+    nn::Workspace ws;
+  };
+  NetScratch scratch[4];
+  auto update_policy = [&](std::span<const int> idx, bool last_epoch) {
+    NetScratch& w = scratch[0];
+    Gather(policy_in, idx, &w.in);
+    Gather(actions, idx, &w.act);
+    Gather(behaviour, idx, &w.beh);
+    w.a.resize(idx.size());
+    w.b.resize(idx.size());
+    for (size_t j = 0; j < idx.size(); ++j) {
+      w.a[j] = batch.behaviour_logp[idx[j]];
+      w.b[j] = a_policy[idx[j]];
+    }
+    // Clipped surrogate plus the adaptive KL penalty (SPEC 2.2).
+    const MatrixF& head = policy_.Forward(w.in, &w.ws);
+    const PolicyLoss pl = ClippedSurrogateLoss(head, w.act, w.beh, w.a, w.b, eps, kl_coeff_);
+    if (last_epoch) {
+      kl_sum += pl.kl;
+      policy_loss_sum += pl.loss;
+      entropy_sum += nn::GaussianEntropy(head).mean();
+      ++last_epoch_batches;
+    }
+    w.grad.assign(policy_.num_params(), 0.0f);
+    policy_.Backward(&w.ws, pl.d_head, w.grad);
+    policy_opt_.Step(policy_.params(), w.grad);
+  };
+  auto update_critic = [&](int k, std::span<const int> idx, bool last_epoch) {
+    // Each critic on its own GAE targets with value clipping (SPEC 2.2, 2.3).
+    NetScratch& w = scratch[1 + k];
+    Gather(critic_in, idx, &w.in);
+    w.a.resize(idx.size());
+    w.b.resize(idx.size());
+    for (size_t j = 0; j < idx.size(); ++j) {
+      w.a[j] = values[k][idx[j]];
+      w.b[j] = returns[k][idx[j]];
+    }
+    const MatrixF& v = critics_[k].Forward(w.in, &w.ws);
+    ValueLoss vl = ClippedValueLoss(v, w.a, w.b, vclip);
+    vl.d_v *= config_.value_loss_weight();
+    w.grad.assign(critics_[k].num_params(), 0.0f);
+    critics_[k].Backward(&w.ws, vl.d_v, w.grad);
+    critic_opt_[k].Step(critics_[k].params(), w.grad);
+    if (last_epoch) vloss_sum[k] += vl.loss;
+  };
+  // Task t: 0 the policy, 1 + k critic k. Thread 1 takes every other task.
+  std::vector<int> tasks = {0};
+  for (int k = 0; k < 3; ++k)
+    if (has_critic_[k]) tasks.push_back(1 + k);
+  const bool two_threads = config_.threads() > 1;
+  auto run_tasks = [&](int parity, std::span<const int> idx, bool last_epoch) {
+    for (size_t t = 0; t < tasks.size(); ++t) {
+      if (two_threads && static_cast<int>(t % 2) != parity) continue;
+      if (tasks[t] == 0) update_policy(idx, last_epoch);
+      else update_critic(tasks[t] - 1, idx, last_epoch);
+    }
+  };
 
   for (int epoch = 0; epoch < config_.sgd_epochs(); ++epoch) {
     // Reshuffled each epoch (SPEC 2.2), reproducible from the seed.
@@ -259,43 +321,12 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     const bool last_epoch = epoch == config_.sgd_epochs() - 1;
     for (int start = 0; start + mb <= n; start += mb) {
       const std::span<const int> idx(order.data() + start, mb);
-      Gather(policy_in, idx, &in_mb);
-      Gather(actions, idx, &act_mb);
-      Gather(behaviour, idx, &beh_mb);
-
-      // Policy: clipped surrogate plus the adaptive KL penalty (SPEC 2.2).
-      const MatrixF& head = policy_.Forward(in_mb, &ws);
-      for (int j = 0; j < mb; ++j) {
-        logp_mb[j] = batch.behaviour_logp[idx[j]];
-        adv_mb[j] = a_policy[idx[j]];
-      }
-      const PolicyLoss pl =
-          ClippedSurrogateLoss(head, act_mb, beh_mb, logp_mb, adv_mb, eps, kl_coeff_);
-      if (last_epoch) {
-        kl_sum += pl.kl;
-        policy_loss_sum += pl.loss;
-        entropy_sum += nn::GaussianEntropy(head).mean();
-        ++last_epoch_batches;
-      }
-      grad.assign(policy_.num_params(), 0.0f);
-      policy_.Backward(&ws, pl.d_head, grad);
-      policy_opt_.Step(policy_.params(), grad);
-
-      // Critics on their own GAE targets with value clipping (SPEC 2.2, 2.3).
-      Gather(critic_in, idx, &cin_mb);
-      for (int k = 0; k < 3; ++k) {
-        if (!has_critic_[k]) continue;
-        for (int j = 0; j < mb; ++j) {
-          old_mb[j] = values[k][idx[j]];
-          target_mb[j] = returns[k][idx[j]];
-        }
-        const MatrixF& v = critics_[k].Forward(cin_mb, &ws);
-        ValueLoss vl = ClippedValueLoss(v, old_mb, target_mb, vclip);
-        vl.d_v *= config_.value_loss_weight();
-        grad.assign(critics_[k].num_params(), 0.0f);
-        critics_[k].Backward(&ws, vl.d_v, grad);
-        critic_opt_[k].Step(critics_[k].params(), grad);
-        if (last_epoch) vloss_sum[k] += vl.loss;
+      if (two_threads) {
+        std::thread other([&] { run_tasks(1, idx, last_epoch); });
+        run_tasks(0, idx, last_epoch);
+        other.join();
+      } else {
+        run_tasks(0, idx, last_epoch);
       }
     }
   }
@@ -349,37 +380,68 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   const int mb = std::min(config_.lcf_minibatch_size(), n);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  MatrixF in_mb, act_mb;
   std::vector<double> noise(mb);
   std::vector<float> c_mb(mb), ai_mb(mb), an_mb(mb);
-  nn::Workspace ws_new, ws_old;
+  // The minibatch is always handled in two halves (g = g_0 + g_1 in that order), so the
+  // result is the same on one thread or two.
+  struct Half {
+    std::span<const int> idx;
+    MatrixF in, act;
+    nn::Workspace ws_new, ws_old;
+    std::vector<float> g;
+    VectorF c;
+  };
+  Half halves[2];
   std::vector<float> g;
+  const bool two_threads = config_.threads() > 1;
+  auto both = [two_threads](auto&& fn) {
+    if (two_threads) {
+      std::thread other([&] { fn(1); });
+      fn(0);
+      other.join();
+    } else {
+      fn(0);
+      fn(1);
+    }
+  };
   double objective_sum = 0;
   int steps = 0;
   for (int epoch = 0; epoch < config_.lcf_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[i], order[lcf_rng_.Below(i + 1)]);
     for (int start = 0; start + mb <= n; start += mb) {
       const std::span<const int> idx(order.data() + start, mb);
-      Gather(policy_in, idx, &in_mb);
-      Gather(actions, idx, &act_mb);
+      halves[0].idx = idx.subspan(0, mb / 2);
+      halves[1].idx = idx.subspan(mb / 2);
       // g: gradient of the surrogate objective on A_G at the updated policy.
-      const MatrixF& head_new = policy_.Forward(in_mb, &ws_new);
-      const VectorF logp_new = nn::GaussianLogProb(head_new, act_mb);
-      MatrixF d_head = nn::GaussianLogProbGrad(head_new, act_mb);
-      for (int j = 0; j < mb; ++j) {
-        const float ratio = std::exp(logp_new[j] - batch.behaviour_logp[idx[j]]);
-        const float a = a_global[idx[j]];
-        // d/d logp of the surrogate objective (not loss): the unclipped branch only.
-        const float unclipped = ratio * a, clipped = std::clamp(ratio, 1 - eps, 1 + eps) * a;
-        d_head.col(j) *= (unclipped <= clipped ? unclipped : 0.0f) / mb;
-      }
-      g.assign(policy_.num_params(), 0.0f);
-      policy_.Backward(&ws_new, d_head, g);
+      both([&](int h) {
+        Half& w = halves[h];
+        Gather(policy_in, w.idx, &w.in);
+        Gather(actions, w.idx, &w.act);
+        const MatrixF& head_new = policy_.Forward(w.in, &w.ws_new);
+        const VectorF logp_new = nn::GaussianLogProb(head_new, w.act);
+        MatrixF d_head = nn::GaussianLogProbGrad(head_new, w.act);
+        for (int j = 0; j < static_cast<int>(w.idx.size()); ++j) {
+          const float ratio = std::exp(logp_new[j] - batch.behaviour_logp[w.idx[j]]);
+          const float a = a_global[w.idx[j]];
+          // d/d logp of the surrogate objective (not loss): the unclipped branch only.
+          const float unclipped = ratio * a, clipped = std::clamp(ratio, 1 - eps, 1 + eps) * a;
+          d_head.col(j) *= (unclipped <= clipped ? unclipped : 0.0f) / mb;
+        }
+        w.g.assign(policy_.num_params(), 0.0f);
+        policy_.Backward(&w.ws_new, d_head, w.g);
+      });
+      g = halves[0].g;
+      for (size_t k = 0; k < g.size(); ++k) g[k] += halves[1].g[k];
       // c_i: the directional derivative of log pi_old(a_i | s_i) along g.
-      const MatrixF& head_old = old_policy.Forward(in_mb, &ws_old);
-      const MatrixF tangent = old_policy.Jvp(&ws_old, g);
-      const MatrixF dlogp_old = nn::GaussianLogProbGrad(head_old, act_mb);
-      const VectorF c = (dlogp_old.array() * tangent.array()).colwise().sum().transpose();
+      both([&](int h) {
+        Half& w = halves[h];
+        const MatrixF& head_old = old_policy.Forward(w.in, &w.ws_old);
+        const MatrixF tangent = old_policy.Jvp(&w.ws_old, g);
+        const MatrixF dlogp_old = nn::GaussianLogProbGrad(head_old, w.act);
+        w.c = (dlogp_old.array() * tangent.array()).colwise().sum().transpose();
+      });
+      VectorF c(mb);
+      c << halves[0].c, halves[1].c;
 
       // Fresh reparameterised angles, then J and its gradient w.r.t. (p, q).
       for (int j = 0; j < mb; ++j) {

@@ -50,6 +50,22 @@ TEST(Algorithm, SameSeedSameWeightsBitForBit) {
   }
 }
 
+TEST(Algorithm, TwoThreadsGiveTheSameWeightsAsOne) {
+  for (const char* name : {"ipo", "copo"}) {
+    proto::AlgorithmConfig one = SmallConfig(name, 7), two = SmallConfig(name, 7);
+    two.set_threads(2);
+    auto a = Make(one), b = Make(two);
+    const TrainBatch batch = MakeBatch(*a, BatchSpec{}, 12);
+    ASSERT_TRUE(a->Update(batch).ok());
+    ASSERT_TRUE(b->Update(batch).ok());
+    EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params())) << name;
+    for (int k = 0; k < 3; ++k)
+      if (a->critic(k)) EXPECT_TRUE(SameBits(a->critic(k)->params(), b->critic(k)->params()));
+    EXPECT_EQ(a->lcf().p, b->lcf().p) << name;
+    EXPECT_EQ(a->lcf().q, b->lcf().q) << name;
+  }
+}
+
 TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   proto::AlgorithmConfig copo = SmallConfig("copo", 3);
   copo.set_lcf_in_observation(false);
