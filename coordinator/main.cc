@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
 #include "coordinator/commands.h"
 
@@ -46,6 +47,14 @@ int main(int argc, char** argv) {
   bench_sim->add_option("--steps", bench.steps, "env steps to time")->check(CLI::Range(1, 10000000));
   bench_sim->add_flag("--json", bench.json, "print one JSON object");
 
+  BenchLearnerOptions bench_learner;
+  CLI::App* bench_learner_cmd =
+      bench_cmd->add_subcommand("learner", "one update at the paper's scale, and inference");
+  bench_learner_cmd->add_option("--algo", bench_learner.algorithm, "algorithm name");
+  bench_learner_cmd->add_option("--transitions", bench_learner.transitions, "batch size")
+      ->check(CLI::Range(512, 10000000));
+  bench_learner_cmd->add_flag("--json", bench_learner.json, "print one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -61,6 +70,7 @@ int main(int argc, char** argv) {
   if (*eval_cmd) status = RunEval(eval);
   else if (*render_cmd) status = RunRender(render);
   else if (*bench_sim) status = RunBenchSim(bench);
+  else if (*bench_learner_cmd) status = RunBenchLearner(bench_learner);
   if (!status.ok()) {
     std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
     return 1;

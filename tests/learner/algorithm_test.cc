@@ -60,7 +60,9 @@ TEST(Algorithm, TwoThreadsGiveTheSameWeightsAsOne) {
     ASSERT_TRUE(b->Update(batch).ok());
     EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params())) << name;
     for (int k = 0; k < 3; ++k)
-      if (a->critic(k)) EXPECT_TRUE(SameBits(a->critic(k)->params(), b->critic(k)->params()));
+      if (a->critic(k)) {
+        EXPECT_TRUE(SameBits(a->critic(k)->params(), b->critic(k)->params()));
+      }
     EXPECT_EQ(a->lcf().p, b->lcf().p) << name;
     EXPECT_EQ(a->lcf().q, b->lcf().q) << name;
   }
