@@ -31,13 +31,15 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 find_package(CLI11 CONFIG QUIET)
 
 include_directories(${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+# Every executable in one folder, so that `copo` finds the role executables beside it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(render)
-add_subdirectory(rollout_worker)
 add_subdirectory(learner)
+add_subdirectory(rollout_worker)
 add_subdirectory(coordinator)
 
 enable_testing()

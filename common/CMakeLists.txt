@@ -14,3 +14,6 @@ target_include_directories(copo_common PUBLIC ${CMAKE_SOURCE_DIR})
 # Eigen hands its large products to OpenBLAS's sgemm / sgemv.
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} copo_proto)
+
+add_subdirectory(transport)
+add_subdirectory(config)

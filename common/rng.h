@@ -3,8 +3,10 @@
 // that must be reproducible bit for bit (SPEC 1.5) goes through this class.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace copo {
 
@@ -55,6 +57,18 @@ class Rng {
     return r * std::cos(2.0 * M_PI * u2);
   }
   double Normal(double mean, double stddev) { return mean + stddev * Normal(); }
+
+  // The full state (checkpoints): 4 words of xoshiro, the cached normal and its flag.
+  std::array<uint64_t, 6> State() const {
+    uint64_t spare_bits;
+    std::memcpy(&spare_bits, &spare_, sizeof(spare_bits));
+    return {state_[0], state_[1], state_[2], state_[3], spare_bits, has_spare_ ? 1u : 0u};
+  }
+  void SetState(const std::array<uint64_t, 6>& s) {
+    for (int i = 0; i < 4; ++i) state_[i] = s[i];
+    std::memcpy(&spare_, &s[4], sizeof(spare_));
+    has_spare_ = s[5] != 0;
+  }
 
  private:
   static uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }

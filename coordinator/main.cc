@@ -7,6 +7,7 @@
 #include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
 #include "coordinator/commands.h"
+#include "coordinator/trial_runner.h"
 
 int main(int argc, char** argv) {
   using namespace copo::coordinator;
@@ -37,6 +38,23 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--snapshot-step", render.snapshot_step, "step of the snapshot view");
   render_cmd->add_option("--max-steps", render.max_steps,
                          "stop the episode after this many env steps (0: run it whole)");
+
+  TrainOptions train;
+  CLI::App* train_cmd = app.add_subcommand("train", "one trial: learner and workers on this box");
+  train_cmd->add_option("--env", train.scenario, "scenario name");
+  train_cmd->add_option("--algo", train.algorithm, "algorithm name");
+  train_cmd->add_option("--seed", train.seed, "trial seed");
+  train_cmd->add_option("--steps", train.steps, "env steps to train for");
+  train_cmd->add_option("--workers", train.workers, "rollout worker processes");
+  train_cmd->add_option("--agents", train.agents, "num_agents (0: the scenario's default)");
+  train_cmd->add_option("--checkpoint-every", train.checkpoint_every, "iterations")
+      ->check(CLI::Range(1, 100000));
+  train_cmd->add_option("--learner-threads", train.learner_threads, "threads of the update")
+      ->check(CLI::Range(1, 2));
+  train_cmd->add_option("--out", train.out, "results folder")->required();
+  train_cmd->add_option("--record", train.record, "tee the fragment stream to this file");
+  train_cmd->add_flag("--resume", train.resume, "continue the trial in --out");
+  train_cmd->add_flag("!--no-picture", train.picture, "skip the final trajectories picture");
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks");
   bench_cmd->require_subcommand(1);
@@ -69,6 +87,7 @@ int main(int argc, char** argv) {
   copo::Status status;
   if (*eval_cmd) status = RunEval(eval);
   else if (*render_cmd) status = RunRender(render);
+  else if (*train_cmd) status = RunTrial(train);
   else if (*bench_sim) status = RunBenchSim(bench);
   else if (*bench_learner_cmd) status = RunBenchLearner(bench_learner);
   if (!status.ok()) {

@@ -1,5 +1,11 @@
-# The learning algorithms (SPEC section 2); later also the learner process.
-add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc synthetic_batch.cc)
-target_link_libraries(copo_learner PUBLIC copo_common copo_proto)
+# The learning algorithms (SPEC section 2): no ZeroMQ, no simulator.
+add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc synthetic_batch.cc
+  fragment_codec.cc)
 find_package(Threads REQUIRED)
-target_link_libraries(copo_learner PUBLIC Threads::Threads)
+target_link_libraries(copo_learner PUBLIC copo_common copo_proto Threads::Threads)
+
+# The learner process: the same algorithms behind sockets.
+add_library(copo_learner_service STATIC server.cc)
+target_link_libraries(copo_learner_service PUBLIC copo_learner copo_transport)
+add_executable(copo-learner learner_main.cc)
+target_link_libraries(copo-learner PRIVATE copo_learner_service copo_config)

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "common/nn/gaussian.h"
+#include "common/nn/serialize.h"
 #include "learner/gae.h"
 #include "learner/losses.h"
 
@@ -52,6 +53,16 @@ void Standardize(std::vector<float>* v, double* mean_out = nullptr, double* std_
 
 }  // namespace
 
+int CriticExtraDim(const proto::AlgorithmConfig& config, int obs_dim) {
+  auto traits = TraitsOf(config.name());
+  if (!traits.ok() || !traits->mean_field_critic) return 0;
+  const std::string& mf = config.mfpo_critic();
+  if (mf == "mean_field_actions") return obs_dim + 2;
+  if (mf == "mean_field") return obs_dim;
+  if (mf == "concat") return config.mfpo_neighbours() * (obs_dim + 2);
+  return -1;
+}
+
 std::vector<std::string> AlgorithmNames() {
   std::vector<std::string> names;
   for (const auto& t : AllTraits()) names.push_back(t.name);
@@ -91,12 +102,9 @@ StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmCon
   a->config_ = config;
   a->traits_ = traits.value();
   a->obs_dim_ = obs_dim;
-  const std::string& mf = config.mfpo_critic();
   if (a->traits_.mean_field_critic) {
-    const int need = mf == "mean_field_actions" ? obs_dim + 2
-                     : mf == "mean_field"       ? obs_dim
-                     : mf == "concat"           ? config.mfpo_neighbours() * (obs_dim + 2)
-                                                : -1;
+    const std::string& mf = config.mfpo_critic();
+    const int need = CriticExtraDim(config, obs_dim);
     if (need < 0)
       return bad("unknown mfpo_critic '" + mf + "'; valid: mean_field_actions, mean_field, concat");
     if (extra_dim != need)
@@ -465,6 +473,121 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
     }
   }
   stats->lcf_objective = steps ? objective_sum / steps : 0.0;
+}
+
+namespace {
+
+void SaveAdam(nn::Adam& adam, proto::OptimizerState* out) {
+  out->mutable_m()->Assign(adam.m().begin(), adam.m().end());
+  out->mutable_v()->Assign(adam.v().begin(), adam.v().end());
+  out->set_steps(adam.steps());
+}
+
+Status LoadAdam(const proto::OptimizerState& in, size_t size, const char* what, nn::Adam* adam) {
+  if (static_cast<size_t>(in.m_size()) != size || static_cast<size_t>(in.v_size()) != size)
+    return Status::Invalid(std::string("checkpoint: optimizer state of the ") + what + " has " +
+                           std::to_string(in.m_size()) + " values, expected " +
+                           std::to_string(size));
+  adam->m().assign(in.m().begin(), in.m().end());
+  adam->v().assign(in.v().begin(), in.v().end());
+  adam->set_steps(in.steps());
+  return Status::Ok();
+}
+
+void SaveRng(const Rng& rng, proto::Checkpoint* out) {
+  for (uint64_t w : rng.State()) out->add_rng_state(w);
+}
+
+}  // namespace
+
+void Algorithm::Save(proto::Checkpoint* out) const {
+  out->set_schema_version(proto::Schema::CURRENT);
+  *out->mutable_algorithm() = config_;
+  out->set_obs_dim(obs_dim_);
+  out->set_extra_dim(extra_dim_);
+  nn::ToProto(policy_, out->mutable_policy());
+  auto* self = const_cast<Algorithm*>(this);  // Adam exposes its moments by reference
+  SaveAdam(self->policy_opt_, out->mutable_policy_optimizer());
+  out->clear_critics();
+  out->clear_critic_optimizers();
+  for (int k = 0; k < 3; ++k) {
+    proto::MlpParams* c = out->add_critics();
+    proto::OptimizerState* o = out->add_critic_optimizers();
+    if (!has_critic_[k]) continue;
+    nn::ToProto(critics_[k], c);
+    SaveAdam(self->critic_opt_[k], o);
+  }
+  out->set_lcf_p(lcf_.p);
+  out->set_lcf_q(lcf_.q);
+  SaveAdam(self->lcf_opt_, out->mutable_lcf_optimizer());
+  out->set_kl_coeff(kl_coeff_);
+  out->clear_rng_state();
+  SaveRng(rng_, out);
+  SaveRng(shuffle_rng_, out);
+  SaveRng(lcf_rng_, out);
+  out->set_iteration(iterations_);
+}
+
+Status Algorithm::Load(const proto::Checkpoint& in) {
+  if (in.schema_version() != proto::Schema::CURRENT)
+    return Status::Invalid("checkpoint schema version " + std::to_string(in.schema_version()) +
+                           ", expected " + std::to_string(proto::Schema::CURRENT));
+  if (in.algorithm().name() != config_.name())
+    return Status::Invalid("checkpoint is of algorithm '" + in.algorithm().name() + "', not '" +
+                           config_.name() + "'");
+  if (in.obs_dim() != obs_dim_ || in.extra_dim() != extra_dim_)
+    return Status::Invalid("checkpoint has observation size " + std::to_string(in.obs_dim()) +
+                           " and critic extras " + std::to_string(in.extra_dim()) +
+                           ", expected " + std::to_string(obs_dim_) + " and " +
+                           std::to_string(extra_dim_));
+  if (in.critics_size() != 3 || in.critic_optimizers_size() != 3 || in.rng_state_size() != 18)
+    return Status::Invalid("checkpoint is incomplete (critics or random state missing)");
+  // Into a copy first, so that a bad checkpoint changes nothing.
+  Algorithm next = *this;
+  if (Status s = nn::FromProto(in.policy(), &next.policy_); !s.ok()) return s;
+  if (Status s = LoadAdam(in.policy_optimizer(), next.policy_.num_params(), "policy",
+                          &next.policy_opt_);
+      !s.ok())
+    return s;
+  for (int k = 0; k < 3; ++k) {
+    if (!has_critic_[k]) continue;
+    if (Status s = nn::FromProto(in.critics(k), &next.critics_[k]); !s.ok()) return s;
+    if (Status s = LoadAdam(in.critic_optimizers(k), next.critics_[k].num_params(), "critic",
+                            &next.critic_opt_[k]);
+        !s.ok())
+      return s;
+  }
+  if (Status s = LoadAdam(in.lcf_optimizer(), 2, "LCF", &next.lcf_opt_); !s.ok()) return s;
+  next.lcf_.p = in.lcf_p();
+  next.lcf_.q = in.lcf_q();
+  next.kl_coeff_ = in.kl_coeff();
+  Rng* streams[3] = {&next.rng_, &next.shuffle_rng_, &next.lcf_rng_};
+  for (int r = 0; r < 3; ++r) {
+    std::array<uint64_t, 6> st;
+    for (int w = 0; w < 6; ++w) st[w] = in.rng_state(r * 6 + w);
+    streams[r]->SetState(st);
+  }
+  next.iterations_ = in.iteration();
+  *this = std::move(next);
+  return Status::Ok();
+}
+
+void Algorithm::SaveWeights(int64_t version, proto::Weights* out) const {
+  out->set_policy_version(version);
+  out->set_algorithm(config_.name());
+  nn::ToProto(policy_, out->mutable_policy());
+  out->set_lcf_p(lcf_.p);
+  out->set_lcf_q(lcf_.q);
+}
+
+Status Algorithm::LoadWeights(const proto::Weights& in) {
+  if (in.algorithm() != config_.name())
+    return Status::Invalid("weights are of algorithm '" + in.algorithm() + "', not '" +
+                           config_.name() + "'");
+  if (Status s = nn::FromProto(in.policy(), &policy_); !s.ok()) return s;
+  lcf_.p = in.lcf_p();
+  lcf_.q = in.lcf_q();
+  return Status::Ok();
 }
 
 int CurriculumAgents(int num_agents, int64_t done, int64_t total) {

@@ -14,6 +14,7 @@
 #include "learner/batch.h"
 #include "learner/lcf.h"
 #include "proto/algorithm_config.pb.h"
+#include "proto/messages.pb.h"
 
 namespace copo::learner {
 
@@ -35,6 +36,10 @@ struct AlgorithmTraits {
   bool global_critic = false;
   bool mean_field_critic = false;  // MFPO: critic extras
 };
+
+// Critic extras per transition the algorithm's critics take (MFPO), or -1 for an unknown
+// mfpo_critic; 0 for the others.
+int CriticExtraDim(const proto::AlgorithmConfig& config, int obs_dim);
 
 // Valid names and their traits.
 std::vector<std::string> AlgorithmNames();
@@ -62,6 +67,15 @@ class Algorithm {
   // The action distribution for n agents (policy output, 2 act_dim x n, column-major).
   void PolicyHeads(std::span<const float> obs, std::span<const float> lcf, int n,
                    nn::MatrixF* heads) const;
+  // Everything a trial needs to continue exactly: networks, optimizer moments, LCF, KL
+  // coefficient, random streams. Load checks the algorithm, the sizes and the version and
+  // leaves this algorithm unchanged on error.
+  void Save(proto::Checkpoint* out) const;
+  Status Load(const proto::Checkpoint& in);
+  // The broadcast to rollout workers, and its inverse (policy and LCF only).
+  void SaveWeights(int64_t version, proto::Weights* out) const;
+  Status LoadWeights(const proto::Weights& in);
+
   // A new agent's LCF, per the algorithm's LcfMode (0 without one).
   double DrawLcf(Rng& rng) const;
 

@@ -1,9 +1,48 @@
 #include "rollout_worker/policy.h"
 
+#include <algorithm>
+
+#include "common/nn/gaussian.h"
+
 namespace copo::worker {
 
 void RandomPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {
   for (float& a : actions) a = static_cast<float>(rng_.Uniform(-1.0, 1.0));
+}
+
+StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
+    const proto::Checkpoint& ckpt, const sim::MultiAgentEnv& env) {
+  if (ckpt.obs_dim() != env.obs_dim())
+    return Status::Invalid("checkpoint from scenario '" + ckpt.scenario() + "' has observation size " +
+                           std::to_string(ckpt.obs_dim()) + ", the env '" + env.config().scenario() +
+                           "' has " + std::to_string(env.obs_dim()));
+  auto algo = learner::Algorithm::Create(ckpt.algorithm(), ckpt.obs_dim(), ckpt.extra_dim());
+  if (!algo.ok()) return algo.status();
+  if (Status s = algo.value()->Load(ckpt); !s.ok()) return s;
+  std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
+  p->algo_ = std::move(algo.value());
+  return p;
+}
+
+void LearnedPolicy::Reset(uint64_t seed) {
+  rng_.Seed(seed ^ 0x1ea2edULL);
+  lcf_.clear();
+}
+
+void LearnedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {
+  const auto ids = env.agent_ids();
+  const int n = static_cast<int>(ids.size());
+  if (n == 0) return;
+  std::vector<float> lcf(n);
+  for (int i = 0; i < n; ++i) {
+    auto [it, fresh] = lcf_.try_emplace(ids[i], 0.0f);
+    if (fresh) it->second = static_cast<float>(algo_->DrawLcf(rng_));
+    lcf[i] = it->second;
+  }
+  nn::MatrixF heads;
+  algo_->PolicyHeads(env.observations(), lcf, n, &heads);
+  const nn::MatrixF a = nn::GaussianSample(heads, rng_);
+  for (int i = 0; i < 2 * n; ++i) actions[i] = std::clamp(a.data()[i], -1.0f, 1.0f);
 }
 
 std::vector<std::string> BuiltinPolicyNames() { return {"heuristic", "random"}; }

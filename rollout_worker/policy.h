@@ -5,10 +5,14 @@
 
 #include <memory>
 #include <span>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
 #include "common/rng.h"
+#include "common/status.h"
+#include "learner/algorithm.h"
+#include "proto/messages.pb.h"
 #include "sim/env.h"
 #include "sim/heuristic_driver.h"
 
@@ -41,6 +45,24 @@ class HeuristicPolicy : public Policy {
 
  private:
   sim::HeuristicDriver driver_;
+};
+
+// A trained population from a checkpoint: stochastic actions from the shared policy
+// (the paper's test protocol, SPEC 3), each agent with its own LCF drawn when it appears.
+class LearnedPolicy : public Policy {
+ public:
+  // Fails when the checkpoint's observation size differs from the env's.
+  static StatusOr<std::unique_ptr<LearnedPolicy>> FromCheckpoint(const proto::Checkpoint& ckpt,
+                                                                 const sim::MultiAgentEnv& env);
+  void Reset(uint64_t seed) override;
+  void Act(const sim::MultiAgentEnv& env, std::span<float> actions) override;
+  const learner::Algorithm& algorithm() const { return *algo_; }
+
+ private:
+  LearnedPolicy() = default;
+  std::unique_ptr<learner::Algorithm> algo_;
+  Rng rng_;
+  std::unordered_map<sim::AgentId, float> lcf_;
 };
 
 // The names MakeBuiltinPolicy knows.

@@ -36,3 +36,11 @@ gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
 add_executable(ppo_learns_test learner/ppo_learns_test.cc)
 target_link_libraries(ppo_learns_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
+
+add_executable(worker_test rollout_worker/sampler_test.cc)
+target_link_libraries(worker_test PRIVATE copo_worker GTest::gtest_main)
+gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
+
+add_executable(transport_test common/transport_test.cc)
+target_link_libraries(transport_test PRIVATE copo_transport GTest::gtest_main)
+gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)

@@ -203,3 +203,64 @@ TEST(Curriculum, FourEqualPhases) {
 
 }  // namespace
 }  // namespace copo::learner
+
+namespace copo::learner {
+namespace {
+
+TEST(Checkpoint, SaveLoadContinuesBitForBit) {
+  // Two updates in a row equal one update, a save and load into a fresh algorithm, and
+  // the second update there.
+  auto a = Make(SmallConfig("copo", 5));
+  const TrainBatch b1 = MakeBatch(*a, BatchSpec{}, 1), b2 = MakeBatch(*a, BatchSpec{}, 2);
+  ASSERT_TRUE(a->Update(b1).ok());
+  proto::Checkpoint ckpt;
+  a->Save(&ckpt);
+  ASSERT_TRUE(a->Update(b2).ok());
+  auto b = Make(SmallConfig("copo", 99));  // another seed: everything must come from ckpt
+  ASSERT_TRUE(b->Load(ckpt).ok());
+  EXPECT_EQ(b->iterations(), 1);
+  ASSERT_TRUE(b->Update(b2).ok());
+  EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params()));
+  EXPECT_TRUE(SameBits(a->critic(2)->params(), b->critic(2)->params()));
+  EXPECT_EQ(a->lcf().p, b->lcf().p);
+  EXPECT_EQ(a->kl_coeff(), b->kl_coeff());
+}
+
+TEST(Checkpoint, WrongAlgorithmOrShapeIsRefusedAndChangesNothing) {
+  auto a = Make(SmallConfig("copo"));
+  proto::Checkpoint ckpt;
+  a->Save(&ckpt);
+  auto ipo = Make(SmallConfig("ipo"));
+  Status s = ipo->Load(ckpt);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("algorithm 'copo'"), std::string::npos) << s.message();
+  auto other = Make(SmallConfig("copo"), 9);  // obs 9, not 6
+  s = other->Load(ckpt);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("observation size 6"), std::string::npos) << s.message();
+  proto::Checkpoint bad = ckpt;
+  bad.mutable_policy()->mutable_values()->RemoveLast();
+  auto c = Make(SmallConfig("copo", 3));
+  const std::vector<float> before(c->policy().params().begin(), c->policy().params().end());
+  EXPECT_FALSE(c->Load(bad).ok());
+  EXPECT_TRUE(SameBits(before, c->policy().params()));
+  bad = ckpt;
+  bad.set_schema_version(1);
+  EXPECT_FALSE(c->Load(bad).ok());
+}
+
+TEST(Weights, BroadcastCarriesPolicyAndLcf) {
+  auto a = Make(SmallConfig("copo", 1)), b = Make(SmallConfig("copo", 2));
+  a->set_lcf(LcfDistribution::FromMuSigma(0.3, 0.2));
+  proto::Weights w;
+  a->SaveWeights(7, &w);
+  EXPECT_EQ(w.policy_version(), 7);
+  ASSERT_TRUE(b->LoadWeights(w).ok());
+  EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params()));
+  EXPECT_NEAR(b->lcf().mu(), 0.3, 1e-12);
+  auto ipo = Make(SmallConfig("ipo"));
+  EXPECT_FALSE(ipo->LoadWeights(w).ok());
+}
+
+}  // namespace
+}  // namespace copo::learner

@@ -1,0 +1,3 @@
+# Reading trial files and keys directories (configs are protobuf messages, ARCHITECTURE).
+add_library(copo_config STATIC trial_file.cc)
+target_link_libraries(copo_config PUBLIC copo_transport copo_proto)

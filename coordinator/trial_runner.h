@@ -1,0 +1,36 @@
+// `copo train`: one trial on this box. Resolves the trial config, keeps the results
+// folder honest, starts the learner and the workers, restarts what dies, shows progress,
+// and at the end draws one episode of the trained population.
+#pragma once
+
+#include <string>
+
+#include "common/status.h"
+#include "proto/messages.pb.h"
+
+namespace copo::coordinator {
+
+struct TrainOptions {
+  std::string scenario = "intersection";
+  std::string algorithm = "copo";
+  uint64_t seed = 0;
+  int64_t steps = 100000;
+  int workers = 2;
+  int agents = 0;          // 0: the scenario's default
+  int checkpoint_every = 10;
+  int learner_threads = 2;
+  std::string out;
+  std::string record;      // tee the fragment stream to this file
+  bool resume = false;
+  bool progress = true;    // the live progress line
+  bool picture = true;     // trajectories.png of one episode at the end
+  std::string label;       // shown in the progress line (sweeps)
+};
+
+// The resolved trial for these options (obs_dim and extras from the scenario).
+StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt);
+
+// Runs (or resumes) the trial in opt.out until its env-step budget is spent.
+Status RunTrial(const TrainOptions& opt);
+
+}  // namespace copo::coordinator

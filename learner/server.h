@@ -1,0 +1,63 @@
+// The learner process's core (ARCHITECTURE data flow): publish weights version v, pull
+// fragments, keep those of version v (count the stale ones), and once the batch holds
+// train_batch_env_steps env steps run the update, write the metrics row, checkpoint
+// every N iterations and publish v + 1. Until the trial's env-step budget is spent.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "common/status.h"
+#include "common/transport/channel.h"
+#include "learner/algorithm.h"
+#include "proto/messages.pb.h"
+
+namespace copo::learner {
+
+struct ServerOptions {
+  bool resume = false;      // continue from out_dir/checkpoints/latest
+  std::string record_path;  // tee every accepted fragment message to this stream file
+  std::string bind_host;    // overrides the trial's learner_address (e.g. tcp://0.0.0.0)
+  transport::Security security;
+};
+
+class LearnerServer {
+ public:
+  static StatusOr<std::unique_ptr<LearnerServer>> Create(const proto::TrialConfig& trial,
+                                                         transport::Context& ctx,
+                                                         const ServerOptions& options);
+  ~LearnerServer();
+
+  const std::string& fragments_endpoint() const;
+  const std::string& weights_endpoint() const;
+  // Runs until the budget is spent or Stop() is called; then checkpoints and tells the
+  // workers to stop.
+  Status Run();
+  void Stop() { stop_ = true; }
+
+  int64_t iteration() const;
+  int64_t env_steps() const;
+  int64_t stale_fragments() const;
+  int64_t refused_fragments() const;
+  int64_t dropped_messages() const;
+  const Algorithm& algorithm() const;
+
+  struct Impl;
+
+ private:
+  explicit LearnerServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+  std::atomic<bool> stop_{false};
+};
+
+// Checkpoint files: out_dir/checkpoints/checkpoint_NNNNNN.pb and out_dir/checkpoints/latest
+// (the name of the newest). Writes are atomic (a temporary file, then rename).
+Status WriteCheckpoint(const std::string& out_dir, const proto::Checkpoint& ckpt);
+// The newest checkpoint; a missing or corrupt file is an error naming it.
+StatusOr<proto::Checkpoint> ReadLatestCheckpoint(const std::string& out_dir);
+
+// progress.csv columns, in order (stable names).
+const std::vector<std::string>& ProgressColumns();
+
+}  // namespace copo::learner

@@ -1,0 +1,77 @@
+// The rollout core: steps environments with the shared policy and turns what happens into
+// agent-episode fragments (SPEC 2.2, 2.3, 2.4). Each new agent draws its LCF when it
+// appears; the neighbourhood and global rewards and MFPO's neighbour features come from
+// every agent's position at the same step, which only the worker sees.
+#pragma once
+
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "common/rng.h"
+#include "learner/algorithm.h"
+#include "learner/batch.h"
+#include "proto/messages.pb.h"
+#include "sim/env.h"
+
+namespace copo::worker {
+
+struct SamplerConfig {
+  double neighbour_radius_m = 10.0;  // d_n (SPEC 2.3), from the env config
+  uint64_t seed = 0;                 // actions, LCF draws and episode seeds
+};
+
+struct SampleResult {
+  learner::TrainBatch batch;
+  std::vector<proto::EpisodeMetrics> episodes;  // environment episodes that ended
+  int env_steps = 0;
+};
+
+// SPEC 2.3: for each agent, the mean reward of the other agents within `radius` at the
+// same step (ego excluded; 0 when there is none).
+std::vector<float> NeighbourRewards(std::span<const sim::Vec2> positions,
+                                    std::span<const float> rewards, double radius);
+
+class Sampler {
+ public:
+  // REQUIRES: `policy` outlives the sampler; its weights are whatever the caller loaded.
+  Sampler(std::unique_ptr<sim::MultiAgentEnv> env, const learner::Algorithm* policy,
+          SamplerConfig config);
+
+  // Steps the env `env_steps` times. Fragments end where an agent ends (terminated or
+  // truncated) or where the span ends (cut: it bootstraps from its next observation).
+  SampleResult Sample(int env_steps);
+
+  // CL: agents for the episodes that start from now on (0: the env's num_agents).
+  void SetAgents(int agents) { agents_override_ = agents; }
+  const sim::MultiAgentEnv& env() const { return *env_; }
+  int64_t total_env_steps() const { return total_steps_; }
+
+ private:
+  struct OpenFragment {
+    sim::AgentId id;
+    float lcf;
+    std::vector<int> rows;  // transition indices in the step-major scratch
+  };
+  void StartEpisode();
+  void ComputeExtras(std::span<const sim::AgentId> ids, std::span<const float> obs,
+                     std::span<const float> actions, std::span<const sim::Vec2> pos,
+                     std::vector<float>* extras) const;
+
+  std::unique_ptr<sim::MultiAgentEnv> env_;
+  const learner::Algorithm* policy_;
+  SamplerConfig config_;
+  Rng rng_;
+  int agents_override_ = 0;
+  int extra_dim_ = 0;
+  std::string mfpo_mode_;
+  int mfpo_k_ = 4;
+  double mfpo_radius_ = 10.0;
+  uint64_t episode_seed_ = 0;
+  int64_t episode_count_ = 0;
+  int64_t total_steps_ = 0;
+  std::unordered_map<sim::AgentId, float> lcf_of_;  // live agents' LCF
+  proto::EpisodeMetrics episode_;                    // the running episode's counts
+};
+
+}  // namespace copo::worker
