@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--steps", train.steps, "env steps to train for");
   train_cmd->add_option("--workers", train.workers, "rollout worker processes");
   train_cmd->add_option("--agents", train.agents, "num_agents (0: the scenario's default)");
+  train_cmd->add_option("--batch-steps", train.batch_steps, "env steps per train batch")
+      ->check(CLI::Range(16, 1000000));
+  train_cmd->add_option("--episode-steps", train.episode_steps,
+                        "cap episodes at this many env steps (0: SPEC's 1000 / 5000)")
+      ->check(CLI::Range(0, 100000));
   train_cmd->add_option("--checkpoint-every", train.checkpoint_every, "iterations")
       ->check(CLI::Range(1, 100000));
   train_cmd->add_option("--learner-threads", train.learner_threads, "threads of the update")

@@ -93,6 +93,12 @@ StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt) {
   proto::TrialConfig trial;
   trial.mutable_env()->set_scenario(opt.scenario);
   trial.mutable_env()->set_num_agents(opt.agents);
+  if (opt.episode_steps > 0) {
+    trial.mutable_env()->set_max_episode_steps(opt.episode_steps);
+    trial.mutable_env()->set_respawn_until_step(opt.episode_steps);
+  }
+  if (opt.batch_steps < 1) return Status::Invalid("--batch-steps must be positive");
+  trial.set_train_batch_env_steps(opt.batch_steps);
   auto env = sim::MultiAgentEnv::Create(trial.env());
   if (!env.ok()) return env.status();
   *trial.mutable_env() = env.value()->config();  // with the scenario's defaults filled in

@@ -57,7 +57,19 @@ int main(int argc, char** argv) {
                                  << "weights " << server.value()->weights_endpoint() << "\n";
     std::rename((path + ".tmp").c_str(), path.c_str());
   }
+  std::printf("copo-learner: %s on %s, %s; fragments at %s, weights at %s%s\n",
+              trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
+              resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
+              server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "");
+  std::fflush(stdout);
   const copo::Status s = server.value()->Run();
+  std::printf("copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "
+              "dropped messages, %lld refused\n",
+              static_cast<long long>(server.value()->iteration()),
+              static_cast<long long>(server.value()->env_steps()),
+              static_cast<long long>(server.value()->stale_fragments()),
+              static_cast<long long>(server.value()->dropped_messages()),
+              static_cast<long long>(server.value()->refused_fragments()));
   g_server = nullptr;
   if (!s.ok()) return fail(s.message());
   return 0;

@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
     }
     opt.security = sec.value();
   }
+  std::printf("copo-worker %d: %s, fragments to %s, weights from %s\n", index,
+              trial->env().scenario().c_str(), fragments.c_str(), weights.c_str());
+  std::fflush(stdout);
   copo::transport::Context ctx;
   const copo::Status s = copo::worker::RunWorker(ctx, opt);
   if (!s.ok()) {

@@ -44,3 +44,7 @@ gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
 add_executable(transport_test common/transport_test.cc)
 target_link_libraries(transport_test PRIVATE copo_transport GTest::gtest_main)
 gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <google/protobuf/io/coded_stream.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <chrono>
@@ -491,25 +492,32 @@ Received Channel::Receive(proto::Envelope* out, int timeout_ms, std::string* pee
   std::size_t parts = 0;
   try {
     zmq::pollitem_t item{impl_->socket.handle(), 0, ZMQ_POLLIN, 0};
-    if (zmq::poll(&item, 1, std::chrono::milliseconds{timeout_ms}) == 0) {
-      return Received::kTimeout;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    zmq::message_t part;
+    // POLLIN can be set with nothing to read (ZeroMQ's edge-triggered signalling), so
+    // look again until the deadline rather than report an early timeout.
+    for (;;) {
+      long wait = -1;
+      if (timeout_ms >= 0) {
+        wait = std::max<long>(0, std::chrono::duration_cast<std::chrono::milliseconds>(
+                                     deadline - std::chrono::steady_clock::now())
+                                     .count());
+      }
+      if (zmq::poll(&item, 1, std::chrono::milliseconds{wait}) == 0) return Received::kTimeout;
+      if (impl_->socket.recv(part, zmq::recv_flags::dontwait)) break;
+      if (wait == 0) return Received::kTimeout;
     }
     // All parts of a message arrive together, so draining with dontwait is safe; only the
     // frames we may use are kept.
-    bool more = true;
-    while (more) {
-      zmq::message_t part;
-      if (!impl_->socket.recv(part, zmq::recv_flags::dontwait)) {
-        if (parts == 0) return Received::kTimeout;
-        break;
-      }
-      more = part.more();
+    for (;;) {
+      const bool more = part.more();
       ++parts;
       if (routed && parts == 1) {
         identity = std::move(part);
       } else if (parts == expected_parts) {
         body = std::move(part);
       }
+      if (!more || !impl_->socket.recv(part, zmq::recv_flags::dontwait)) break;
     }
   } catch (const zmq::error_t& e) {
     if (e.num() == EINTR || e.num() == ETERM) return Received::kTimeout;

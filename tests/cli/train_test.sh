@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# copo train end to end on this box: results columns, a killed worker, a killed learner
+# (resumed from its checkpoint), hostile bytes on the learner's socket, refused workers,
+# and results folders that must not be overwritten. Tiny trials: a few seconds each.
+set -u
+copo="$1"
+bin=$(dirname "$copo")
+py=/usr/bin/python3
+work=$(mktemp -d)
+trap 'pkill -f "$work" 2>/dev/null; rm -rf "$work"' EXIT
+passed=0; failed=0
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
+bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
+common=(--env bottleneck --agents 5 --batch-steps 256 --episode-steps 100
+        --workers 2 --learner-threads 1 --checkpoint-every 1 --no-picture)
+rows() { tail -n +2 "$1/progress.csv" 2>/dev/null | grep -c .; }
+col() {  # col DIR NAME: the last row's value of column NAME
+  awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
+                        { v = $c } END { print v }' "$1/progress.csv"
+}
+wait_rows() {  # wait_rows DIR N: until progress.csv has N rows (at most 60 s)
+  for _ in $(seq 600); do [ "$(rows "$1")" -ge "$2" ] && return 0; sleep 0.1; done
+  return 1
+}
+
+# 1. A short trial fills the results folder and its columns.
+"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/a" > "$work/a.log" 2>&1 \
+  && ok "a short trial completes" || bad "short trial: $(tail -3 "$work/a.log")"
+[ "$(rows "$work/a")" -eq 4 ] && ok "4 iterations in progress.csv" || bad "rows: $(rows "$work/a")"
+for c in success_rate efficiency safety episode_reward env_steps_per_s kl; do
+  [ -n "$(col "$work/a" $c)" ] && ok "column $c filled" || bad "column $c empty"
+done
+for f in params.txtpb params.json result.json checkpoints/latest logs/learner.log; do
+  [ -s "$work/a/$f" ] && ok "$f written" || bad "$f missing"
+done
+[ "$(grep -c . "$work/a/result.json")" -eq 4 ] && ok "result.json has 4 lines" || bad "result.json"
+
+# 2. Folders are not silently reused.
+"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/a" > "$work/x.log" 2>&1 \
+  && bad "a finished folder was overwritten" \
+  || { grep -q "already has results" "$work/x.log" && ok "existing results need --resume" \
+       || bad "message: $(cat "$work/x.log")"; }
+"$copo" train "${common[@]}" --algo copo --steps 1024 --out "$work/a" --resume > "$work/x.log" 2>&1 \
+  && bad "another trial's folder was reused" \
+  || { grep -q "holds another trial" "$work/x.log" && ok "another trial's folder is refused" \
+       || bad "message: $(cat "$work/x.log")"; }
+"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/none" --resume > "$work/x.log" 2>&1 \
+  && bad "resumed from nothing" \
+  || { grep -q "nothing to resume" "$work/x.log" && ok "resume without a trial says so" \
+       || bad "message: $(cat "$work/x.log")"; }
+
+# 3. Resume a finished trial with a bigger budget: it continues, iteration 5 follows 4.
+"$copo" train "${common[@]}" --algo ipo --steps 1280 --out "$work/a" --resume > "$work/r.log" 2>&1 \
+  && [ "$(rows "$work/a")" -eq 5 ] && [ "$(col "$work/a" iteration)" = 5 ] \
+  && ok "resume continues at iteration 5" || bad "resume: $(tail -3 "$work/r.log")"
+
+# 4. A killed worker is restarted and the trial completes.
+"$copo" train "${common[@]}" --algo ipo --steps 3072 --out "$work/b" > "$work/b.log" 2>&1 &
+run=$!
+wait_rows "$work/b" 2 && pkill -9 -f "copo-worker --trial $work/b/params.txtpb.*--index 0"
+wait $run && [ "$(rows "$work/b")" -eq 12 ] && grep -q "worker 0 exited" "$work/b.log" \
+  && ok "a killed worker is restarted and the trial completes" \
+  || bad "killed worker: $(tail -3 "$work/b.log")"
+
+# 5. A killed learner comes back from its last checkpoint with the same iteration count.
+"$copo" train "${common[@]}" --algo ipo --steps 3072 --out "$work/c" > "$work/c.log" 2>&1 &
+run=$!
+wait_rows "$work/c" 3 && pkill -9 -f "copo-learner --trial $work/c/params.txtpb"
+if wait $run; then
+  its=$(tail -n +2 "$work/c/progress.csv" | cut -d, -f1 | tr '\n' ' ')
+  [ "$its" = "1 2 3 4 5 6 7 8 9 10 11 12 " ] && grep -q "restarting it from its last checkpoint" "$work/c.log" \
+    && ok "a killed learner resumes: iterations $its" || bad "learner restart: iterations $its"
+else
+  bad "killed learner: $(tail -3 "$work/c.log")"
+fi
+
+# 6. Random bytes, empty and multi-part frames at the learner's fragment socket: dropped
+#    and counted, the learner keeps going.
+"$copo" train "${common[@]}" --algo ipo --steps 2048 --out "$work/d" > "$work/d.log" 2>&1 &
+run=$!
+wait_rows "$work/d" 1
+ep=$(awk '$1 == "fragments" { print $2 }' "$work/d/learner.endpoints")
+$py - "$ep" <<'PY'
+import os, sys, time, zmq
+s = zmq.Context().socket(zmq.PUSH)
+s.connect(sys.argv[1])
+for i in range(50):
+    s.send(os.urandom(1 + i * 37))
+s.send(b"")
+s.send_multipart([b"a", b"b"])
+s.send(b"\x08\x03\x52\x05\x0a\x03abc")  # an envelope cut short
+time.sleep(0.5)
+PY
+if wait $run; then
+  d=$(col "$work/d" dropped_messages)
+  [ "${d:-0}" -ge 50 ] && ok "hostile frames dropped and counted ($d)" || bad "dropped: $d"
+else
+  bad "the learner did not survive hostile frames: $(tail -3 "$work/d.log")"
+fi
+
+# 7. A worker whose observation size differs from the learner's is refused, clearly.
+sed 's/^obs_dim: .*/obs_dim: 93/' "$work/a/params.txtpb" > "$work/wrong.txtpb"
+"$bin/copo-worker" --trial "$work/wrong.txtpb" --fragments tcp://127.0.0.1:1 \
+  --weights tcp://127.0.0.1:2 > "$work/w.log" 2>&1
+rc=$?
+[ $rc -eq 3 ] && grep -q "observation size 91, the learner expects 93" "$work/w.log" \
+  && ok "a worker with another observation size is refused" || bad "refusal rc=$rc: $(cat "$work/w.log")"
+
+# 8. A trial file with an unknown key names the key and the file.
+printf 'env { scenario: "bottleneck" }\nworkerz: 3\n' > "$work/typo.txtpb"
+"$bin/copo-learner" --trial "$work/typo.txtpb" > "$work/t.log" 2>&1
+grep -q "typo.txtpb:2" "$work/t.log" && grep -q "workerz" "$work/t.log" \
+  && ok "an unknown key names the key and the file" || bad "typo: $(cat "$work/t.log")"
+
+echo "$passed passed, $failed failed"
+[ $failed -eq 0 ]
