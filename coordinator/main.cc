@@ -1,5 +1,6 @@
 // The user-facing `copo` command.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -8,6 +9,58 @@
 #include "coordinator/bench_sim.h"
 #include "coordinator/commands.h"
 #include "coordinator/trial_runner.h"
+#include "common/config/trial_file.h"
+#include "common/transport/keys.h"
+#include "learner/replay.h"
+#include "learner/server.h"
+
+namespace {
+
+copo::Status RunKeygen(const std::string& dir, const std::vector<std::string>& clients) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / copo::transport::kAuthorisedDir, ec);
+  if (ec) return copo::Status::IoError("cannot create " + dir + ": " + ec.message());
+  if (copo::Status s = copo::transport::GenerateKeyPair(dir, "learner"); !s.ok()) return s;
+  for (const auto& c : clients) {
+    if (copo::Status s = copo::transport::GenerateKeyPair(dir, c); !s.ok()) return s;
+    fs::copy_file(fs::path(dir) / (c + ".pub"),
+                  fs::path(dir) / copo::transport::kAuthorisedDir / (c + ".pub"), ec);
+    if (ec) return copo::Status::IoError("cannot authorise " + c + ": " + ec.message());
+  }
+  std::printf("wrote CURVE keys to %s: learner.key/.pub and %zu client pair(s), authorised in %s/%s\n"
+              "copy learner.pub and a client's .key/.pub to each worker machine; keep learner.key on the learner\n",
+              dir.c_str(), clients.size(), dir.c_str(), copo::transport::kAuthorisedDir);
+  return copo::Status::Ok();
+}
+
+copo::Status RunReplay(const std::string& stream, const std::string& trial_path,
+                       const std::string& compare) {
+  auto trial = copo::config::ReadTrialFile(trial_path);
+  if (!trial.ok()) return trial.status();
+  auto r = copo::learner::Replay(trial.value(), stream, [](int64_t it, const auto& s) {
+    std::printf("iteration %lld: %d samples, kl %.5f, policy loss %.4f, lcf mu %.2f deg\n",
+                static_cast<long long>(it), s.samples, s.kl, s.policy_loss, s.lcf_mu * 90);
+  });
+  if (!r.ok()) return r.status();
+  std::printf("replayed %lld iterations, %lld env steps; policy hash %016llx\n",
+              static_cast<long long>(r->iterations), static_cast<long long>(r->env_steps),
+              static_cast<unsigned long long>(r->policy_hash));
+  if (compare.empty()) return copo::Status::Ok();
+  auto ckpt = copo::learner::ReadLatestCheckpoint(compare);
+  if (!ckpt.ok()) return ckpt.status();
+  auto algo = copo::learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
+  if (!algo.ok()) return algo.status();
+  if (copo::Status s = algo.value()->Load(ckpt.value()); !s.ok()) return s;
+  const uint64_t live = copo::learner::PolicyHash(*algo.value());
+  if (live != r->policy_hash)
+    return copo::Status::Invalid("the replay's policy differs from " + compare + "'s checkpoint");
+  std::printf("the replay ends with exactly the learner's policy (%016llx)\n",
+              static_cast<unsigned long long>(live));
+  return copo::Status::Ok();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace copo::coordinator;
@@ -61,6 +114,19 @@ int main(int argc, char** argv) {
   train_cmd->add_flag("--resume", train.resume, "continue the trial in --out");
   train_cmd->add_flag("!--no-picture", train.picture, "skip the final trajectories picture");
 
+  std::string keys_out;
+  std::vector<std::string> clients = {"worker"};
+  CLI::App* keygen_cmd = app.add_subcommand("keygen", "CURVE keys for training across machines");
+  keygen_cmd->add_option("--out", keys_out, "keys directory to create")->required();
+  keygen_cmd->add_option("--client", clients, "client key pairs to make and authorise");
+
+  std::string replay_trial, replay_stream, replay_checkpoint;
+  CLI::App* replay_cmd = app.add_subcommand("replay", "feed a recorded fragment stream to a learner");
+  replay_cmd->add_option("stream", replay_stream, "stream file (copo train --record)")->required();
+  replay_cmd->add_option("--trial", replay_trial, "the trial's params.txtpb")->required();
+  replay_cmd->add_option("--compare", replay_checkpoint,
+                         "a results folder: check the replay ends with its latest checkpoint's policy");
+
   CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks");
   bench_cmd->require_subcommand(1);
   BenchSimOptions bench;
@@ -93,6 +159,8 @@ int main(int argc, char** argv) {
   if (*eval_cmd) status = RunEval(eval);
   else if (*render_cmd) status = RunRender(render);
   else if (*train_cmd) status = RunTrial(train);
+  else if (*keygen_cmd) status = RunKeygen(keys_out, clients);
+  else if (*replay_cmd) status = RunReplay(replay_stream, replay_trial, replay_checkpoint);
   else if (*bench_sim) status = RunBenchSim(bench);
   else if (*bench_learner_cmd) status = RunBenchLearner(bench_learner);
   if (!status.ok()) {

@@ -48,3 +48,6 @@ gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
+
+add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
+         $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
