@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--out", train.out, "results folder")->required();
   train_cmd->add_option("--record", train.record, "tee the fragment stream to this file");
   train_cmd->add_flag("--resume", train.resume, "continue the trial in --out");
+  train_cmd->add_option("--keys", train.keys, "CURVE keys directory (copo keygen)");
   train_cmd->add_flag("!--no-picture", train.picture, "skip the final trajectories picture");
 
   std::string keys_out;

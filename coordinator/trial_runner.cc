@@ -111,6 +111,7 @@ StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt) {
   trial.set_workers(opt.workers);
   trial.set_checkpoint_every(opt.checkpoint_every);
   trial.set_out_dir(fs::absolute(opt.out).lexically_normal().string());
+  if (!opt.keys.empty()) trial.set_keys_dir(fs::absolute(opt.keys).lexically_normal().string());
   trial.set_obs_dim(env.value()->obs_dim());
   trial.set_extra_dim(learner::CriticExtraDim(*a, env.value()->obs_dim()));
   if (trial.extra_dim() < 0) return Status::Invalid("unknown mfpo_critic " + a->mfpo_critic());

@@ -23,6 +23,7 @@ struct TrainOptions {
   int learner_threads = 2;
   std::string out;
   std::string record;      // tee the fragment stream to this file
+  std::string keys;        // CURVE keys directory (copo keygen): encrypt and authenticate
   bool resume = false;
   bool progress = true;    // the live progress line
   bool picture = true;     // trajectories.png of one episode at the end

@@ -77,6 +77,10 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     if (Status s = algo.value()->LoadWeights(in.weights()); !s.ok())
       return Status::Invalid(id + ": the learner's weights do not fit this worker: " + s.message());
     const int64_t version = in.weights().policy_version();
+    if (done_version < 0) {
+      std::printf("%s: acting with weights version %lld\n", id.c_str(), static_cast<long long>(version));
+      std::fflush(stdout);
+    }
 
     for (int done = 0; done < share;) {
       const int span = std::min(trial.fragment_env_steps(), share - done);

@@ -51,3 +51,8 @@ set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
 
 add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
          $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# Learner and workers in separate network namespaces over 10.77.0.0/24 with CURVE; needs
+# root, and skips (77) where the kernel refuses namespaces.
+add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)

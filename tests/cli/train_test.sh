@@ -12,7 +12,7 @@ passed=0; failed=0
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
 common=(--env bottleneck --agents 5 --batch-steps 256 --episode-steps 100
-        --workers 2 --learner-threads 1 --checkpoint-every 1 --no-picture)
+        --learner-threads 1 --checkpoint-every 1 --no-picture)
 rows() { tail -n +2 "$1/progress.csv" 2>/dev/null | grep -c .; }
 col() {  # col DIR NAME: the last row's value of column NAME
   awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
@@ -24,7 +24,7 @@ wait_rows() {  # wait_rows DIR N: until progress.csv has N rows (at most 60 s)
 }
 
 # 1. A short trial fills the results folder and its columns.
-"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/a" > "$work/a.log" 2>&1 \
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 1024 --out "$work/a" > "$work/a.log" 2>&1 \
   && ok "a short trial completes" || bad "short trial: $(tail -3 "$work/a.log")"
 [ "$(rows "$work/a")" -eq 4 ] && ok "4 iterations in progress.csv" || bad "rows: $(rows "$work/a")"
 for c in success_rate efficiency safety episode_reward env_steps_per_s kl; do
@@ -36,26 +36,26 @@ done
 [ "$(grep -c . "$work/a/result.json")" -eq 4 ] && ok "result.json has 4 lines" || bad "result.json"
 
 # 2. Folders are not silently reused.
-"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/a" > "$work/x.log" 2>&1 \
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 1024 --out "$work/a" > "$work/x.log" 2>&1 \
   && bad "a finished folder was overwritten" \
   || { grep -q "already has results" "$work/x.log" && ok "existing results need --resume" \
        || bad "message: $(cat "$work/x.log")"; }
-"$copo" train "${common[@]}" --algo copo --steps 1024 --out "$work/a" --resume > "$work/x.log" 2>&1 \
+"$copo" train "${common[@]}" --workers 2 --algo copo --steps 1024 --out "$work/a" --resume > "$work/x.log" 2>&1 \
   && bad "another trial's folder was reused" \
   || { grep -q "holds another trial" "$work/x.log" && ok "another trial's folder is refused" \
        || bad "message: $(cat "$work/x.log")"; }
-"$copo" train "${common[@]}" --algo ipo --steps 1024 --out "$work/none" --resume > "$work/x.log" 2>&1 \
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 1024 --out "$work/none" --resume > "$work/x.log" 2>&1 \
   && bad "resumed from nothing" \
   || { grep -q "nothing to resume" "$work/x.log" && ok "resume without a trial says so" \
        || bad "message: $(cat "$work/x.log")"; }
 
 # 3. Resume a finished trial with a bigger budget: it continues, iteration 5 follows 4.
-"$copo" train "${common[@]}" --algo ipo --steps 1280 --out "$work/a" --resume > "$work/r.log" 2>&1 \
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 1280 --out "$work/a" --resume > "$work/r.log" 2>&1 \
   && [ "$(rows "$work/a")" -eq 5 ] && [ "$(col "$work/a" iteration)" = 5 ] \
   && ok "resume continues at iteration 5" || bad "resume: $(tail -3 "$work/r.log")"
 
 # 4. A killed worker is restarted and the trial completes.
-"$copo" train "${common[@]}" --algo ipo --steps 3072 --out "$work/b" > "$work/b.log" 2>&1 &
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 3072 --out "$work/b" > "$work/b.log" 2>&1 &
 run=$!
 wait_rows "$work/b" 2 && pkill -9 -f "copo-worker --trial $work/b/params.txtpb.*--index 0"
 wait $run && [ "$(rows "$work/b")" -eq 12 ] && grep -q "worker 0 exited" "$work/b.log" \
@@ -63,7 +63,7 @@ wait $run && [ "$(rows "$work/b")" -eq 12 ] && grep -q "worker 0 exited" "$work/
   || bad "killed worker: $(tail -3 "$work/b.log")"
 
 # 5. A killed learner comes back from its last checkpoint with the same iteration count.
-"$copo" train "${common[@]}" --algo ipo --steps 3072 --out "$work/c" > "$work/c.log" 2>&1 &
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 3072 --out "$work/c" > "$work/c.log" 2>&1 &
 run=$!
 wait_rows "$work/c" 3 && pkill -9 -f "copo-learner --trial $work/c/params.txtpb"
 if wait $run; then
@@ -76,7 +76,7 @@ fi
 
 # 6. Random bytes, empty and multi-part frames at the learner's fragment socket: dropped
 #    and counted, the learner keeps going.
-"$copo" train "${common[@]}" --algo ipo --steps 2048 --out "$work/d" > "$work/d.log" 2>&1 &
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 2048 --out "$work/d" > "$work/d.log" 2>&1 &
 run=$!
 wait_rows "$work/d" 1
 ep=$(awk '$1 == "fragments" { print $2 }' "$work/d/learner.endpoints")
@@ -111,6 +111,28 @@ printf 'env { scenario: "bottleneck" }\nworkerz: 3\n' > "$work/typo.txtpb"
 "$bin/copo-learner" --trial "$work/typo.txtpb" > "$work/t.log" 2>&1
 grep -q "typo.txtpb:2" "$work/t.log" && grep -q "workerz" "$work/t.log" \
   && ok "an unknown key names the key and the file" || bad "typo: $(cat "$work/t.log")"
+
+# 9. With CURVE keys the trial runs encrypted; a worker with a key the learner does not
+#    know gets no weights and sends nothing that counts.
+"$copo" keygen --out "$work/keys" > /dev/null && "$copo" keygen --out "$work/other" > /dev/null \
+  && ok "keygen writes key pairs" || bad "keygen"
+"$copo" train "${common[@]}" --workers 2 --algo ipo --steps 512 --out "$work/e" --keys "$work/keys" > "$work/e.log" 2>&1 \
+  && [ "$(rows "$work/e")" -eq 2 ] && grep -q CURVE "$work/e/logs/learner.log" \
+  && ok "a trial with CURVE keys completes" || bad "CURVE trial: $(tail -3 "$work/e.log")"
+"$copo" train "${common[@]}" --algo ipo --steps 512 --workers 1 --out "$work/f" --keys "$work/keys" > "$work/f.log" 2>&1 &
+run=$!
+for _ in $(seq 100); do [ -s "$work/f/learner.endpoints" ] && break; sleep 0.1; done
+mkdir -p "$work/intruder"
+cp "$work/other/worker.key" "$work/other/worker.pub" "$work/intruder/"
+cp "$work/keys/learner.pub" "$work/intruder/"
+timeout 5 "$bin/copo-worker" --trial "$work/f/params.txtpb" --endpoints "$work/f/learner.endpoints" \
+  --index 7 --keys "$work/intruder" > "$work/i.log" 2>&1
+wait $run
+if grep -q "acting with weights" "$work/f/logs/worker_0.log" && ! grep -q "acting with weights" "$work/i.log"; then
+  ok "a worker without an authorised key gets no weights"
+else
+  bad "intruder: $(cat "$work/i.log")"
+fi
 
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]
