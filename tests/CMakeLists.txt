@@ -56,3 +56,7 @@ add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_tes
 # root, and skips (77) where the kernel refuses namespaces.
 add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+add_executable(learner_server_test learner/server_test.cc)
+target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)
+gtest_discover_tests(learner_server_test DISCOVERY_TIMEOUT 60)
