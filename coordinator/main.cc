@@ -8,6 +8,7 @@
 #include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
 #include "coordinator/commands.h"
+#include "coordinator/sweep.h"
 #include "coordinator/trial_runner.h"
 #include "common/config/trial_file.h"
 #include "common/transport/keys.h"
@@ -115,6 +116,13 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--keys", train.keys, "CURVE keys directory (copo keygen)");
   train_cmd->add_flag("!--no-picture", train.picture, "skip the final trajectories picture");
 
+  std::string sweep_file;
+  bool sweep_dry = false, sweep_resume = false;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "a grid of trials from a YAML file");
+  sweep_cmd->add_option("file", sweep_file, "sweep file (.yaml)")->required();
+  sweep_cmd->add_flag("--dry-run", sweep_dry, "list the trials and stop");
+  sweep_cmd->add_flag("--resume", sweep_resume, "continue unfinished trials, skip finished ones");
+
   std::string keys_out;
   std::vector<std::string> clients = {"worker"};
   CLI::App* keygen_cmd = app.add_subcommand("keygen", "CURVE keys for training across machines");
@@ -160,6 +168,7 @@ int main(int argc, char** argv) {
   if (*eval_cmd) status = RunEval(eval);
   else if (*render_cmd) status = RunRender(render);
   else if (*train_cmd) status = RunTrial(train);
+  else if (*sweep_cmd) status = RunSweep(sweep_file, sweep_dry, sweep_resume);
   else if (*keygen_cmd) status = RunKeygen(keys_out, clients);
   else if (*replay_cmd) status = RunReplay(replay_stream, replay_trial, replay_checkpoint);
   else if (*bench_sim) status = RunBenchSim(bench);

@@ -134,5 +134,32 @@ else
   bad "intruder: $(cat "$work/i.log")"
 fi
 
+# 10. A sweep: the grid, a dry run, concurrency, resume skipping finished trials, bad keys.
+cat > "$work/grid.yaml" <<'YAML'
+name: tiny
+algorithms: [ipo, copo]
+scenarios: [bottleneck]
+seeds: [0, 1]
+steps: 256
+concurrent: 2
+workers: 1
+agents: 3
+batch_steps: 128
+episode_steps: 60
+learner_threads: 1
+out: grid
+YAML
+n=$("$copo" sweep "$work/grid.yaml" --dry-run | grep -c "steps, 1 workers")
+[ "$n" -eq 4 ] && ok "the dry run lists 4 trials" || bad "dry run listed $n"
+"$copo" sweep "$work/grid.yaml" > "$work/s.log" 2>&1 && [ -s "$work/grid/bottleneck/copo/seed_1/progress.csv" ] \
+  && ok "a sweep of 4 trials completes" || bad "sweep: $(tail -3 "$work/s.log")"
+"$copo" sweep "$work/grid.yaml" --resume > "$work/s2.log" 2>&1 && [ "$(grep -c "already done" "$work/s2.log")" -eq 4 ] \
+  && ok "a resumed sweep skips finished trials" || bad "sweep resume: $(tail -3 "$work/s2.log")"
+printf 'algorithms: [ipo]\nscenarios: [bottleneck]\nseeds: [0]\nout: x\nstepz: 5\n' > "$work/bad.yaml"
+"$copo" sweep "$work/bad.yaml" --dry-run > "$work/b2.log" 2>&1 \
+  && bad "a bad sweep file was accepted" \
+  || { grep -q "bad.yaml: unknown key 'stepz' (line 5)" "$work/b2.log" && ok "a sweep file's unknown key is named" \
+       || bad "bad key: $(cat "$work/b2.log")"; }
+
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

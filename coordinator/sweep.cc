@@ -1,0 +1,204 @@
+#include "coordinator/sweep.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "coordinator/process.h"
+#include "learner/algorithm.h"
+#include "sim/scenario.h"
+
+namespace copo::coordinator {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The last env_steps value of a trial's progress.csv (0 when none).
+int64_t StepsDone(const fs::path& out) {
+  std::ifstream f(out / "progress.csv");
+  std::string line, last;
+  std::getline(f, line);
+  while (std::getline(f, line))
+    if (!line.empty()) last = line;
+  if (last.empty()) return 0;
+  const size_t comma = last.find(',');
+  return comma == std::string::npos ? 0 : std::atoll(last.c_str() + comma + 1);
+}
+
+}  // namespace
+
+StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return Status::Invalid(path + ": " + e.what());
+  }
+  if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
+  static const std::set<std::string> kKeys = {
+      "name",   "algorithms", "scenarios",     "seeds",         "steps",           "concurrent",
+      "workers", "out",       "agents",        "batch_steps",   "episode_steps",   "checkpoint_every",
+      "learner_threads"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (!kKeys.count(key))
+      return Status::Invalid(path + ": unknown key '" + key + "' (line " +
+                             std::to_string(kv.first.Mark().line + 1) + ")");
+  }
+  auto list = [&](const char* key, std::vector<std::string>* out) -> Status {
+    const YAML::Node n = root[key];
+    if (!n || !n.IsSequence() || n.size() == 0)
+      return Status::Invalid(path + ": '" + key + "' must be a non-empty list");
+    for (const auto& v : n) out->push_back(v.as<std::string>());
+    return Status::Ok();
+  };
+  auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t* out) -> Status {
+    const YAML::Node n = root[key];
+    if (!n) return Status::Ok();
+    try {
+      *out = n.as<int64_t>();
+    } catch (const YAML::Exception&) {
+      return Status::Invalid(path + ": '" + key + "' must be an integer");
+    }
+    if (*out < lo || *out > hi)
+      return Status::Invalid(path + ": '" + key + "' = " + std::to_string(*out) + " is out of range " +
+                             std::to_string(lo) + " .. " + std::to_string(hi));
+    return Status::Ok();
+  };
+  SweepPlan plan;
+  std::vector<std::string> algorithms, scenarios, seeds;
+  for (Status s : {list("algorithms", &algorithms), list("scenarios", &scenarios), list("seeds", &seeds)})
+    if (!s.ok()) return s;
+  for (const auto& a : algorithms)
+    if (auto t = learner::TraitsOf(a); !t.ok()) return Status::Invalid(path + ": " + t.status().message());
+  const auto names = sim::ScenarioNames();
+  for (const auto& s : scenarios)
+    if (std::find(names.begin(), names.end(), s) == names.end())
+      return Status::Invalid(path + ": unknown scenario '" + s + "'");
+  int64_t steps = 1000000, concurrent = 1, workers = 2, agents = 0, batch = 1024, episode = 0,
+          every = 10, threads = 2;
+  for (Status s : {integer("steps", 1, int64_t{1} << 40, &steps), integer("concurrent", 1, 64, &concurrent),
+                   integer("workers", 1, 64, &workers), integer("agents", 0, 1000, &agents),
+                   integer("batch_steps", 16, 1000000, &batch),
+                   integer("episode_steps", 0, 100000, &episode),
+                   integer("checkpoint_every", 1, 100000, &every),
+                   integer("learner_threads", 1, 2, &threads)})
+    if (!s.ok()) return s;
+  if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
+  const fs::path base = fs::path(path).parent_path() / root["out"].as<std::string>();
+  plan.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
+  plan.concurrent = static_cast<int>(concurrent);
+  for (const auto& scenario : scenarios)
+    for (const auto& algo : algorithms)
+      for (const auto& seed : seeds) {
+        TrainOptions t;
+        t.scenario = scenario;
+        t.algorithm = algo;
+        try {
+          t.seed = YAML::Node(seed).as<uint64_t>();
+        } catch (const YAML::Exception&) {
+          return Status::Invalid(path + ": seed '" + seed + "' is not a non-negative integer");
+        }
+        t.steps = steps;
+        t.workers = static_cast<int>(workers);
+        t.agents = static_cast<int>(agents);
+        t.batch_steps = static_cast<int>(batch);
+        t.episode_steps = static_cast<int>(episode);
+        t.checkpoint_every = static_cast<int>(every);
+        t.learner_threads = static_cast<int>(threads);
+        t.out = (base / scenario / algo / ("seed_" + seed)).lexically_normal().string();
+        t.label = scenario + "/" + algo + "/" + seed;
+        plan.trials.push_back(t);
+      }
+  return plan;
+}
+
+Status RunSweep(const std::string& path, bool dry_run, bool resume) {
+  auto plan = ReadSweepFile(path);
+  if (!plan.ok()) return plan.status();
+  std::printf("sweep %s: %zu trials, %d at once\n", plan->name.c_str(), plan->trials.size(),
+              plan->concurrent);
+  for (const auto& t : plan->trials)
+    std::printf("  %-36s %lld steps, %d workers -> %s\n", t.label.c_str(),
+                static_cast<long long>(t.steps), t.workers, t.out.c_str());
+  if (dry_run) return Status::Ok();
+
+  const std::string copo = ExecutableDir() + "/copo";
+  struct Running {
+    pid_t pid;
+    size_t trial;
+  };
+  std::vector<Running> running;
+  size_t next = 0;
+  int failures = 0;
+  auto launch = [&](size_t i) -> Status {
+    const TrainOptions& t = plan->trials[i];
+    std::error_code ec;
+    fs::create_directories(t.out, ec);
+    const bool started = fs::exists(fs::path(t.out) / "params.txtpb");
+    if (started && !resume)
+      return Status::Invalid("trial folder " + t.out + " already has results; use --resume");
+    std::vector<std::string> argv = {copo, "train", "--env", t.scenario, "--algo", t.algorithm,
+                                     "--seed", std::to_string(t.seed), "--steps", std::to_string(t.steps),
+                                     "--workers", std::to_string(t.workers), "--agents", std::to_string(t.agents),
+                                     "--batch-steps", std::to_string(t.batch_steps),
+                                     "--episode-steps", std::to_string(t.episode_steps),
+                                     "--checkpoint-every", std::to_string(t.checkpoint_every),
+                                     "--learner-threads", std::to_string(t.learner_threads),
+                                     "--out", t.out};
+    if (started) argv.push_back("--resume");
+    auto pid = Spawn(argv, (fs::path(t.out) / "train.log").string());
+    if (!pid.ok()) return pid.status();
+    running.push_back({pid.value(), i});
+    return Status::Ok();
+  };
+  auto last_print = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  while (next < plan->trials.size() || !running.empty()) {
+    while (next < plan->trials.size() && static_cast<int>(running.size()) < plan->concurrent) {
+      const TrainOptions& t = plan->trials[next];
+      if (resume && StepsDone(t.out) >= t.steps) {
+        std::printf("  %s: already done\n", t.label.c_str());
+        ++next;
+        continue;
+      }
+      if (Status s = launch(next++); !s.ok()) return s;
+    }
+    for (size_t k = 0; k < running.size();) {
+      int code;
+      if (Exited(running[k].pid, &code)) {
+        const TrainOptions& t = plan->trials[running[k].trial];
+        if (code != 0) {
+          ++failures;
+          std::printf("  %s: FAILED (exit %d): %s\n", t.label.c_str(), code,
+                      Tail((fs::path(t.out) / "train.log").string(), 2).c_str());
+        } else {
+          std::printf("  %s: done\n", t.label.c_str());
+        }
+        running.erase(running.begin() + k);
+      } else {
+        ++k;
+      }
+    }
+    // One progress line per running trial, every few seconds.
+    if (std::chrono::steady_clock::now() - last_print > std::chrono::seconds(10)) {
+      for (const auto& r : running) {
+        const TrainOptions& t = plan->trials[r.trial];
+        std::printf("  %s: %lld / %lld env steps\n", t.label.c_str(),
+                    static_cast<long long>(StepsDone(t.out)), static_cast<long long>(t.steps));
+      }
+      std::fflush(stdout);
+      last_print = std::chrono::steady_clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  if (failures) return Status::Invalid(std::to_string(failures) + " trial(s) failed; see their train.log");
+  std::printf("sweep %s: all %zu trials done\n", plan->name.c_str(), plan->trials.size());
+  return Status::Ok();
+}
+
+}  // namespace copo::coordinator

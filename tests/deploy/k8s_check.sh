@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# Checks deploy/k8s without a cluster:
+#   1. every manifest parses as YAML and its references hold together (selectors match
+#      the pod labels, mounts name volumes, named ports exist, ConfigMaps / Secrets /
+#      claims are defined or documented, only flags the role executables have);
+#   2. the pod scripts pass `sh -n` (the image's /bin/sh is dash) and the worker index
+#      comes out as a number;
+#   3. the ConfigMap's trial is accepted by copo-learner, and copo-worker's simulator
+#      agrees with its obs_dim and takes the learner's weights (on loopback, a few seconds,
+#      with out_dir and the keys moved to a temp folder).
+#
+#   k8s_check.sh BIN_DIR
+set -u
+bin="${1:?usage: k8s_check.sh BIN_DIR}"
+here=$(cd "$(dirname "$0")/../../deploy/k8s" && pwd)
+py=/usr/bin/python3
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2> /dev/null; done
+  wait 2> /dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+failed=0
+ok() { echo "ok: $*"; }
+bad() { echo "FAIL: $*"; failed=1; }
+
+# 1 and 2: structure, and the scripts written out for sh -n.
+if $py - "$here" "$work" << 'PY'; then ok "manifests parse and their references hold"; else bad "manifests"; fi
+import glob, os, re, sys, yaml
+here, work = sys.argv[1], sys.argv[2]
+docs = []
+for path in sorted(glob.glob(os.path.join(here, "*.yaml"))):
+    for d in yaml.safe_load_all(open(path)):
+        if d is not None:
+            docs.append((os.path.basename(path), d))
+errors = []
+def need(cond, msg):
+    if not cond:
+        errors.append(msg)
+defined = {(d["kind"], d["metadata"]["name"]) for _, d in docs if "metadata" in d}
+flags = {"copo-learner": {"--trial", "--bind", "--keys", "--record", "--resume"},
+         "copo-worker": {"--trial", "--endpoints", "--fragments", "--weights", "--index", "--keys"}}
+kust = [d for f, d in docs if d.get("kind") == "Kustomization"]
+for k in kust:
+    for r in k["resources"]:
+        need(os.path.exists(os.path.join(here, r)), f"kustomization lists missing {r}")
+    need("keys-secret.example.yaml" not in k["resources"], "kustomization would apply placeholder keys")
+scripts = 0
+for f, d in docs:
+    kind = d["kind"]
+    if kind in ("Deployment", "Job"):
+        spec = d["spec"]
+        pod = spec["template"]
+        if kind == "Deployment":
+            sel = spec["selector"]["matchLabels"]
+            labels = pod["metadata"]["labels"]
+            need(all(labels.get(k) == v for k, v in sel.items()), f"{f}: selector does not match pod labels")
+        vols = {v["name"]: v for v in pod["spec"].get("volumes", [])}
+        for c in pod["spec"]["containers"]:
+            for m in c.get("volumeMounts", []):
+                need(m["name"] in vols, f"{f}: mount {m['name']} has no volume")
+            text = " ".join(c.get("command", []) + c.get("args", [])).replace("\\\n", " ")
+            for exe, allowed in flags.items():
+                for line in re.findall(r"(?:^|\s)" + exe + r"\s[^\n&]*", text, re.M):
+                    for flag in re.findall(r"(?<![\w-])--[a-z-]+", line):
+                        need(flag in allowed, f"{f}: {exe} has no flag {flag}")
+            if c.get("command", [])[:2] == ["/bin/sh", "-c"]:
+                scripts += 1
+                open(os.path.join(work, f"script{scripts}.sh"), "w").write(c["args"][0])
+        for v in vols.values():
+            if "configMap" in v:
+                need(("ConfigMap", v["configMap"]["name"]) in defined, f"{f}: no ConfigMap {v['configMap']['name']}")
+            if "persistentVolumeClaim" in v:
+                n = v["persistentVolumeClaim"]["claimName"]
+                need(("PersistentVolumeClaim", n) in defined, f"{f}: no claim {n}")
+            if "secret" in v:
+                n = v["secret"]["secretName"]
+                need(("Secret", n) in defined, f"{f}: Secret {n} not even in the example")
+                sec = next(d for _, d in docs if d["kind"] == "Secret" and d["metadata"]["name"] == n)
+                for item in v["secret"].get("items", []):
+                    need(item["key"] in sec["stringData"], f"{f}: Secret {n} has no key {item['key']}")
+    if kind == "Service":
+        pods = [p for _, p in docs if p["kind"] == "Deployment" and all(
+            p["spec"]["template"]["metadata"]["labels"].get(k) == v for k, v in d["spec"]["selector"].items())]
+        need(len(pods) == 1, f"{f}: Service {d['metadata']['name']} selects {len(pods)} Deployments")
+        if pods:
+            names = {p["name"] for c in pods[0]["spec"]["template"]["spec"]["containers"] for p in c.get("ports", [])}
+            for p in d["spec"]["ports"]:
+                need(p["targetPort"] in names, f"{f}: targetPort {p['targetPort']} not a container port")
+trial = next(d for _, d in docs if d["kind"] == "ConfigMap" and d["metadata"]["name"] == "copo-trial")
+open(os.path.join(work, "trial.txtpb"), "w").write(trial["data"]["trial.txtpb"])
+workers = next(d for _, d in docs if d["kind"] == "Deployment" and d["metadata"]["name"] == "copo-workers")
+m = re.search(r"^workers: (\d+)$", trial["data"]["trial.txtpb"], re.M)
+need(m and int(m.group(1)) <= workers["spec"]["replicas"], "the trial's workers exceed the replicas")
+need(scripts >= 2, "pod scripts not found")
+for e in errors:
+    print("  " + e)
+sys.exit(1 if errors else 0)
+PY
+for s in "$work"/script*.sh; do
+  sh -n "$s" && ok "$(head -c 60 "$s" | head -1)... passes sh -n" || bad "sh -n $s"
+done
+index=$(POD_NAME=copo-workers-5d8f7c9b6-x2k4q sh -c \
+  'echo ${COPO_WORKER_INDEX:-$(( $(printf %s "$POD_NAME" | cksum | cut -d" " -f1) % 1000000 ))}')
+case "$index" in
+  '' | *[!0-9]*) bad "worker index '$index'" ;;
+  *) ok "a pod name gives worker index $index" ;;
+esac
+
+# 3. The trial itself.
+"$bin/copo" keygen --out "$work/keys" > /dev/null 2>&1 || bad "copo keygen"
+sed -e "s|^out_dir: .*|out_dir: \"$work/out\"|" -e "s|^keys_dir: .*|keys_dir: \"$work/keys\"|" \
+  -e 's|^learner_port: .*|learner_port: 0|' "$work/trial.txtpb" > "$work/local.txtpb"
+timeout -k 5 60 "$bin/copo-learner" --trial "$work/local.txtpb" --bind tcp://127.0.0.1 \
+  > "$work/learner.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 100); do [ -s "$work/out/learner.endpoints" ] && break; sleep 0.1; done
+if grep -q "fragments at" "$work/learner.log"; then
+  ok "copo-learner accepts the ConfigMap's trial"
+  timeout -k 5 60 "$bin/copo-worker" --trial "$work/local.txtpb" \
+    --endpoints "$work/out/learner.endpoints" --index 7 > "$work/worker.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 150); do grep -q "acting with weights" "$work/worker.log" && break; sleep 0.1; done
+  grep -q "acting with weights" "$work/worker.log" \
+    && ok "copo-worker agrees with its obs_dim and takes the weights" \
+    || bad "worker: $(tail -2 "$work/worker.log")"
+else
+  bad "learner: $(tail -2 "$work/learner.log")"
+fi
+[ $failed -eq 0 ] && echo "k8s check passed" || echo "k8s check FAILED"
+exit $failed
