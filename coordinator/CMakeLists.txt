@@ -1,6 +1,6 @@
 # The user-facing `copo` command (later also the trial coordinator process).
 add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc process.cc
-  trial_runner.cc sweep.cc)
+  trial_runner.cc sweep.cc bench_train.cc)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(copo_coordinator PUBLIC copo_worker copo_render copo_learner_service
   copo_config yaml-cpp)

@@ -1,12 +1,14 @@
 // The user-facing `copo` command.
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <unistd.h>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
+#include "coordinator/bench_train.h"
 #include "coordinator/commands.h"
 #include "coordinator/sweep.h"
 #include "coordinator/trial_runner.h"
@@ -153,6 +155,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(512, 10000000));
   bench_learner_cmd->add_flag("--json", bench_learner.json, "print one JSON object");
 
+  BenchTrainOptions bench_train;
+  CLI::App* bench_train_cmd = bench_cmd->add_subcommand("train", "a real training run, end to end");
+  bench_train_cmd->add_option("--env", bench_train.scenario, "scenario name");
+  bench_train_cmd->add_option("--algo", bench_train.algorithm, "algorithm name");
+  bench_train_cmd->add_option("--steps", bench_train.steps, "env steps")->check(CLI::Range(2048, 100000000));
+  bench_train_cmd->add_option("--workers", bench_train.workers, "rollout workers")->check(CLI::Range(1, 64));
+  bench_train_cmd->add_flag("--json", bench_train.json, "print one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -173,6 +183,7 @@ int main(int argc, char** argv) {
   else if (*replay_cmd) status = RunReplay(replay_stream, replay_trial, replay_checkpoint);
   else if (*bench_sim) status = RunBenchSim(bench);
   else if (*bench_learner_cmd) status = RunBenchLearner(bench_learner);
+  else if (*bench_train_cmd) status = RunBenchTrain(bench_train);
   if (!status.ok()) {
     std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
     return 1;
