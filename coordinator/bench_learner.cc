@@ -15,8 +15,9 @@ double Now() {
 }
 
 // Floating-point operations of one update: per sample and pass, a forward costs
-// 2 x multiply-adds, a backward about twice the forward; the LCF step runs the updated
-// policy forward and backward and the old one forward and through a JVP (about 2 forwards).
+// 2 x multiply-adds, a backward about twice the forward; the LCF step runs both policies
+// forward once over the batch, then per epoch the updated one backward (g) and the old one
+// through a JVP (about 2 forwards each).
 double UpdateFlops(const learner::Algorithm& a, int n) {
   const auto& c = a.config();
   const int mb = std::min(c.minibatch_size(), n);
@@ -29,7 +30,7 @@ double UpdateFlops(const learner::Algorithm& a, int n) {
   flops += double(c.sgd_epochs()) * used * 3 * (policy + critics);  // PPO epochs
   if (a.traits().lcf == learner::LcfMode::kLearned) {
     const int lmb = std::min(c.lcf_minibatch_size(), n);
-    flops += double(c.lcf_epochs()) * (n / lmb * lmb) * 6 * policy;
+    flops += 2.0 * n * policy + double(c.lcf_epochs()) * (n / lmb * lmb) * 4 * policy;
   }
   return flops;
 }

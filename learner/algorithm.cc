@@ -394,7 +394,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   // result is the same on one thread or two.
   struct Half {
     std::span<const int> idx;
-    MatrixF in, act;
+    MatrixF act;
     nn::Workspace ws_new, ws_old;
     std::vector<float> g;
     VectorF c;
@@ -412,6 +412,15 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
       fn(1);
     }
   };
+  // Neither policy changes during the LCF epochs, so both run forward once over the whole
+  // batch and the minibatches take their columns (saves 2 of the ~5.5 forward-equivalents
+  // per sample and epoch).
+  nn::Workspace full[2];
+  both([&](int h) { (h == 0 ? policy_ : old_policy).Forward(policy_in, &full[h]); });
+  auto take_columns = [](const nn::Workspace& from, std::span<const int> idx, nn::Workspace* to) {
+    to->activations.resize(from.activations.size());
+    for (size_t l = 0; l < from.activations.size(); ++l) Gather(from.activations[l], idx, &to->activations[l]);
+  };
   double objective_sum = 0;
   int steps = 0;
   for (int epoch = 0; epoch < config_.lcf_epochs(); ++epoch) {
@@ -423,9 +432,9 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
       // g: gradient of the surrogate objective on A_G at the updated policy.
       both([&](int h) {
         Half& w = halves[h];
-        Gather(policy_in, w.idx, &w.in);
         Gather(actions, w.idx, &w.act);
-        const MatrixF& head_new = policy_.Forward(w.in, &w.ws_new);
+        take_columns(full[0], w.idx, &w.ws_new);
+        const MatrixF& head_new = w.ws_new.activations.back();
         const VectorF logp_new = nn::GaussianLogProb(head_new, w.act);
         MatrixF d_head = nn::GaussianLogProbGrad(head_new, w.act);
         for (int j = 0; j < static_cast<int>(w.idx.size()); ++j) {
@@ -443,7 +452,8 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
       // c_i: the directional derivative of log pi_old(a_i | s_i) along g.
       both([&](int h) {
         Half& w = halves[h];
-        const MatrixF& head_old = old_policy.Forward(w.in, &w.ws_old);
+        take_columns(full[1], w.idx, &w.ws_old);
+        const MatrixF& head_old = w.ws_old.activations.back();
         const MatrixF tangent = old_policy.Jvp(&w.ws_old, g);
         const MatrixF dlogp_old = nn::GaussianLogProbGrad(head_old, w.act);
         w.c = (dlogp_old.array() * tangent.array()).colwise().sum().transpose();

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/config/trial_file.h"
+#include "common/nn/blas_bench.h"
 #include "learner/server.h"
 
 namespace {
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
     if (!sec.ok()) return fail(sec.status().message());
     opt.security = sec.value();
   }
+  // The update splits its work over its own threads; BLAS threads on top would only
+  // oversubscribe the cores.
+  copo::nn::SetBlasThreads(1);
   copo::transport::Context ctx;
   auto server = copo::learner::LearnerServer::Create(trial.value(), ctx, opt);
   if (!server.ok()) return fail(server.status().message());

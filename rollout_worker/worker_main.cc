@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/config/trial_file.h"
+#include "common/nn/blas_bench.h"
 #include "rollout_worker/worker_service.h"
 
 int main(int argc, char** argv) {
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   std::printf("copo-worker %d: %s, fragments to %s, weights from %s\n", index,
               trial->env().scenario().c_str(), fragments.c_str(), weights.c_str());
   std::fflush(stdout);
+  copo::nn::SetBlasThreads(1);  // one core per worker process
   copo::transport::Context ctx;
   const copo::Status s = copo::worker::RunWorker(ctx, opt);
   if (!s.ok()) {
