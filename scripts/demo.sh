@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Quick start, the main job: installs what is missing, builds, and drives the Roundabout
-# with the heuristic driver; prints the SPEC 3 metrics and writes pictures to out/.
+# Quick start, the main job: installs what is missing, builds, and trains CoPO on the
+# Intersection for a short while (2 rollout workers and a learner on this box), leaving a
+# results folder with progress.csv, checkpoints and a picture of the trained population.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh
-mkdir -p out
-./build/coordinator/copo eval --env roundabout --policy heuristic --episodes 3 --seed 0
-./build/coordinator/copo render --env roundabout --policy heuristic --seed 0 \
-  --out out/roundabout.png --snapshot out/roundabout_snapshot.png --snapshot-step 300 \
-  --video out/roundabout.mp4
+out="results/quickstart-$(date +%Y%m%d-%H%M%S)"
+./build/bin/copo train --env intersection --algo copo --steps "${COPO_DEMO_STEPS:-30720}" \
+  --workers 2 --out "$out"
+echo "results in $out: params.txtpb, progress.csv, result.json, checkpoints/, logs/, trajectories.png"
