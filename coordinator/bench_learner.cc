@@ -26,7 +26,7 @@ double UpdateFlops(const learner::Algorithm& a, int n) {
   double critics = 0;
   for (int k = 0; k < 3; ++k)
     if (a.critic(k)) critics += 2 * a.critic(k)->FlopsPerSample();
-  double flops = n * critics;                                   // values for GAE
+  double flops = n * critics;                                       // values for GAE
   flops += double(c.sgd_epochs()) * used * 3 * (policy + critics);  // PPO epochs
   if (a.traits().lcf == learner::LcfMode::kLearned) {
     const int lmb = std::min(c.lcf_minibatch_size(), n);
@@ -98,8 +98,9 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
     for (const Run& r : runs)
       std::printf("  %d thread%s: %6.2f s per update, %7.0f samples/s, %6.1f GFLOP/s\n", r.threads,
                   r.threads > 1 ? "s" : " ", r.seconds, n / r.seconds, r.gflops);
-    std::printf("  reference: sgemm 256x256 by 256x512 float: %.1f GFLOP/s on 1 thread, %.1f on 2\n",
-                gemm1, gemm2);
+    std::printf(
+        "  reference: sgemm 256x256 by 256x512 float: %.1f GFLOP/s on 1 thread, %.1f on 2\n", gemm1,
+        gemm2);
     std::printf("  the update reaches %.0f %% of 1-thread sgemm; 2 threads are %.2fx faster\n",
                 100 * runs[0].gflops / gemm1, speedup);
     std::printf("  policy inference, 40 agents: %.1f us per call\n", inference_us);

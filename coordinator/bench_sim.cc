@@ -75,10 +75,11 @@ Status RunBenchSim(const BenchSimOptions& opt) {
     std::printf("  time in observation%9.1f %%  (without lidar)\n", 100 * obs_excl_lidar / sum);
     std::printf("  time in the rest   %9.1f %%  (events, rewards, respawn)\n",
                 100 * total.other_s / sum);
-    std::printf("  reference: one Bullet rayTest costs %.0f ns here; our %d-beam lidar costs\n"
-                "    %.0f ns per agent step = %.1f rayTests (%d plain rayTests would cost %.0f ns)\n",
-                ray_ns, static_cast<int>(beams), lidar_ns_per_agent, lidar_ns_per_agent / ray_ns,
-                static_cast<int>(beams), beams * ray_ns);
+    std::printf(
+        "  reference: one Bullet rayTest costs %.0f ns here; our %d-beam lidar costs\n"
+        "    %.0f ns per agent step = %.1f rayTests (%d plain rayTests would cost %.0f ns)\n",
+        ray_ns, static_cast<int>(beams), lidar_ns_per_agent, lidar_ns_per_agent / ray_ns,
+        static_cast<int>(beams), beams * ray_ns);
   }
   return Status::Ok();
 }

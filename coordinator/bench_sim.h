@@ -10,8 +10,8 @@ namespace copo::coordinator {
 
 struct BenchSimOptions {
   std::string scenario = "roundabout";
-  int agents = 0;      // 0: the scenario's default
-  int steps = 3000;    // env steps to time
+  int agents = 0;    // 0: the scenario's default
+  int steps = 3000;  // env steps to time
   bool json = false;
 };
 

@@ -16,7 +16,8 @@ namespace copo::coordinator {
 
 Status RunBenchTrain(const BenchTrainOptions& opt) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("copo_bench_train_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("copo_bench_train_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   TrainOptions t;
   t.scenario = opt.scenario;
@@ -86,8 +87,9 @@ Status RunBenchTrain(const BenchTrainOptions& opt) {
   } else {
     std::printf("bench train: %s on %s, %d workers, %.0f env steps in %d iterations (%.0f s)\n",
                 opt.algorithm.c_str(), opt.scenario.c_str(), opt.workers, last_steps, rows, wall);
-    std::printf("  end to end (after the first iteration): %.0f env steps/s = %.2f h per 1M steps\n",
-                rate, hours_1m);
+    std::printf(
+        "  end to end (after the first iteration): %.0f env steps/s = %.2f h per 1M steps\n", rate,
+        hours_1m);
     std::printf("  time per iteration: sampling %.0f %%, learning %.0f %%, transport %.1f %%\n",
                 100 * sample / total, 100 * learn / total, 100 * transport / total);
     std::printf("  reference: sgemm 256x256 by 256x512 float on 1 thread: %.1f GFLOP/s\n", gemm);

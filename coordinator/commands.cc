@@ -36,8 +36,8 @@ StatusOr<Setup> MakeSetup(const std::string& scenario, int agents, const std::st
   s.env = std::move(env.value());
   s.policy = worker::MakeBuiltinPolicy(policy, *s.env);
   if (!s.policy)
-    return Status::Invalid("unknown policy '" + policy + "'; valid: " +
-                           Join(worker::BuiltinPolicyNames()));
+    return Status::Invalid("unknown policy '" + policy +
+                           "'; valid: " + Join(worker::BuiltinPolicyNames()));
   return s;
 }
 

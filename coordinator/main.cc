@@ -1,19 +1,20 @@
 // The user-facing `copo` command.
-#include <CLI/CLI.hpp>
-#include <filesystem>
 #include <unistd.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "common/config/trial_file.h"
+#include "common/transport/keys.h"
 #include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
 #include "coordinator/bench_train.h"
 #include "coordinator/commands.h"
 #include "coordinator/sweep.h"
 #include "coordinator/trial_runner.h"
-#include "common/config/trial_file.h"
-#include "common/transport/keys.h"
 #include "learner/replay.h"
 #include "learner/server.h"
 
@@ -31,9 +32,11 @@ copo::Status RunKeygen(const std::string& dir, const std::vector<std::string>& c
                   fs::path(dir) / copo::transport::kAuthorisedDir / (c + ".pub"), ec);
     if (ec) return copo::Status::IoError("cannot authorise " + c + ": " + ec.message());
   }
-  std::printf("wrote CURVE keys to %s: learner.key/.pub and %zu client pair(s), authorised in %s/%s\n"
-              "copy learner.pub and a client's .key/.pub to each worker machine; keep learner.key on the learner\n",
-              dir.c_str(), clients.size(), dir.c_str(), copo::transport::kAuthorisedDir);
+  std::printf(
+      "wrote CURVE keys to %s: learner.key/.pub and %zu client pair(s), authorised in %s/%s\n"
+      "copy learner.pub and a client's .key/.pub to each worker machine; keep learner.key on the "
+      "learner\n",
+      dir.c_str(), clients.size(), dir.c_str(), copo::transport::kAuthorisedDir);
   return copo::Status::Ok();
 }
 
@@ -52,7 +55,8 @@ copo::Status RunReplay(const std::string& stream, const std::string& trial_path,
   if (compare.empty()) return copo::Status::Ok();
   auto ckpt = copo::learner::ReadLatestCheckpoint(compare);
   if (!ckpt.ok()) return ckpt.status();
-  auto algo = copo::learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
+  auto algo =
+      copo::learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
   if (!algo.ok()) return algo.status();
   if (copo::Status s = algo.value()->Load(ckpt.value()); !s.ok()) return s;
   const uint64_t live = copo::learner::PolicyHash(*algo.value());
@@ -105,8 +109,9 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--agents", train.agents, "num_agents (0: the scenario's default)");
   train_cmd->add_option("--batch-steps", train.batch_steps, "env steps per train batch")
       ->check(CLI::Range(16, 1000000));
-  train_cmd->add_option("--episode-steps", train.episode_steps,
-                        "cap episodes at this many env steps (0: SPEC's 1000 / 5000)")
+  train_cmd
+      ->add_option("--episode-steps", train.episode_steps,
+                   "cap episodes at this many env steps (0: SPEC's 1000 / 5000)")
       ->check(CLI::Range(0, 100000));
   train_cmd->add_option("--checkpoint-every", train.checkpoint_every, "iterations")
       ->check(CLI::Range(1, 100000));
@@ -132,11 +137,13 @@ int main(int argc, char** argv) {
   keygen_cmd->add_option("--client", clients, "client key pairs to make and authorise");
 
   std::string replay_trial, replay_stream, replay_checkpoint;
-  CLI::App* replay_cmd = app.add_subcommand("replay", "feed a recorded fragment stream to a learner");
+  CLI::App* replay_cmd =
+      app.add_subcommand("replay", "feed a recorded fragment stream to a learner");
   replay_cmd->add_option("stream", replay_stream, "stream file (copo train --record)")->required();
   replay_cmd->add_option("--trial", replay_trial, "the trial's params.txtpb")->required();
-  replay_cmd->add_option("--compare", replay_checkpoint,
-                         "a results folder: check the replay ends with its latest checkpoint's policy");
+  replay_cmd->add_option(
+      "--compare", replay_checkpoint,
+      "a results folder: check the replay ends with its latest checkpoint's policy");
 
   CLI::App* bench_cmd = app.add_subcommand("bench", "benchmarks");
   bench_cmd->require_subcommand(1);
@@ -144,7 +151,8 @@ int main(int argc, char** argv) {
   CLI::App* bench_sim = bench_cmd->add_subcommand("sim", "single-thread simulator throughput");
   bench_sim->add_option("--env", bench.scenario, "scenario name");
   bench_sim->add_option("--agents", bench.agents, "num_agents (0: the scenario's default)");
-  bench_sim->add_option("--steps", bench.steps, "env steps to time")->check(CLI::Range(1, 10000000));
+  bench_sim->add_option("--steps", bench.steps, "env steps to time")
+      ->check(CLI::Range(1, 10000000));
   bench_sim->add_flag("--json", bench.json, "print one JSON object");
 
   BenchLearnerOptions bench_learner;
@@ -159,8 +167,10 @@ int main(int argc, char** argv) {
   CLI::App* bench_train_cmd = bench_cmd->add_subcommand("train", "a real training run, end to end");
   bench_train_cmd->add_option("--env", bench_train.scenario, "scenario name");
   bench_train_cmd->add_option("--algo", bench_train.algorithm, "algorithm name");
-  bench_train_cmd->add_option("--steps", bench_train.steps, "env steps")->check(CLI::Range(2048, 100000000));
-  bench_train_cmd->add_option("--workers", bench_train.workers, "rollout workers")->check(CLI::Range(1, 64));
+  bench_train_cmd->add_option("--steps", bench_train.steps, "env steps")
+      ->check(CLI::Range(2048, 100000000));
+  bench_train_cmd->add_option("--workers", bench_train.workers, "rollout workers")
+      ->check(CLI::Range(1, 64));
   bench_train_cmd->add_flag("--json", bench_train.json, "print one JSON object");
 
   try {
@@ -175,15 +185,24 @@ int main(int argc, char** argv) {
   }
 
   copo::Status status;
-  if (*eval_cmd) status = RunEval(eval);
-  else if (*render_cmd) status = RunRender(render);
-  else if (*train_cmd) status = RunTrial(train);
-  else if (*sweep_cmd) status = RunSweep(sweep_file, sweep_dry, sweep_resume);
-  else if (*keygen_cmd) status = RunKeygen(keys_out, clients);
-  else if (*replay_cmd) status = RunReplay(replay_stream, replay_trial, replay_checkpoint);
-  else if (*bench_sim) status = RunBenchSim(bench);
-  else if (*bench_learner_cmd) status = RunBenchLearner(bench_learner);
-  else if (*bench_train_cmd) status = RunBenchTrain(bench_train);
+  if (*eval_cmd)
+    status = RunEval(eval);
+  else if (*render_cmd)
+    status = RunRender(render);
+  else if (*train_cmd)
+    status = RunTrial(train);
+  else if (*sweep_cmd)
+    status = RunSweep(sweep_file, sweep_dry, sweep_resume);
+  else if (*keygen_cmd)
+    status = RunKeygen(keys_out, clients);
+  else if (*replay_cmd)
+    status = RunReplay(replay_stream, replay_trial, replay_checkpoint);
+  else if (*bench_sim)
+    status = RunBenchSim(bench);
+  else if (*bench_learner_cmd)
+    status = RunBenchLearner(bench_learner);
+  else if (*bench_train_cmd)
+    status = RunBenchTrain(bench_train);
   if (!status.ok()) {
     std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
     return 1;

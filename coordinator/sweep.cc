@@ -40,10 +40,11 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
     return Status::Invalid(path + ": " + e.what());
   }
   if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
-  static const std::set<std::string> kKeys = {
-      "name",   "algorithms", "scenarios",     "seeds",         "steps",           "concurrent",
-      "workers", "out",       "agents",        "batch_steps",   "episode_steps",   "checkpoint_every",
-      "learner_threads"};
+  static const std::set<std::string> kKeys = {"name",           "algorithms",    "scenarios",
+                                              "seeds",          "steps",         "concurrent",
+                                              "workers",        "out",           "agents",
+                                              "batch_steps",    "episode_steps", "checkpoint_every",
+                                              "learner_threads"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!kKeys.count(key))
@@ -66,28 +67,30 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
       return Status::Invalid(path + ": '" + key + "' must be an integer");
     }
     if (*out < lo || *out > hi)
-      return Status::Invalid(path + ": '" + key + "' = " + std::to_string(*out) + " is out of range " +
-                             std::to_string(lo) + " .. " + std::to_string(hi));
+      return Status::Invalid(path + ": '" + key + "' = " + std::to_string(*out) +
+                             " is out of range " + std::to_string(lo) + " .. " +
+                             std::to_string(hi));
     return Status::Ok();
   };
   SweepPlan plan;
   std::vector<std::string> algorithms, scenarios, seeds;
-  for (Status s : {list("algorithms", &algorithms), list("scenarios", &scenarios), list("seeds", &seeds)})
+  for (Status s :
+       {list("algorithms", &algorithms), list("scenarios", &scenarios), list("seeds", &seeds)})
     if (!s.ok()) return s;
   for (const auto& a : algorithms)
-    if (auto t = learner::TraitsOf(a); !t.ok()) return Status::Invalid(path + ": " + t.status().message());
+    if (auto t = learner::TraitsOf(a); !t.ok())
+      return Status::Invalid(path + ": " + t.status().message());
   const auto names = sim::ScenarioNames();
   for (const auto& s : scenarios)
     if (std::find(names.begin(), names.end(), s) == names.end())
       return Status::Invalid(path + ": unknown scenario '" + s + "'");
   int64_t steps = 1000000, concurrent = 1, workers = 2, agents = 0, batch = 1024, episode = 0,
           every = 10, threads = 2;
-  for (Status s : {integer("steps", 1, int64_t{1} << 40, &steps), integer("concurrent", 1, 64, &concurrent),
-                   integer("workers", 1, 64, &workers), integer("agents", 0, 1000, &agents),
-                   integer("batch_steps", 16, 1000000, &batch),
-                   integer("episode_steps", 0, 100000, &episode),
-                   integer("checkpoint_every", 1, 100000, &every),
-                   integer("learner_threads", 1, 2, &threads)})
+  for (Status s :
+       {integer("steps", 1, int64_t{1} << 40, &steps), integer("concurrent", 1, 64, &concurrent),
+        integer("workers", 1, 64, &workers), integer("agents", 0, 1000, &agents),
+        integer("batch_steps", 16, 1000000, &batch), integer("episode_steps", 0, 100000, &episode),
+        integer("checkpoint_every", 1, 100000, &every), integer("learner_threads", 1, 2, &threads)})
     if (!s.ok()) return s;
   if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
   const fs::path base = fs::path(path).parent_path() / root["out"].as<std::string>();
@@ -143,14 +146,30 @@ Status RunSweep(const std::string& path, bool dry_run, bool resume) {
     const bool started = fs::exists(fs::path(t.out) / "params.txtpb");
     if (started && !resume)
       return Status::Invalid("trial folder " + t.out + " already has results; use --resume");
-    std::vector<std::string> argv = {copo, "train", "--env", t.scenario, "--algo", t.algorithm,
-                                     "--seed", std::to_string(t.seed), "--steps", std::to_string(t.steps),
-                                     "--workers", std::to_string(t.workers), "--agents", std::to_string(t.agents),
-                                     "--batch-steps", std::to_string(t.batch_steps),
-                                     "--episode-steps", std::to_string(t.episode_steps),
-                                     "--checkpoint-every", std::to_string(t.checkpoint_every),
-                                     "--learner-threads", std::to_string(t.learner_threads),
-                                     "--out", t.out};
+    std::vector<std::string> argv = {copo,
+                                     "train",
+                                     "--env",
+                                     t.scenario,
+                                     "--algo",
+                                     t.algorithm,
+                                     "--seed",
+                                     std::to_string(t.seed),
+                                     "--steps",
+                                     std::to_string(t.steps),
+                                     "--workers",
+                                     std::to_string(t.workers),
+                                     "--agents",
+                                     std::to_string(t.agents),
+                                     "--batch-steps",
+                                     std::to_string(t.batch_steps),
+                                     "--episode-steps",
+                                     std::to_string(t.episode_steps),
+                                     "--checkpoint-every",
+                                     std::to_string(t.checkpoint_every),
+                                     "--learner-threads",
+                                     std::to_string(t.learner_threads),
+                                     "--out",
+                                     t.out};
     if (started) argv.push_back("--resume");
     auto pid = Spawn(argv, (fs::path(t.out) / "train.log").string());
     if (!pid.ok()) return pid.status();
@@ -196,7 +215,8 @@ Status RunSweep(const std::string& path, bool dry_run, bool resume) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  if (failures) return Status::Invalid(std::to_string(failures) + " trial(s) failed; see their train.log");
+  if (failures)
+    return Status::Invalid(std::to_string(failures) + " trial(s) failed; see their train.log");
   std::printf("sweep %s: all %zu trials done\n", plan->name.c_str(), plan->trials.size());
   return Status::Ok();
 }

@@ -53,9 +53,12 @@ std::string Field(const std::vector<std::pair<std::string, std::string>>& row, c
 
 std::string Duration(double s) {
   char buf[32];
-  if (s < 120) std::snprintf(buf, sizeof(buf), "%.0fs", s);
-  else if (s < 7200) std::snprintf(buf, sizeof(buf), "%.0fm", s / 60);
-  else std::snprintf(buf, sizeof(buf), "%.1fh", s / 3600);
+  if (s < 120)
+    std::snprintf(buf, sizeof(buf), "%.0fs", s);
+  else if (s < 7200)
+    std::snprintf(buf, sizeof(buf), "%.0fm", s / 60);
+  else
+    std::snprintf(buf, sizeof(buf), "%.1fh", s / 3600);
   return buf;
 }
 
@@ -136,8 +139,9 @@ Status RunTrial(const TrainOptions& opt) {
       return Status::Invalid("results folder " + out.string() +
                              " holds another trial (its params.txtpb differs); use another --out");
     if (!opt.resume)
-      return Status::Invalid("results folder " + out.string() +
-                             " already has results; add --resume to continue, or use another --out");
+      return Status::Invalid(
+          "results folder " + out.string() +
+          " already has results; add --resume to continue, or use another --out");
   } else if (opt.resume) {
     return Status::NotFound("nothing to resume: " + params.string() + " is missing");
   }
@@ -214,8 +218,9 @@ Status RunTrial(const TrainOptions& opt) {
                                  " times; see " + (out / "logs" / "learner.log").string());
         break;
       }
-      std::fprintf(stderr, "\ncopo train: the learner exited (%d); restarting it from its last checkpoint\n",
-                   code);
+      std::fprintf(
+          stderr, "\ncopo train: the learner exited (%d); restarting it from its last checkpoint\n",
+          code);
       stop_workers();
       resume_learner = fs::exists(out / "checkpoints" / "latest");
       if (Status s = start_learner(); !s.ok()) {
@@ -231,8 +236,9 @@ Status RunTrial(const TrainOptions& opt) {
         workers[i] = -1;
         if (code == 3) {
           // Refused (wrong observation size or schema): restarting would not help.
-          result = Status::Invalid("worker " + std::to_string(i) + " was refused: " +
-                                   Tail((out / "logs" / ("worker_" + std::to_string(i) + ".log")).string(), 1));
+          result = Status::Invalid(
+              "worker " + std::to_string(i) + " was refused: " +
+              Tail((out / "logs" / ("worker_" + std::to_string(i) + ".log")).string(), 1));
           break;
         }
         if (code != 0 && ++worker_restarts <= 50) {
@@ -253,8 +259,9 @@ Status RunTrial(const TrainOptions& opt) {
         std::printf("%s%s%s iter %s  steps %.0f/%lld  success %s  %.0f steps/s  ETA %s   %s",
                     tty ? "\r" : "", opt.label.c_str(), opt.label.empty() ? "" : ":",
                     Field(row, "iteration").c_str(), steps,
-                    static_cast<long long>(trial.total_env_steps()), sr.empty() ? "-" : sr.substr(0, 5).c_str(),
-                    rate, Duration(eta).c_str(), tty ? "" : "\n");
+                    static_cast<long long>(trial.total_env_steps()),
+                    sr.empty() ? "-" : sr.substr(0, 5).c_str(), rate, Duration(eta).c_str(),
+                    tty ? "" : "\n");
         std::fflush(stdout);
       }
       last_print = now;

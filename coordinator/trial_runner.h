@@ -22,12 +22,12 @@ struct TrainOptions {
   int checkpoint_every = 10;
   int learner_threads = 2;
   std::string out;
-  std::string record;      // tee the fragment stream to this file
-  std::string keys;        // CURVE keys directory (copo keygen): encrypt and authenticate
+  std::string record;  // tee the fragment stream to this file
+  std::string keys;    // CURVE keys directory (copo keygen): encrypt and authenticate
   bool resume = false;
-  bool progress = true;    // the live progress line
-  bool picture = true;     // trajectories.png of one episode at the end
-  std::string label;       // shown in the progress line (sweeps)
+  bool progress = true;  // the live progress line
+  bool picture = true;   // trajectories.png of one episode at the end
+  std::string label;     // shown in the progress line (sweeps)
 };
 
 // The resolved trial for these options (obs_dim and extras from the scenario).

@@ -118,7 +118,8 @@ StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmCon
   a->rng_.Seed(config.seed());
   a->shuffle_rng_.Seed(config.seed() ^ 0x5b0ff1eULL);
   a->lcf_rng_.Seed(config.seed() ^ 0x1cf1cfULL);
-  if (a->traits_.lcf != LcfMode::kNone && !config.lcf_in_observation()) a->traits_.lcf_in_obs = false;
+  if (a->traits_.lcf != LcfMode::kNone && !config.lcf_in_observation())
+    a->traits_.lcf_in_obs = false;
   if (a->traits_.lcf == LcfMode::kLearned && !config.lcf_meta_update()) a->meta_update_ = false;
   const int lcf_in = a->traits_.lcf_in_obs ? 1 : 0;
   std::vector<int> hidden(config.hidden_layers(), config.hidden_units());
@@ -151,10 +152,14 @@ StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmCon
 
 double Algorithm::DrawLcf(Rng& rng) const {
   switch (traits_.lcf) {
-    case LcfMode::kNone: return 0.0;
-    case LcfMode::kLearned: return lcf_.Draw(rng);
-    case LcfMode::kFixed: return LcfDistribution::FromMuSigma(0.0, 0.1).Draw(rng);
-    case LcfMode::kUniform: return rng.Uniform();
+    case LcfMode::kNone:
+      return 0.0;
+    case LcfMode::kLearned:
+      return lcf_.Draw(rng);
+    case LcfMode::kFixed:
+      return LcfDistribution::FromMuSigma(0.0, 0.1).Draw(rng);
+    case LcfMode::kUniform:
+      return rng.Uniform();
   }
   return 0.0;
 }
@@ -177,7 +182,8 @@ void Algorithm::BuildInputs(const TrainBatch& b, MatrixF* policy_in, MatrixF* cr
     if (lcf_in) (*bootstrap_in)(obs_dim_, f) = (b.lcf[b.fragment_begin[f + 1] - 1] + 1.0f) / 2;
   }
   if (extra_dim_)
-    bootstrap_in->bottomRows(extra_dim_) = nn::ConstMapF(b.bootstrap_extra.data(), extra_dim_, frags);
+    bootstrap_in->bottomRows(extra_dim_) =
+        nn::ConstMapF(b.bootstrap_extra.data(), extra_dim_, frags);
 }
 
 void Algorithm::PolicyHeads(std::span<const float> obs, std::span<const float> lcf, int n,
@@ -200,8 +206,9 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   if (batch.obs_dim != obs_dim_ || batch.act_dim != act_dim_ || batch.extra_dim != extra_dim_) {
     ++rejected_;
     return Status::Invalid("batch shape (obs " + std::to_string(batch.obs_dim) + ", extras " +
-                           std::to_string(batch.extra_dim) + ") does not match the algorithm (obs " +
-                           std::to_string(obs_dim_) + ", extras " + std::to_string(extra_dim_) + ")");
+                           std::to_string(batch.extra_dim) +
+                           ") does not match the algorithm (obs " + std::to_string(obs_dim_) +
+                           ", extras " + std::to_string(extra_dim_) + ")");
   }
   const int n = batch.size();
   UpdateStats stats;
@@ -222,11 +229,11 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     values[k].assign(v.data(), v.data() + n);
     // The global value of CoPO is discounted with gamma 1; as the single critic of the
     // IPO-on-global ablation it keeps IPO's gamma.
-    const float gamma = (k == 2 && traits_.objective == Objective::kGlobal) ? config_.gamma()
-                                                                            : gammas[k];
-    GaeResult g = ComputeGae(*rewards[k], values[k], batch.terminated, batch.fragment_begin,
-                             std::span<const float>(vb.data(), vb.size()), gamma,
-                             config_.gae_lambda());
+    const float gamma =
+        (k == 2 && traits_.objective == Objective::kGlobal) ? config_.gamma() : gammas[k];
+    GaeResult g =
+        ComputeGae(*rewards[k], values[k], batch.terminated, batch.fragment_begin,
+                   std::span<const float>(vb.data(), vb.size()), gamma, config_.gae_lambda());
     adv[k] = std::move(g.advantages);
     returns[k] = std::move(g.returns);
   }
@@ -234,9 +241,15 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   // The advantage PPO maximises.
   std::vector<float> a_policy;
   switch (traits_.objective) {
-    case Objective::kIndividual: a_policy = adv[0]; break;
-    case Objective::kNeighbour: a_policy = adv[1]; break;
-    case Objective::kGlobal: a_policy = adv[2]; break;
+    case Objective::kIndividual:
+      a_policy = adv[0];
+      break;
+    case Objective::kNeighbour:
+      a_policy = adv[1];
+      break;
+    case Objective::kGlobal:
+      a_policy = adv[2];
+      break;
     case Objective::kCoordinated:
       // A_C = cos(phi pi/2) A_I + sin(phi pi/2) A_N, each agent its own phi (SPEC 2.3).
       a_policy.resize(n);
@@ -318,8 +331,10 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   auto run_tasks = [&](int parity, std::span<const int> idx, bool last_epoch) {
     for (size_t t = 0; t < tasks.size(); ++t) {
       if (two_threads && static_cast<int>(t % 2) != parity) continue;
-      if (tasks[t] == 0) update_policy(idx, last_epoch);
-      else update_critic(tasks[t] - 1, idx, last_epoch);
+      if (tasks[t] == 0)
+        update_policy(idx, last_epoch);
+      else
+        update_critic(tasks[t] - 1, idx, last_epoch);
     }
   };
 
@@ -344,11 +359,14 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   stats.entropy = entropy_sum / batches;
   for (int k = 0; k < 3; ++k) stats.value_loss[k] = vloss_sum[k] / batches;
   // Adaptive KL coefficient (SPEC 2.2).
-  if (stats.kl > 2 * config_.kl_target()) kl_coeff_ *= 1.5;
-  else if (stats.kl < config_.kl_target() / 2) kl_coeff_ *= 0.5;
+  if (stats.kl > 2 * config_.kl_target())
+    kl_coeff_ *= 1.5;
+  else if (stats.kl < config_.kl_target() / 2)
+    kl_coeff_ *= 0.5;
   stats.kl_coeff = kl_coeff_;
 
-  if (traits_.lcf == LcfMode::kLearned && meta_update_) MetaUpdate(batch, policy_in, theta_old, adv[0], adv[1], adv[2], &stats);
+  if (traits_.lcf == LcfMode::kLearned && meta_update_)
+    MetaUpdate(batch, policy_in, theta_old, adv[0], adv[1], adv[2], &stats);
   stats.lcf_mu = lcf_.mu();
   stats.lcf_sigma = lcf_.sigma();
   ++iterations_;
@@ -419,7 +437,8 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   both([&](int h) { (h == 0 ? policy_ : old_policy).Forward(policy_in, &full[h]); });
   auto take_columns = [](const nn::Workspace& from, std::span<const int> idx, nn::Workspace* to) {
     to->activations.resize(from.activations.size());
-    for (size_t l = 0; l < from.activations.size(); ++l) Gather(from.activations[l], idx, &to->activations[l]);
+    for (size_t l = 0; l < from.activations.size(); ++l)
+      Gather(from.activations[l], idx, &to->activations[l]);
   };
   double objective_sum = 0;
   int steps = 0;
@@ -547,16 +566,15 @@ Status Algorithm::Load(const proto::Checkpoint& in) {
                            config_.name() + "'");
   if (in.obs_dim() != obs_dim_ || in.extra_dim() != extra_dim_)
     return Status::Invalid("checkpoint has observation size " + std::to_string(in.obs_dim()) +
-                           " and critic extras " + std::to_string(in.extra_dim()) +
-                           ", expected " + std::to_string(obs_dim_) + " and " +
-                           std::to_string(extra_dim_));
+                           " and critic extras " + std::to_string(in.extra_dim()) + ", expected " +
+                           std::to_string(obs_dim_) + " and " + std::to_string(extra_dim_));
   if (in.critics_size() != 3 || in.critic_optimizers_size() != 3 || in.rng_state_size() != 18)
     return Status::Invalid("checkpoint is incomplete (critics or random state missing)");
   // Into a copy first, so that a bad checkpoint changes nothing.
   Algorithm next = *this;
   if (Status s = nn::FromProto(in.policy(), &next.policy_); !s.ok()) return s;
-  if (Status s = LoadAdam(in.policy_optimizer(), next.policy_.num_params(), "policy",
-                          &next.policy_opt_);
+  if (Status s =
+          LoadAdam(in.policy_optimizer(), next.policy_.num_params(), "policy", &next.policy_opt_);
       !s.ok())
     return s;
   for (int k = 0; k < 3; ++k) {

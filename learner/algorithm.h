@@ -31,7 +31,7 @@ struct AlgorithmTraits {
   std::string name;
   Objective objective = Objective::kIndividual;
   LcfMode lcf = LcfMode::kNone;
-  bool lcf_in_obs = false;       // (phi + 1) / 2 appended to policy and critic inputs
+  bool lcf_in_obs = false;  // (phi + 1) / 2 appended to policy and critic inputs
   bool neighbour_critic = false;
   bool global_critic = false;
   bool mean_field_critic = false;  // MFPO: critic extras

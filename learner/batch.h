@@ -16,24 +16,24 @@ struct TrainBatch {
   int extra_dim = 0;  // critic extras per transition (MFPO neighbour features), may be 0
 
   // Per transition (size() rows).
-  std::vector<float> obs;             // size x obs_dim, the observation the action was taken on
-  std::vector<float> actions;         // size x act_dim, as sampled (before clipping to the env)
-  std::vector<float> behaviour_logp;  // log pi_old(a | s)
-  std::vector<float> behaviour_dist;  // size x 2 act_dim: the behaviour policy's means, log-stds
-  std::vector<float> reward;          // individual reward r_I
+  std::vector<float> obs;               // size x obs_dim, the observation the action was taken on
+  std::vector<float> actions;           // size x act_dim, as sampled (before clipping to the env)
+  std::vector<float> behaviour_logp;    // log pi_old(a | s)
+  std::vector<float> behaviour_dist;    // size x 2 act_dim: the behaviour policy's means, log-stds
+  std::vector<float> reward;            // individual reward r_I
   std::vector<float> reward_neighbour;  // r_N (SPEC 2.3), 0 where not computed
   std::vector<float> reward_global;     // r_G
-  std::vector<uint8_t> terminated;    // the agent ended (success or failure) after this step
-  std::vector<uint8_t> truncated;     // the agent's horizon or the episode cap ended it
-  std::vector<float> lcf;             // the agent's LCF phi in [-1, 1] (0 without one)
-  std::vector<float> critic_extra;    // size x extra_dim
+  std::vector<uint8_t> terminated;      // the agent ended (success or failure) after this step
+  std::vector<uint8_t> truncated;       // the agent's horizon or the episode cap ended it
+  std::vector<float> lcf;               // the agent's LCF phi in [-1, 1] (0 without one)
+  std::vector<float> critic_extra;      // size x extra_dim
 
   // Fragments: transitions fragment_begin[f] .. fragment_begin[f + 1] - 1 are one agent's
   // consecutive steps. A fragment whose last step is not terminated bootstraps from the
   // value of bootstrap_obs[f] (its next observation, SPEC 2.2).
-  std::vector<int> fragment_begin;    // num_fragments + 1 offsets, first 0, last size()
-  std::vector<float> bootstrap_obs;   // num_fragments x obs_dim
-  std::vector<float> bootstrap_extra; // num_fragments x extra_dim
+  std::vector<int> fragment_begin;     // num_fragments + 1 offsets, first 0, last size()
+  std::vector<float> bootstrap_obs;    // num_fragments x obs_dim
+  std::vector<float> bootstrap_extra;  // num_fragments x extra_dim
 
   int size() const { return static_cast<int>(reward.size()); }
   int num_fragments() const { return static_cast<int>(fragment_begin.size()) - 1; }

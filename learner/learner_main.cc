@@ -67,13 +67,14 @@ int main(int argc, char** argv) {
               server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "");
   std::fflush(stdout);
   const copo::Status s = server.value()->Run();
-  std::printf("copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "
-              "dropped messages, %lld refused\n",
-              static_cast<long long>(server.value()->iteration()),
-              static_cast<long long>(server.value()->env_steps()),
-              static_cast<long long>(server.value()->stale_fragments()),
-              static_cast<long long>(server.value()->dropped_messages()),
-              static_cast<long long>(server.value()->refused_fragments()));
+  std::printf(
+      "copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "
+      "dropped messages, %lld refused\n",
+      static_cast<long long>(server.value()->iteration()),
+      static_cast<long long>(server.value()->env_steps()),
+      static_cast<long long>(server.value()->stale_fragments()),
+      static_cast<long long>(server.value()->dropped_messages()),
+      static_cast<long long>(server.value()->refused_fragments()));
   g_server = nullptr;
   if (!s.ok()) return fail(s.message());
   return 0;

@@ -43,8 +43,8 @@ ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
   double loss = 0;
   for (int j = 0; j < n; ++j) {
     const double now = v(0, j), old = v_old[j], target = targets[j];
-    const double clipped = old + std::clamp(now - old, -static_cast<double>(clip),
-                                            static_cast<double>(clip));
+    const double clipped =
+        old + std::clamp(now - old, -static_cast<double>(clip), static_cast<double>(clip));
     const double l1 = (now - target) * (now - target);
     const double l2 = (clipped - target) * (clipped - target);
     loss += std::max(l1, l2);

@@ -22,15 +22,15 @@ PolicyLoss ClippedSurrogateLoss(const nn::MatrixF& head, const nn::MatrixF& acti
                                 double kl_coeff);
 
 struct ValueLoss {
-  double loss = 0;    // mean(max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2))
-  nn::MatrixF d_v;    // d loss / d V, (1 x n)
+  double loss = 0;  // mean(max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2))
+  nn::MatrixF d_v;  // d loss / d V, (1 x n)
 };
 // SPEC 2.2 value clipping.
 ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
                            std::span<const float> targets, float clip);
 
 struct LcfObjective {
-  double objective = 0;  // J_LCF
+  double objective = 0;     // J_LCF
   double d_p = 0, d_q = 0;  // dJ / dp, dJ / dq with mu = tanh(p), sigma = exp(q)
 };
 // SPEC 2.3: J = mean_i c_i A_Phi(i), A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,

@@ -21,7 +21,8 @@ struct ReplayResult {
 // Policy parameters as a 64-bit fingerprint (the same for identical weights).
 uint64_t PolicyHash(const Algorithm& algo);
 
-StatusOr<ReplayResult> Replay(const proto::TrialConfig& trial, const std::string& stream_path,
-                              const std::function<void(int64_t, const UpdateStats&)>& on_update = {});
+StatusOr<ReplayResult> Replay(
+    const proto::TrialConfig& trial, const std::string& stream_path,
+    const std::function<void(int64_t, const UpdateStats&)>& on_update = {});
 
 }  // namespace copo::learner

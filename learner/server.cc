@@ -21,7 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Column names and values come from IterationMetrics' own definition, so the CSV, the
 // JSON lines and the proto cannot drift apart.
@@ -34,14 +36,19 @@ std::string CsvRow(const proto::IterationMetrics& m) {
     const auto* f = d->field(i);
     if (i) out << ',';
     switch (f->cpp_type()) {
-      case google::protobuf::FieldDescriptor::CPPTYPE_INT64: out << r->GetInt64(m, f); break;
-      case google::protobuf::FieldDescriptor::CPPTYPE_INT32: out << r->GetInt32(m, f); break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_INT64:
+        out << r->GetInt64(m, f);
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_INT32:
+        out << r->GetInt32(m, f);
+        break;
       case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE: {
         const double v = r->GetDouble(m, f);
         if (r->HasField(m, f) && std::isfinite(v)) out << v;  // empty: not measured yet
         break;
       }
-      default: break;
+      default:
+        break;
     }
   }
   return out.str();
@@ -64,7 +71,8 @@ Status WriteCheckpoint(const std::string& out_dir, const proto::Checkpoint& ckpt
   std::error_code ec;
   fs::create_directories(dir, ec);
   char name[64];
-  std::snprintf(name, sizeof(name), "checkpoint_%06lld.pb", static_cast<long long>(ckpt.iteration()));
+  std::snprintf(name, sizeof(name), "checkpoint_%06lld.pb",
+                static_cast<long long>(ckpt.iteration()));
   auto write_atomic = [&](const fs::path& path, const std::string& bytes) -> Status {
     const fs::path tmp = path.string() + ".tmp";
     {
@@ -119,8 +127,8 @@ struct LearnerServer::Impl {
       // CL's schedule (SPEC 2.4): the share of agents for episodes that start now.
       proto::Envelope ctl;
       ctl.mutable_control()->set_kind(proto::Control::SET_AGENTS);
-      ctl.mutable_control()->set_agents(CurriculumAgents(trial.env().num_agents(), env_steps,
-                                                         trial.total_env_steps()));
+      ctl.mutable_control()->set_agents(
+          CurriculumAgents(trial.env().num_agents(), env_steps, trial.total_env_steps()));
       return pub->Send(ctl);
     }
     return Status::Ok();
@@ -153,7 +161,8 @@ StatusOr<std::unique_ptr<LearnerServer>> LearnerServer::Create(const proto::Tria
                                                                transport::Context& ctx,
                                                                const ServerOptions& options) {
   if (trial.out_dir().empty()) return Status::Invalid("trial has no out_dir");
-  if (trial.obs_dim() <= 0) return Status::Invalid("trial has no obs_dim (resolve it with copo train)");
+  if (trial.obs_dim() <= 0)
+    return Status::Invalid("trial has no obs_dim (resolve it with copo train)");
   if (trial.train_batch_env_steps() < 1 || trial.total_env_steps() < 1)
     return Status::Invalid("train_batch_env_steps and total_env_steps must be positive");
   auto impl = std::make_unique<Impl>();
@@ -328,10 +337,10 @@ Status LearnerServer::Run() {
     row.set_sample_s(std::max(0.0, sample_s - transport_s));
     row.set_learn_s(learn_s);
     row.set_transport_s(transport_s);
-    row.set_agents(m.algo->traits().name == "cl"
-                       ? CurriculumAgents(m.trial.env().num_agents(), m.env_steps,
-                                          m.trial.total_env_steps())
-                       : m.trial.env().num_agents());
+    row.set_agents(
+        m.algo->traits().name == "cl"
+            ? CurriculumAgents(m.trial.env().num_agents(), m.env_steps, m.trial.total_env_steps())
+            : m.trial.env().num_agents());
     m.progress << CsvRow(row) << '\n' << std::flush;
     std::string json;
     google::protobuf::util::JsonPrintOptions jopt;

@@ -29,7 +29,8 @@ TrainBatch MakeSyntheticBatch(const Algorithm& algo, const SyntheticBatchSpec& s
       b.truncated.push_back(last && !spec.terminate_last);
     }
     b.fragment_begin.push_back(static_cast<int>(b.reward.size()));
-    for (int k = 0; k < b.obs_dim; ++k) b.bootstrap_obs.push_back(static_cast<float>(rng.Uniform()));
+    for (int k = 0; k < b.obs_dim; ++k)
+      b.bootstrap_obs.push_back(static_cast<float>(rng.Uniform()));
     for (int k = 0; k < b.extra_dim; ++k)
       b.bootstrap_extra.push_back(static_cast<float>(rng.Uniform()));
   }

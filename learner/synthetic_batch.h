@@ -15,7 +15,7 @@ struct SyntheticBatchSpec {
   bool terminate_last = true;
   // Rewards of transition t: (r_I, r_N, r_G).
   std::function<void(Rng&, float*, float*, float*)> rewards = [](Rng& rng, float* ri, float* rn,
-                                                                  float* rg) {
+                                                                 float* rg) {
     *ri = static_cast<float>(rng.Normal());
     *rn = static_cast<float>(rng.Normal());
     *rg = static_cast<float>(rng.Normal());
@@ -26,7 +26,6 @@ struct SyntheticBatchSpec {
 // A batch of spec.fragments fragments of spec.length steps: observations (and critic
 // extras) uniform in [0, 1), actions drawn from the algorithm's own policy, rewards from
 // spec.rewards (benchmarks and tests).
-TrainBatch MakeSyntheticBatch(const Algorithm& algo, const SyntheticBatchSpec& spec,
-                              uint64_t seed);
+TrainBatch MakeSyntheticBatch(const Algorithm& algo, const SyntheticBatchSpec& spec, uint64_t seed);
 
 }  // namespace copo::learner

@@ -8,12 +8,23 @@ namespace copo::worker {
 
 void CountEvent(sim::Event e, EpisodeResult* r) {
   switch (e) {
-    case sim::Event::kSuccess: ++r->successes; break;
-    case sim::Event::kCrashVehicle: ++r->crash_vehicle; break;
-    case sim::Event::kCrashObject: ++r->crash_object; break;
-    case sim::Event::kOutOfRoad: ++r->out_of_road; break;
-    case sim::Event::kHorizon: ++r->horizon; break;
-    case sim::Event::kNone: break;
+    case sim::Event::kSuccess:
+      ++r->successes;
+      break;
+    case sim::Event::kCrashVehicle:
+      ++r->crash_vehicle;
+      break;
+    case sim::Event::kCrashObject:
+      ++r->crash_object;
+      break;
+    case sim::Event::kOutOfRoad:
+      ++r->out_of_road;
+      break;
+    case sim::Event::kHorizon:
+      ++r->horizon;
+      break;
+    case sim::Event::kNone:
+      break;
   }
 }
 

@@ -13,10 +13,10 @@ namespace copo::worker {
 
 struct EpisodeResult {
   uint64_t seed = 0;
-  int steps = 0;          // env steps of the episode
-  int agents = 0;         // every agent that took part
+  int steps = 0;   // env steps of the episode
+  int agents = 0;  // every agent that took part
   int successes = 0, crash_vehicle = 0, crash_object = 0, out_of_road = 0, horizon = 0;
-  uint64_t hash = 0;      // of every agent's position, heading, reward and event per step
+  uint64_t hash = 0;  // of every agent's position, heading, reward and event per step
 
   int failures() const { return crash_vehicle + crash_object + out_of_road; }
   double success_rate() const { return agents ? double(successes) / agents : 0.0; }

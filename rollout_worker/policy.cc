@@ -13,9 +13,10 @@ void RandomPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) 
 StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
     const proto::Checkpoint& ckpt, const sim::MultiAgentEnv& env) {
   if (ckpt.obs_dim() != env.obs_dim())
-    return Status::Invalid("checkpoint from scenario '" + ckpt.scenario() + "' has observation size " +
-                           std::to_string(ckpt.obs_dim()) + ", the env '" + env.config().scenario() +
-                           "' has " + std::to_string(env.obs_dim()));
+    return Status::Invalid("checkpoint from scenario '" + ckpt.scenario() +
+                           "' has observation size " + std::to_string(ckpt.obs_dim()) +
+                           ", the env '" + env.config().scenario() + "' has " +
+                           std::to_string(env.obs_dim()));
   auto algo = learner::Algorithm::Create(ckpt.algorithm(), ckpt.obs_dim(), ckpt.extra_dim());
   if (!algo.ok()) return algo.status();
   if (Status s = algo.value()->Load(ckpt); !s.ok()) return s;

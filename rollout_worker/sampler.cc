@@ -143,7 +143,8 @@ SampleResult Sampler::Sample(int env_steps) {
     global = n ? global / n : 0.0;
     pos.resize(n);
     for (int i = 0; i < n; ++i) pos[i] = b.info[i].pos;
-    const std::vector<float> neighbour = NeighbourRewards(pos, b.reward, config_.neighbour_radius_m);
+    const std::vector<float> neighbour =
+        NeighbourRewards(pos, b.reward, config_.neighbour_radius_m);
     for (int i = 0; i < n; ++i) {
       Row row;
       row.id = key_of(acted[i]);
@@ -168,15 +169,26 @@ SampleResult Sampler::Sample(int env_steps) {
       episode_.set_reward_sum(episode_.reward_sum() + b.reward[i]);
       if (b.info[i].event != sim::Event::kNone) {
         final_obs[key_of(acted[i])].assign(b.obs.begin() + static_cast<size_t>(i) * d,
-                                   b.obs.begin() + static_cast<size_t>(i + 1) * d);
+                                           b.obs.begin() + static_cast<size_t>(i + 1) * d);
         lcf_of_.erase(acted[i]);
         switch (b.info[i].event) {
-          case sim::Event::kSuccess: episode_.set_successes(episode_.successes() + 1); break;
-          case sim::Event::kCrashVehicle: episode_.set_crash_vehicle(episode_.crash_vehicle() + 1); break;
-          case sim::Event::kCrashObject: episode_.set_crash_object(episode_.crash_object() + 1); break;
-          case sim::Event::kOutOfRoad: episode_.set_out_of_road(episode_.out_of_road() + 1); break;
-          case sim::Event::kHorizon: episode_.set_horizon(episode_.horizon() + 1); break;
-          case sim::Event::kNone: break;
+          case sim::Event::kSuccess:
+            episode_.set_successes(episode_.successes() + 1);
+            break;
+          case sim::Event::kCrashVehicle:
+            episode_.set_crash_vehicle(episode_.crash_vehicle() + 1);
+            break;
+          case sim::Event::kCrashObject:
+            episode_.set_crash_object(episode_.crash_object() + 1);
+            break;
+          case sim::Event::kOutOfRoad:
+            episode_.set_out_of_road(episode_.out_of_road() + 1);
+            break;
+          case sim::Event::kHorizon:
+            episode_.set_horizon(episode_.horizon() + 1);
+            break;
+          case sim::Event::kNone:
+            break;
         }
       }
     }
@@ -209,7 +221,8 @@ SampleResult Sampler::Sample(int env_steps) {
   for (int64_t id : order) {
     for (int r : by_agent[id]) {
       const Row& row = rows[r];
-      out.obs.insert(out.obs.end(), obs_store.begin() + row.obs_at, obs_store.begin() + row.obs_at + d);
+      out.obs.insert(out.obs.end(), obs_store.begin() + row.obs_at,
+                     obs_store.begin() + row.obs_at + d);
       if (extra_dim_)
         out.critic_extra.insert(out.critic_extra.end(), extra_store.begin() + row.extra_at,
                                 extra_store.begin() + row.extra_at + extra_dim_);

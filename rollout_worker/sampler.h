@@ -71,7 +71,7 @@ class Sampler {
   int64_t episode_count_ = 0;
   int64_t total_steps_ = 0;
   std::unordered_map<sim::AgentId, float> lcf_of_;  // live agents' LCF
-  proto::EpisodeMetrics episode_;                    // the running episode's counts
+  proto::EpisodeMetrics episode_;                   // the running episode's counts
 };
 
 }  // namespace copo::worker

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     while (f >> key >> value) (key == "fragments" ? fragments : weights) = value;
   }
   if (fragments.empty() || weights.empty()) {
-    std::fprintf(stderr, "copo-worker: error: give --endpoints or both --fragments and --weights\n");
+    std::fprintf(stderr,
+                 "copo-worker: error: give --endpoints or both --fragments and --weights\n");
     return 2;
   }
   copo::worker::WorkerOptions opt;

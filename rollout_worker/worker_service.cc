@@ -10,7 +10,9 @@ namespace copo::worker {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 }  // namespace
 
@@ -22,7 +24,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
   if (trial.obs_dim() != 0 && env.value()->obs_dim() != trial.obs_dim())
     return Status::Invalid(id + ": observation size " + std::to_string(env.value()->obs_dim()) +
                            ", the learner expects " + std::to_string(trial.obs_dim()));
-  auto algo = learner::Algorithm::Create(trial.algorithm(), env.value()->obs_dim(), trial.extra_dim());
+  auto algo =
+      learner::Algorithm::Create(trial.algorithm(), env.value()->obs_dim(), trial.extra_dim());
   if (!algo.ok()) return algo.status();
   SamplerConfig sc;
   sc.neighbour_radius_m = trial.env().neighbour_radius_m();
@@ -68,7 +71,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     if (got != transport::Received::kMessage) {
       if (Since(last_heard) > opt.learner_timeout_s)
         return Status::IoError(id + ": no word from the learner at " + opt.weights_endpoint +
-                               " for " + std::to_string(static_cast<int>(opt.learner_timeout_s)) + " s");
+                               " for " + std::to_string(static_cast<int>(opt.learner_timeout_s)) +
+                               " s");
       continue;
     }
     last_heard = Clock::now();
@@ -78,7 +82,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       return Status::Invalid(id + ": the learner's weights do not fit this worker: " + s.message());
     const int64_t version = in.weights().policy_version();
     if (done_version < 0) {
-      std::printf("%s: acting with weights version %lld\n", id.c_str(), static_cast<long long>(version));
+      std::printf("%s: acting with weights version %lld\n", id.c_str(),
+                  static_cast<long long>(version));
       std::fflush(stdout);
     }
 

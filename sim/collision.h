@@ -15,7 +15,7 @@ enum class BodyKind : int { kVehicle = 0, kBooth = 1, kLine = 2, kCurb = 3 };
 struct Contact {
   int vehicle;  // slot of a vehicle
   BodyKind other_kind;
-  int other;    // vehicle slot when other_kind == kVehicle, else a static index
+  int other;  // vehicle slot when other_kind == kVehicle, else a static index
 };
 
 class CollisionWorld {

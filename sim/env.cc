@@ -10,8 +10,8 @@
 namespace copo::sim {
 namespace {
 
-constexpr int kSubsteps = 5;          // SPEC 1.1
-constexpr double kSubstepDt = 0.02;   // s
+constexpr int kSubsteps = 5;         // SPEC 1.1
+constexpr double kSubstepDt = 0.02;  // s
 constexpr double kStepDt = kSubsteps * kSubstepDt;
 constexpr double kSlotSpacing = 8.0;  // SPEC 1.5
 constexpr double kFirstSlot = 4.0;
@@ -37,12 +37,18 @@ std::string JoinNames() {
 
 const char* EventName(Event e) {
   switch (e) {
-    case Event::kNone: return "none";
-    case Event::kSuccess: return "success";
-    case Event::kCrashVehicle: return "crash_vehicle";
-    case Event::kCrashObject: return "crash_object";
-    case Event::kOutOfRoad: return "out_of_road";
-    case Event::kHorizon: return "horizon";
+    case Event::kNone:
+      return "none";
+    case Event::kSuccess:
+      return "success";
+    case Event::kCrashVehicle:
+      return "crash_vehicle";
+    case Event::kCrashObject:
+      return "crash_object";
+    case Event::kOutOfRoad:
+      return "out_of_road";
+    case Event::kHorizon:
+      return "horizon";
   }
   return "?";
 }
@@ -72,9 +78,11 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   if (config.num_agents() < 0)
     return range_error("num_agents", "1 .. " + std::to_string(capacity), agents);
   if (agents > capacity)
-    return Status::Invalid("num_agents = " + std::to_string(agents) + " exceeds the spawn capacity " +
-                           std::to_string(capacity) + " of scenario '" + map->name + "'");
-  const double range = config.lidar_range_m() == 0 ? map->default_lidar_range : config.lidar_range_m();
+    return Status::Invalid("num_agents = " + std::to_string(agents) +
+                           " exceeds the spawn capacity " + std::to_string(capacity) +
+                           " of scenario '" + map->name + "'");
+  const double range =
+      config.lidar_range_m() == 0 ? map->default_lidar_range : config.lidar_range_m();
   if (!(range > 0 && range <= 200)) return range_error("lidar_range_m", "(0, 200]", range);
   if (config.horizon() < 1 || config.horizon() > 100000)
     return range_error("horizon", "1 .. 100000", config.horizon());
@@ -143,7 +151,8 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   env->is_toll_road_.assign(net.num_roads(), 0);
   for (int r : m.rules.toll_roads) env->is_toll_road_[r] = 1;
   env->space_of_road_.assign(net.num_roads(), -1);
-  for (int i = 0; i < static_cast<int>(m.spaces.size()); ++i) env->space_of_road_[m.spaces[i].road] = i;
+  for (int i = 0; i < static_cast<int>(m.spaces.size()); ++i)
+    env->space_of_road_[m.spaces[i].road] = i;
   env->space_owner_.assign(m.spaces.size(), -1);
   env->Reset(0);
   return env;
@@ -154,7 +163,8 @@ void MultiAgentEnv::BuildStatics() {
   // A boundary at lateral offset d of a lane becomes a chain of thin boxes.
   auto add_chain = [&](const Lane& lane, double d, BodyKind kind, double width, double height) {
     const LaneShape& sh = lane.shape;
-    const int n = sh.is_arc() ? std::max(1, static_cast<int>(std::ceil(sh.length() / kSegmentLength))) : 1;
+    const int n =
+        sh.is_arc() ? std::max(1, static_cast<int>(std::ceil(sh.length() / kSegmentLength))) : 1;
     for (int i = 0; i < n; ++i) {
       const Vec2 a = sh.Position(sh.length() * i / n, d);
       const Vec2 b = sh.Position(sh.length() * (i + 1) / n, d);
@@ -166,8 +176,10 @@ void MultiAgentEnv::BuildStatics() {
   const double curb_d = kLaneWidth / 2 + kCurbOffset + kCurbWidth / 2;
   for (const Lane& lane : net.lanes()) {
     if (map_->rules.continuous_lines_are_limits) {
-      if (IsContinuous(lane.left)) add_chain(lane, lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
-      if (IsContinuous(lane.right)) add_chain(lane, -lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+      if (IsContinuous(lane.left))
+        add_chain(lane, lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+      if (IsContinuous(lane.right))
+        add_chain(lane, -lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
     }
     if (lane.curb_left) add_chain(lane, curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
     if (lane.curb_right) add_chain(lane, -curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
@@ -421,8 +433,8 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   // Lidar; the ego's own box is skipped.
   const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
   float* lidar = out + kEgoFeatures + kNavFeatures;
-  CastLidar(st.pos, st.heading, lidar_range_, boxes_, std::span<float>(lidar, config_.lidar_beams()),
-            vi);
+  CastLidar(st.pos, st.heading, lidar_range_, boxes_,
+            std::span<float>(lidar, config_.lidar_beams()), vi);
   if (timing_enabled_) const_cast<Timing&>(timing_).lidar_s += Seconds(t0, Clock::now());
 
   if (map_->extra_obs >= 2) {
@@ -482,9 +494,15 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
           if (vb && !vb->dead) vb->hit_vehicle = true;
           break;
         }
-        case BodyKind::kBooth: va->hit_booth = true; break;
-        case BodyKind::kLine: va->hit_line = true; break;
-        case BodyKind::kCurb: va->hit_curb = true; break;
+        case BodyKind::kBooth:
+          va->hit_booth = true;
+          break;
+        case BodyKind::kLine:
+          va->hit_line = true;
+          break;
+        case BodyKind::kCurb:
+          va->hit_curb = true;
+          break;
       }
     }
   }
@@ -520,15 +538,20 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
     const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&
                          std::fabs(v.ref_d) <= lane.width / 2;
-    const bool out_of_road = v.hit_line || v.hit_curb || v.toll_left_early ||
-                             !net.OnSurface(v.state.pos);
+    const bool out_of_road =
+        v.hit_line || v.hit_curb || v.toll_left_early || !net.OnSurface(v.state.pos);
 
     Event e = Event::kNone;
-    if (v.hit_vehicle) e = Event::kCrashVehicle;
-    else if (v.hit_booth) e = Event::kCrashObject;
-    else if (out_of_road) e = Event::kOutOfRoad;
-    else if (success) e = Event::kSuccess;
-    else if (v.steps >= config_.horizon() || hard_cap) e = Event::kHorizon;
+    if (v.hit_vehicle)
+      e = Event::kCrashVehicle;
+    else if (v.hit_booth)
+      e = Event::kCrashObject;
+    else if (out_of_road)
+      e = Event::kOutOfRoad;
+    else if (success)
+      e = Event::kSuccess;
+    else if (v.steps >= config_.horizon() || hard_cap)
+      e = Event::kHorizon;
 
     double r;
     if (e == Event::kSuccess) {
@@ -574,8 +597,10 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     const Vehicle& v = vehicles_[i];
     const bool gone = (v.event == Event::kSuccess || v.event == Event::kHorizon) ||
                       (v.dead && v.dead_steps_left <= 0);
-    if (gone) ReleaseVehicle(i);
-    else keep.push_back(i);
+    if (gone)
+      ReleaseVehicle(i);
+    else
+      keep.push_back(i);
   }
   // Next agent list: the live vehicles that remain, in their order.
   std::vector<Vehicle> remaining;
@@ -625,8 +650,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   active_ids_ = std::move(next_ids);
   active_index_ = std::move(next_index);
   active_obs_ = std::move(next_obs);
-  done_ = hard_cap || (active_ids_.empty() && (step_ >= config_.respawn_until_step() ||
-                                               !config_.respawn()));
+  done_ = hard_cap ||
+          (active_ids_.empty() && (step_ >= config_.respawn_until_step() || !config_.respawn()));
   // With respawning on, an empty road before the respawn deadline waits for new agents.
   if (timing_enabled_) {
     const auto t_end = Clock::now();

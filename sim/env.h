@@ -26,12 +26,12 @@ using AgentId = int64_t;
 
 // How an agent's life ended (SPEC 1.7).
 enum class Event : uint8_t {
-  kNone = 0,        // still driving
-  kSuccess,         // reached its destination
-  kCrashVehicle,    // touched a live or dead vehicle
-  kCrashObject,     // touched a booth
-  kOutOfRoad,       // left the surface, touched a continuous line or curb, toll rule
-  kHorizon,         // its 1000 steps ran out (truncation, not failure)
+  kNone = 0,      // still driving
+  kSuccess,       // reached its destination
+  kCrashVehicle,  // touched a live or dead vehicle
+  kCrashObject,   // touched a booth
+  kOutOfRoad,     // left the surface, touched a continuous line or curb, toll rule
+  kHorizon,       // its 1000 steps ran out (truncation, not failure)
 };
 const char* EventName(Event e);
 inline bool IsFailure(Event e) {
@@ -43,13 +43,13 @@ struct AgentInfo {
   double heading = 0;
   double speed = 0;  // m/s, signed
   Event event = Event::kNone;
-  int steps = 0;     // env steps the agent has lived
+  int steps = 0;  // env steps the agent has lived
 };
 
 // The outcome of one env step for the agents that acted, agent-major.
 struct StepBatch {
   std::vector<AgentId> ids;
-  std::vector<float> obs;         // ids.size() x obs_dim, the observation after the step
+  std::vector<float> obs;  // ids.size() x obs_dim, the observation after the step
   std::vector<float> reward;
   std::vector<uint8_t> terminated;  // success or failure
   std::vector<uint8_t> truncated;   // horizon, or the episode's hard cap
@@ -63,7 +63,7 @@ struct Vehicle {
   AgentId id = -1;
   int slot = -1;  // collision slot
   VehicleState state;
-  bool dead = false;       // crashed or out of road: an obstacle until removed
+  bool dead = false;  // crashed or out of road: an obstacle until removed
   int dead_steps_left = 0;
   Event event = Event::kNone;
   std::vector<int> route;  // road ids, spawn road to destination
@@ -73,12 +73,12 @@ struct Vehicle {
   int steps = 0;
   float last_action[2] = {0, 0};
   double yaw_rate = 0;
-  int toll_steps = 0;      // env steps inside the toll block
+  int toll_steps = 0;  // env steps inside the toll block
   bool toll_left_early = false;
-  int spawn_road = -1;     // index into ScenarioMap::spawn_roads (-1: placed by hand)
-  int space = -1;          // Parking Lot: reserved destination space
-  int spawn_space = -1;    // Parking Lot: the space it started in
-  Vec2 prev_pos;           // at the start of the current step
+  int spawn_road = -1;   // index into ScenarioMap::spawn_roads (-1: placed by hand)
+  int space = -1;        // Parking Lot: reserved destination space
+  int spawn_space = -1;  // Parking Lot: the space it started in
+  Vec2 prev_pos;         // at the start of the current step
   double prev_heading = 0;
   // Contacts found during the current step's substeps.
   bool hit_vehicle = false, hit_booth = false, hit_line = false, hit_curb = false;
@@ -139,7 +139,7 @@ class MultiAgentEnv {
   struct Slot {
     int road_index;  // into map_->spawn_roads
     int lane;
-    int k;           // slot number along the lane
+    int k;  // slot number along the lane
   };
   void BuildStatics();
   bool SpawnAt(const Slot& slot, bool jitter, bool assign_destination);
@@ -167,8 +167,8 @@ class MultiAgentEnv {
   int obs_dim_ = 0;
   int dead_steps_ = 20;
 
-  std::vector<Slot> slots_;          // every spawn slot
-  std::vector<int> first_slots_;     // respawn points: index into slots_
+  std::vector<Slot> slots_;               // every spawn slot
+  std::vector<int> first_slots_;          // respawn points: index into slots_
   std::vector<std::vector<int>> routes_;  // precomputed routes, indexed by route id
   std::vector<std::vector<std::pair<int, int>>> route_ids_;  // per spawn road: (dest, id)
   // Navigation features of each road (SPEC 1.6), fixed for the map.
@@ -181,18 +181,18 @@ class MultiAgentEnv {
   std::vector<int> space_of_road_;  // Parking Lot: space index of a destination road, or -1
 
   std::vector<Vehicle> vehicles_;
-  std::vector<int> free_slots_;      // collision slots not in use
+  std::vector<int> free_slots_;       // collision slots not in use
   std::vector<AgentId> space_owner_;  // Parking Lot reservations, -1 free
   AgentId next_id_ = 0;
   int step_ = 0;
   bool done_ = false;
 
   std::vector<AgentId> active_ids_;
-  std::vector<int> active_index_;   // vehicles_ index of each active id
+  std::vector<int> active_index_;  // vehicles_ index of each active id
   std::vector<float> active_obs_;
   StepBatch batch_;
-  std::vector<Box2> boxes_;          // lidar-visible boxes, rebuilt per step
-  std::vector<int> box_owner_;       // vehicle index per box, -1 for booths
+  std::vector<Box2> boxes_;     // lidar-visible boxes, rebuilt per step
+  std::vector<int> box_owner_;  // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
   Timing timing_;
   bool timing_enabled_ = false;

@@ -58,8 +58,8 @@ class LaneShape {
 
  private:
   bool is_arc_ = false;
-  Vec2 start_, dir_;                  // straight
-  Vec2 center_;                       // arc
+  Vec2 start_, dir_;  // straight
+  Vec2 center_;       // arc
   double radius_ = 0, start_angle_ = 0, sweep_ = 0;
   double length_ = 0;
 };

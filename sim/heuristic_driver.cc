@@ -8,9 +8,9 @@ namespace copo::sim {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPathStep = 1.0;       // m between path samples
-constexpr double kPathLength = 40.0;    // m of route ahead that the driver plans over
-constexpr double kPlanStep = 2.0;       // m between the points of a shared plan
+constexpr double kPathStep = 1.0;                    // m between path samples
+constexpr double kPathLength = 40.0;                 // m of route ahead that the driver plans over
+constexpr double kPlanStep = 2.0;                    // m between the points of a shared plan
 constexpr double kEngineAccel = 4 * 800.0 / 1100.0;  // SPEC 1.2, m/s^2 at full throttle
 
 }  // namespace
@@ -124,8 +124,8 @@ void HeuristicDriver::BuildPath(const Vehicle& v, int lane_id, double length,
       lane->shape.LocalCoordinates(path->empty() ? v.state.pos : path->back().pos, &s_new, &d_new);
       s = std::max(0.0, s_new) + overshoot;
     }
-    path->push_back({lane->shape.Position(s, 0), lane->shape.HeadingAt(s), travelled,
-                     lane->shape.Curvature()});
+    path->push_back(
+        {lane->shape.Position(s, 0), lane->shape.HeadingAt(s), travelled, lane->shape.Curvature()});
     s += kPathStep;
     travelled += kPathStep;
   }
@@ -215,7 +215,8 @@ double HeuristicDriver::YieldDistance(const MultiAgentEnv& env, const Vehicle& s
     const double s_mine = hit_i * kPlanStep, s_other = hit_j * kPlanStep;
     const double t_mine = s_mine / std::max(mine.speed, 2.0);
     const double t_other = s_other / std::max(other.speed, 2.0);
-    const bool give_way = t_mine > t_other + 0.3 || (std::fabs(t_mine - t_other) <= 0.3 && self.id > other.id);
+    const bool give_way =
+        t_mine > t_other + 0.3 || (std::fabs(t_mine - t_other) <= 0.3 && self.id > other.id);
     if (give_way) best = std::min(best, s_mine);
   }
   return best;
@@ -228,8 +229,8 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
       plans_epoch_ != static_cast<uint64_t>(env.agents_spawned()) || !FindPlan(v.id))
     PlanAll(env, {});
   const Plan& plan = *FindPlan(v.id);
-  const int lane = plan.lane >= 0 ? plan.lane
-                                  : net_->road(v.route[v.route_index]).lanes[ChooseLane(env, v)];
+  const int lane =
+      plan.lane >= 0 ? plan.lane : net_->road(v.route[v.route_index]).lanes[ChooseLane(env, v)];
   BuildPath(v, lane, kPathLength, &path_);
   if (path_.empty()) {
     action[0] = 0;
@@ -273,7 +274,8 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
       for (const LanePoint& lp : here)
         for (int r : rules.toll_roads) in_toll |= net_->lane(lp.lane).road == r;
       if (in_toll) {
-        v_des = std::min(v_des, std::sqrt(p_.toll_speed * p_.toll_speed + 2 * p_.idm_decel * 0.5 * p.s));
+        v_des = std::min(v_des,
+                         std::sqrt(p_.toll_speed * p_.toll_speed + 2 * p_.idm_decel * 0.5 * p.s));
       } else if (p.s > 0 && v_des <= p_.toll_speed + 1e-9) {
         // Past the block: stop there until the toll time is served.
         const double room = std::max(0.0, p.s - vp.length / 2 - 0.5);
@@ -313,9 +315,9 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     accel = a * (1 - std::pow(speed / v_des, 4));
   }
   if (gap < kInf) {
-    const double s_star = p_.idm_min_gap + std::max(0.0, speed * p_.idm_headway +
-                                                             speed * (speed - leader_speed) /
-                                                                 (2 * std::sqrt(a * b)));
+    const double s_star =
+        p_.idm_min_gap + std::max(0.0, speed * p_.idm_headway +
+                                           speed * (speed - leader_speed) / (2 * std::sqrt(a * b)));
     accel -= a * (s_star / std::max(gap, 0.1)) * (s_star / std::max(gap, 0.1));
   }
 
@@ -335,7 +337,8 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
       const Vec2 hit = v.state.pos + Heading(v.state.heading + 2 * M_PI * k / beams) * r;
       for (const PathPoint& p : path_) {
         if (p.s > reach) break;
-        if ((hit - p.pos).Norm() < vp.width / 2 + 0.3 && (hit - v.state.pos).Dot(Heading(p.heading)) > 0) {
+        if ((hit - p.pos).Norm() < vp.width / 2 + 0.3 &&
+            (hit - v.state.pos).Dot(Heading(p.heading)) > 0) {
           accel = -8.0;
           decision_.emergency = true;
           break;

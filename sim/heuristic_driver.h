@@ -12,15 +12,15 @@
 namespace copo::sim {
 
 struct HeuristicParams {
-  double max_speed = 11.0;        // m/s, desired speed on straight road
-  double lateral_accel = 2.0;     // m/s^2, sets the desired speed in bends
-  double idm_accel = 2.0;         // m/s^2, IDM a
-  double idm_decel = 4.0;         // m/s^2, IDM comfortable deceleration b
-  double idm_headway = 1.2;       // s, IDM T
-  double idm_min_gap = 2.5;       // m, IDM s0 (bumper to bumper)
+  double max_speed = 11.0;          // m/s, desired speed on straight road
+  double lateral_accel = 2.0;       // m/s^2, sets the desired speed in bends
+  double idm_accel = 2.0;           // m/s^2, IDM a
+  double idm_decel = 4.0;           // m/s^2, IDM comfortable deceleration b
+  double idm_headway = 1.2;         // s, IDM T
+  double idm_min_gap = 2.5;         // m, IDM s0 (bumper to bumper)
   double emergency_distance = 3.0;  // m, front lidar distance (plus 0.4 s of travel)
-  double toll_speed = 1.5;        // m/s while the toll stop is not yet satisfied
-  double lane_change_gain = 8.0;  // m of extra free gap that makes a lane change worth it
+  double toll_speed = 1.5;          // m/s while the toll stop is not yet satisfied
+  double lane_change_gain = 8.0;    // m of extra free gap that makes a lane change worth it
 };
 
 class HeuristicDriver {
@@ -35,9 +35,9 @@ class HeuristicDriver {
 
   // Why the last ActOne chose what it did (inspection and tests).
   struct Decision {
-    int lane = -1;          // target lane
+    int lane = -1;  // target lane
     double desired_speed = 0;
-    double gap = 0;         // to the leader or stop point, metres (inf: none)
+    double gap = 0;  // to the leader or stop point, metres (inf: none)
     bool yielding = false;
     bool emergency = false;
   };
@@ -47,7 +47,7 @@ class HeuristicDriver {
   struct PathPoint {
     Vec2 pos;
     double heading;
-    double s;          // distance along the path from the vehicle
+    double s;  // distance along the path from the vehicle
     double curvature;
   };
   // Lanes of route road k that lead, lane by lane, to the destination avoiding booths.

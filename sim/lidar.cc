@@ -93,7 +93,8 @@ void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> 
         t_exit = std::min(t_exit, t2);
         hit = t_enter <= t_exit;
       }
-      if (hit && t_enter < range) out[beam] = std::min(out[beam], static_cast<float>(t_enter / range));
+      if (hit && t_enter < range)
+        out[beam] = std::min(out[beam], static_cast<float>(t_enter / range));
     }
   }
 }

@@ -47,8 +47,8 @@ void RoadNetwork::Finalize() {
         double s, d;
         b.shape.LocalCoordinates(end, &s, &d);
         const bool near_start = s > -0.5 && s < std::min(4.0, b.shape.length());
-        const bool aligned = std::fabs(WrapAngle(b.shape.HeadingAt(std::max(s, 0.0)) - heading)) <
-                             Deg(30);
+        const bool aligned =
+            std::fabs(WrapAngle(b.shape.HeadingAt(std::max(s, 0.0)) - heading)) < Deg(30);
         if (near_start && aligned && std::fabs(d) < b.width / 2) a.next.push_back(bid);
       }
     }
@@ -201,9 +201,9 @@ std::vector<LaneSpec> ParallelStraight(Vec2 start, Vec2 end, int n, LineType cen
   return lanes;
 }
 
-std::vector<LaneSpec> ConcentricArcs(Vec2 center, double radius0, double start_angle,
-                                     double sweep, int n, LineType center_line,
-                                     LineType separator, LineType edge, bool curb) {
+std::vector<LaneSpec> ConcentricArcs(Vec2 center, double radius0, double start_angle, double sweep,
+                                     int n, LineType center_line, LineType separator, LineType edge,
+                                     bool curb) {
   const double step = sweep > 0 ? kLaneWidth : -kLaneWidth;
   std::vector<LaneSpec> lanes;
   for (int i = 0; i < n; ++i) {

@@ -21,8 +21,8 @@ inline bool IsContinuous(LineType t) {
   return t == LineType::kContinuousWhite || t == LineType::kContinuousYellow;
 }
 
-constexpr double kLaneWidth = 3.5;        // SPEC 1.3
-constexpr double kCurbOffset = 0.2;       // sidewalk starts this far outside the edge line
+constexpr double kLaneWidth = 3.5;   // SPEC 1.3
+constexpr double kCurbOffset = 0.2;  // sidewalk starts this far outside the edge line
 constexpr double kCurbWidth = 0.3;
 
 struct LaneSpec {
@@ -122,8 +122,8 @@ std::vector<LaneSpec> ParallelStraight(Vec2 start, Vec2 end, int n, LineType cen
 // Concentric arc lanes: lane 0 on `radius0`, lane i on radius0 + i * width for a left
 // (counter-clockwise) bend and radius0 - i * width for a right bend, so that lane 0
 // stays next to the centre line (left of the driving direction).
-std::vector<LaneSpec> ConcentricArcs(Vec2 center, double radius0, double start_angle,
-                                     double sweep, int n, LineType center_line,
-                                     LineType separator, LineType edge, bool curb);
+std::vector<LaneSpec> ConcentricArcs(Vec2 center, double radius0, double start_angle, double sweep,
+                                     int n, LineType center_line, LineType separator, LineType edge,
+                                     bool curb);
 
 }  // namespace copo::sim

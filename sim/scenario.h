@@ -34,7 +34,7 @@ struct SpawnRoad {
 
 // Parking Lot: a space is a destination that one agent at a time may reserve.
 struct ParkingSpace {
-  int road = -1;  // the straight lane into the space; success from 3 m into it
+  int road = -1;        // the straight lane into the space; success from 3 m into it
   int spawn_road = -1;  // the road an agent starting in this space leaves by
 };
 

@@ -64,7 +64,8 @@ StatusOr<transport::Security> ServerSecurity(const std::string& keys_dir) {
   return s;
 }
 
-StatusOr<transport::Security> ClientSecurity(const std::string& keys_dir, const std::string& client) {
+StatusOr<transport::Security> ClientSecurity(const std::string& keys_dir,
+                                             const std::string& client) {
   auto pair = transport::LoadKeyPair(keys_dir, client);
   if (!pair.ok()) return pair.status();
   auto server = transport::LoadPublicKey(keys_dir + "/learner.pub");

@@ -70,9 +70,10 @@ TEST(Losses, ClippedSurrogateWithKlMatchesFiniteDifferences) {
       MatrixF up = head, down = head;
       up(r, j) += h;
       down(r, j) -= h;
-      const double fd = (ClippedSurrogateLoss(up, actions, behaviour, logp, adv, 0.3f, 0.7).loss -
-                         ClippedSurrogateLoss(down, actions, behaviour, logp, adv, 0.3f, 0.7).loss) /
-                        (2 * h);
+      const double fd =
+          (ClippedSurrogateLoss(up, actions, behaviour, logp, adv, 0.3f, 0.7).loss -
+           ClippedSurrogateLoss(down, actions, behaviour, logp, adv, 0.3f, 0.7).loss) /
+          (2 * h);
       EXPECT_NEAR(pl.d_head(r, j), fd, 2e-3 + 2e-2 * std::fabs(fd)) << r << "," << j;
       ++checked;
     }
@@ -101,7 +102,8 @@ TEST(Losses, ClippedValueLossMatchesFiniteDifferences) {
     up(0, j) += h;
     down(0, j) -= h;
     const double fd = (ClippedValueLoss(up, old, target, 4.0f).loss -
-                       ClippedValueLoss(down, old, target, 4.0f).loss) / (2 * h);
+                       ClippedValueLoss(down, old, target, 4.0f).loss) /
+                      (2 * h);
     EXPECT_NEAR(vl.d_v(0, j), fd, 1e-3 + 1e-2 * std::fabs(fd)) << j;
   }
 }
@@ -121,12 +123,14 @@ TEST(Losses, LcfObjectiveMatchesFiniteDifferencesInPAndQ) {
     const double p = 0.2, q = std::log(0.3), m = 0.1, s = 1.3;
     const LcfObjective lo = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, per_sample);
     const double h = 1e-5;
-    const double fd_p = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p + h, q, per_sample).objective -
-                         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p - h, q, per_sample).objective) /
-                        (2 * h);
-    const double fd_q = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q + h, per_sample).objective -
-                         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q - h, per_sample).objective) /
-                        (2 * h);
+    const double fd_p =
+        (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p + h, q, per_sample).objective -
+         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p - h, q, per_sample).objective) /
+        (2 * h);
+    const double fd_q =
+        (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q + h, per_sample).objective -
+         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q - h, per_sample).objective) /
+        (2 * h);
     EXPECT_NEAR(lo.d_p, fd_p, 1e-6 + 1e-4 * std::fabs(fd_p)) << per_sample;
     EXPECT_NEAR(lo.d_q, fd_q, 1e-6 + 1e-4 * std::fabs(fd_q)) << per_sample;
     EXPECT_NE(lo.d_p, 0.0);

@@ -1,5 +1,7 @@
 // The learner process's core in-process: the broadcast, stale and foreign fragments, the
 // batch boundary, the budget, the checkpoint; and the fragment codec.
+#include "learner/server.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include <thread>
 
 #include "learner/fragment_codec.h"
-#include "learner/server.h"
 #include "learner/synthetic_batch.h"
 
 namespace copo::learner {
@@ -98,10 +99,10 @@ TEST(LearnerServer, KeepsTheCurrentVersionCountsStaleAndRefusesForeignShapes) {
   ASSERT_TRUE(push.value()->Send(Fragments(trial, 3, 10)).ok());     // a version never sent
   ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 10, 7)).ok());  // observation size 7
   ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 6)).ok());
-  ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 6)).ok());      // 12 >= 10: update
+  ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 6)).ok());  // 12 >= 10: update
   ASSERT_EQ(WaitForWeights(*sub.value(), 1), 1);
-  ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 10)).ok());     // now stale
-  ASSERT_TRUE(push.value()->Send(Fragments(trial, 1, 10)).ok());     // the budget is spent
+  ASSERT_TRUE(push.value()->Send(Fragments(trial, 0, 10)).ok());  // now stale
+  ASSERT_TRUE(push.value()->Send(Fragments(trial, 1, 10)).ok());  // the budget is spent
   run.join();
   ASSERT_TRUE(run_status.ok()) << run_status.message();
   EXPECT_EQ(server.value()->iteration(), 2);

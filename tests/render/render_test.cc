@@ -1,5 +1,7 @@
 // The pictures a user looks at: a trajectories PNG with roads and coloured paths, and a
 // playable MP4.
+#include "render/render.h"
+
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -10,7 +12,6 @@
 #include <string>
 
 #include "render/episode_log.h"
-#include "render/render.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
 
@@ -66,9 +67,9 @@ PixelCounts CountPixels(const std::string& png) {
       const uint32_t px = *reinterpret_cast<const uint32_t*>(data + y * stride + 4 * x);
       const int r = (px >> 16) & 255, g = (px >> 8) & 255, b = px & 255;
       const int hi = std::max({r, g, b}), lo = std::min({r, g, b});
-      if (hi - lo < 12 && hi > 100 && hi < 135) ++road;        // asphalt grey
-      if (hi > 240 && hi - lo < 8) ++background;               // paper white
-      if (hi - lo > 90) ++coloured;                           // trajectories, markers
+      if (hi - lo < 12 && hi > 100 && hi < 135) ++road;  // asphalt grey
+      if (hi > 240 && hi - lo < 8) ++background;         // paper white
+      if (hi - lo > 90) ++coloured;                      // trajectories, markers
     }
   cairo_surface_destroy(s);
   const double n = double(c.width) * c.height;
@@ -108,8 +109,10 @@ TEST(Render, VideoIsAPlayableMp4) {
   ASSERT_TRUE(fs::exists(mp4));
   EXPECT_GT(fs::file_size(mp4), 5000u);
   if (std::system("command -v ffprobe >/dev/null 2>&1") == 0) {
-    const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                            "stream=nb_read_frames -of csv=p=0 '" + mp4 + "'";
+    const std::string cmd =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+        "stream=nb_read_frames -of csv=p=0 '" +
+        mp4 + "'";
     FILE* p = popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
     int frames = 0;

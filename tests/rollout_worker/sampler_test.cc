@@ -1,10 +1,10 @@
 // Rollout fragments: cutting, bootstrap observations, rewards of the neighbourhood, LCF.
+#include "rollout_worker/sampler.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
-
-#include "rollout_worker/sampler.h"
 
 namespace copo::worker {
 namespace {

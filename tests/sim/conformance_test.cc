@@ -56,8 +56,8 @@ uint64_t RunRandom(const std::string& scenario, uint64_t seed, int steps, int ho
         EXPECT_TRUE(b.terminated[i] || b.truncated[i]);
       }
       if (b.info[i].event != Event::kNone) ended.insert(b.ids[i]);
-      EXPECT_EQ(b.terminated[i] != 0, b.info[i].event != Event::kNone &&
-                                            b.info[i].event != Event::kHorizon);
+      EXPECT_EQ(b.terminated[i] != 0,
+                b.info[i].event != Event::kNone && b.info[i].event != Event::kHorizon);
     }
     for (AgentId id : env.agent_ids()) EXPECT_FALSE(ended.count(id));
     EXPECT_LE(static_cast<int>(env.vehicles().size()), env.num_agents());

@@ -93,9 +93,8 @@ TEST(Crash, DeadVehiclesBlockForTwoSecondsThenVanish) {
   const int lane = LaneOf(*env, "arm0_in", 0);
   const int dest = RoadByName(*env, "arm2_out");
   // A runs into the stopped B; C follows and meets the wreck while it is still there.
-  const PlacedVehicle placed[] = {{lane, 35, 0, 10, 0, dest},
-                                  {lane, 50, 0, 0, 0, dest},
-                                  {lane, 20, 0, 10, 0, dest}};
+  const PlacedVehicle placed[] = {
+      {lane, 35, 0, 10, 0, dest}, {lane, 50, 0, 0, 0, dest}, {lane, 20, 0, 10, 0, dest}};
   ASSERT_TRUE(env->ResetWith(1, placed).ok());
   const float hold = HoldSpeedThrottle(env->vehicle_params(), 10);
   auto action = [&](AgentId id) { return std::pair<float, float>(0, id == 1 ? -1 : hold); };

@@ -1,9 +1,10 @@
+#include "sim/geometry.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "common/rng.h"
-#include "sim/geometry.h"
 
 namespace copo::sim {
 namespace {

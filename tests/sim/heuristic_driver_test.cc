@@ -26,8 +26,8 @@ TEST_P(HeuristicEveryScenario, FiveVehiclesReachTheirDestinations) {
     failures += r.failures();
   }
   const double rate = double(successes) / agents;
-  EXPECT_GE(rate, 0.8) << GetParam() << ": " << successes << " of " << agents
-                       << " succeeded, " << failures << " failed";
+  EXPECT_GE(rate, 0.8) << GetParam() << ": " << successes << " of " << agents << " succeeded, "
+                       << failures << " failed";
   EXPECT_GT(agents, 15);  // respawning kept traffic going
 }
 

@@ -1,9 +1,9 @@
+#include "sim/lidar.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
-
-#include "sim/lidar.h"
 
 namespace copo::sim {
 namespace {
@@ -55,7 +55,8 @@ TEST(Lidar, NearestOfTwoBoxesWinsAndSkipIgnoresOwnBox) {
 
 TEST(Lidar, BoxBehindAcrossTheWrap) {
   // A box straddling the beam at 180 deg, and one at -5 deg (beam 71).
-  const auto out = Cast({0, 0}, 0, {Box2{{-6, 0}, 0, 1, 1}, Box2{{15, -15 * std::tan(5 * M_PI / 180)}, 0, 0.5, 0.5}});
+  const auto out = Cast(
+      {0, 0}, 0, {Box2{{-6, 0}, 0, 1, 1}, Box2{{15, -15 * std::tan(5 * M_PI / 180)}, 0, 0.5, 0.5}});
   EXPECT_NEAR(out[36], 5 / kRange, 1e-6);
   EXPECT_LT(out[71], 1.0f);
   EXPECT_EQ(out[70], 1.0f);
@@ -64,7 +65,8 @@ TEST(Lidar, BoxBehindAcrossTheWrap) {
 TEST(Lidar, AgreesWithBruteForceRayTests) {
   std::vector<Box2> boxes;
   for (int i = 0; i < 30; ++i)
-    boxes.push_back({{std::cos(i * 1.3) * (5 + i), std::sin(i * 0.7) * (4 + i)}, i * 0.4, 2.25, 0.93});
+    boxes.push_back(
+        {{std::cos(i * 1.3) * (5 + i), std::sin(i * 0.7) * (4 + i)}, i * 0.4, 2.25, 0.93});
   const Vec2 origin{0.5, -0.3};
   const double heading = 0.77;
   const auto out = Cast(origin, heading, boxes);

@@ -38,7 +38,7 @@ TEST(Dimensions, Roundabout) {
     ASSERT_TRUE(outer.is_arc());
     EXPECT_NEAR(outer.center().Norm(), 0, 1e-9);
     EXPECT_NEAR(outer.radius(), 38.0, 1e-9);  // outer lane centre about 38 m out
-    EXPECT_GT(outer.sweep(), 0);               // counter-clockwise (right-hand traffic)
+    EXPECT_GT(outer.sweep(), 0);              // counter-clockwise (right-hand traffic)
   }
   EXPECT_EQ(ring_roads, 8);  // per arm: the stretch it touches and the one to the next arm
   for (int k = 0; k < 4; ++k) {
@@ -126,7 +126,7 @@ TEST(Dimensions, ParkingLotSpaces) {
   for (const ParkingSpace& s : map->spaces) {
     const Lane& lane = net.lane(net.road(s.road).lanes[0]);
     EXPECT_NEAR(lane.shape.length(), 8.0, 1e-9);  // 8 m deep
-    EXPECT_EQ(lane.width, 3.5);                    // 3.5 m wide
+    EXPECT_EQ(lane.width, 3.5);                   // 3.5 m wide
     EXPECT_NEAR(net.SuccessFromS(s.road), 3.0, 1e-9);
     roads.insert(s.road);
   }
@@ -146,7 +146,7 @@ TollRun DriveThroughToll(double speed) {
   auto env = MakeEnv("tollgate", 1, /*respawn=*/false);
   const ScenarioMap& map = env->map();
   const int toll = map.rules.toll_roads[0];
-  PlacedVehicle p{map.net.road(toll).lanes[0], 0.5, 0, speed, 0,
+  PlacedVehicle p{map.net.road(toll).lanes[0],       0.5, 0, speed, 0,
                   map.spawn_roads[0].destinations[0]};
   EXPECT_TRUE(env->ResetWith(1, {&p, 1}).ok());
   const float hold = HoldSpeedThrottle(env->vehicle_params(), speed);
@@ -225,9 +225,10 @@ TEST(OutOfRoad, ParkingLotLinesMayBeCrossed) {
   EXPECT_EQ(DriftLeft("parkinglot", net.road(entry).lanes[0], dest, 3, 12), Event::kNone);
   // The same drift on the Roundabout's arm crosses a continuous line: out of road.
   auto ra = MakeEnv("roundabout");
-  EXPECT_EQ(DriftLeft("roundabout", ra->map().net.road(testing::RoadByName(*ra, "arm0_in")).lanes[0],
-                      testing::RoadByName(*ra, "arm2_out"), 10, 12),
-            Event::kOutOfRoad);
+  EXPECT_EQ(
+      DriftLeft("roundabout", ra->map().net.road(testing::RoadByName(*ra, "arm0_in")).lanes[0],
+                testing::RoadByName(*ra, "arm2_out"), 10, 12),
+      Event::kOutOfRoad);
 }
 
 TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
@@ -237,8 +238,7 @@ TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
   const int pass = testing::RoadByName(*env, "arm0_ring_pass");
   const int outer = env->map().net.road(pass).lanes[1];
   const double half = env->map().net.lane(outer).shape.length() / 2;  // on the arm's axis
-  PlacedVehicle p{outer, half, 0, 6, -M_PI / 2,
-                  testing::RoadByName(*env, "arm2_out")};
+  PlacedVehicle p{outer, half, 0, 6, -M_PI / 2, testing::RoadByName(*env, "arm2_out")};
   ASSERT_TRUE(env->ResetWith(1, {&p, 1}).ok());
   const float a[2] = {0, 0.2f};
   Event e = Event::kNone;
@@ -252,7 +252,8 @@ TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
 TEST(Success, AtTheDestinationEndTheAgentIsRemovedAtOnce) {
   auto env = MakeEnv("roundabout", 1, /*respawn=*/false);
   const int out = testing::RoadByName(*env, "arm1_out");
-  PlacedVehicle p{env->map().net.road(out).lanes[0], 50, 0, 10, 0, testing::RoadByName(*env, "arm1_out")};
+  PlacedVehicle p{env->map().net.road(out).lanes[0],    50, 0, 10, 0,
+                  testing::RoadByName(*env, "arm1_out")};
   ASSERT_TRUE(env->ResetWith(1, {&p, 1}).ok());
   // It reaches its destination's success zone first: success, removed at once.
   const float a[2] = {0, 0.2f};
