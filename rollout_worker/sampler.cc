@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "common/nn/gaussian.h"
+#include "rollout_worker/episode_runner.h"
 
 namespace copo::worker {
 
@@ -33,7 +34,8 @@ void Sampler::StartEpisode() {
   env_->Reset(episode_seed_++);
   ++episode_count_;
   lcf_of_.clear();
-  episode_ = proto::EpisodeMetrics();
+  episode_ = EpisodeResult();
+  episode_reward_ = 0;
 }
 
 void Sampler::ComputeExtras(std::span<const sim::AgentId> ids, std::span<const float> obs,
@@ -166,36 +168,25 @@ SampleResult Sampler::Sample(int env_steps) {
       row.terminated = b.terminated[i];
       row.truncated = b.truncated[i];
       rows.push_back(row);
-      episode_.set_reward_sum(episode_.reward_sum() + b.reward[i]);
+      episode_reward_ += b.reward[i];
       if (b.info[i].event != sim::Event::kNone) {
         final_obs[key_of(acted[i])].assign(b.obs.begin() + static_cast<size_t>(i) * d,
                                            b.obs.begin() + static_cast<size_t>(i + 1) * d);
         lcf_of_.erase(acted[i]);
-        switch (b.info[i].event) {
-          case sim::Event::kSuccess:
-            episode_.set_successes(episode_.successes() + 1);
-            break;
-          case sim::Event::kCrashVehicle:
-            episode_.set_crash_vehicle(episode_.crash_vehicle() + 1);
-            break;
-          case sim::Event::kCrashObject:
-            episode_.set_crash_object(episode_.crash_object() + 1);
-            break;
-          case sim::Event::kOutOfRoad:
-            episode_.set_out_of_road(episode_.out_of_road() + 1);
-            break;
-          case sim::Event::kHorizon:
-            episode_.set_horizon(episode_.horizon() + 1);
-            break;
-          case sim::Event::kNone:
-            break;
-        }
+        CountEvent(b.info[i].event, &episode_);
       }
     }
     if (env_->done()) {
-      episode_.set_steps(env_->episode_step());
-      episode_.set_agents(static_cast<int>(env_->agents_spawned()));
-      result.episodes.push_back(episode_);
+      proto::EpisodeMetrics e;
+      e.set_steps(env_->episode_step());
+      e.set_agents(static_cast<int>(env_->agents_spawned()));
+      e.set_successes(episode_.successes);
+      e.set_crash_vehicle(episode_.crash_vehicle);
+      e.set_crash_object(episode_.crash_object);
+      e.set_out_of_road(episode_.out_of_road);
+      e.set_horizon(episode_.horizon);
+      e.set_reward_sum(episode_reward_);
+      result.episodes.push_back(e);
     }
   }
 

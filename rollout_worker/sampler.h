@@ -12,6 +12,7 @@
 #include "learner/algorithm.h"
 #include "learner/batch.h"
 #include "proto/messages.pb.h"
+#include "rollout_worker/episode_runner.h"
 #include "sim/env.h"
 
 namespace copo::worker {
@@ -71,7 +72,8 @@ class Sampler {
   int64_t episode_count_ = 0;
   int64_t total_steps_ = 0;
   std::unordered_map<sim::AgentId, float> lcf_of_;  // live agents' LCF
-  proto::EpisodeMetrics episode_;                   // the running episode's counts
+  EpisodeResult episode_;                           // the running episode's endings (SPEC 3)
+  double episode_reward_ = 0;
 };
 
 }  // namespace copo::worker
