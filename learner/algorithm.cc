@@ -221,8 +221,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
                                           &batch.reward_global};
   const float gammas[3] = {config_.gamma(), config_.gamma(), config_.gamma_global()};
   std::vector<float> values[3], returns[3], adv[3];
-  for (int k = 0; k < 3; ++k) {
-    if (!has_critic_[k]) continue;
+  auto evaluate = [&](int k) {
     nn::Workspace ws;
     const MatrixF v = critics_[k].Forward(critic_in, &ws);
     const MatrixF vb = critics_[k].Forward(bootstrap_in, &ws);
@@ -236,6 +235,23 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
                    std::span<const float>(vb.data(), vb.size()), gamma, config_.gae_lambda());
     adv[k] = std::move(g.advantages);
     returns[k] = std::move(g.returns);
+  };
+  {
+    // The critics are independent: with two threads the second takes every other one.
+    std::vector<int> ks;
+    for (int k = 0; k < 3; ++k)
+      if (has_critic_[k]) ks.push_back(k);
+    auto run = [&](int parity) {
+      for (size_t i = 0; i < ks.size(); ++i)
+        if (config_.threads() <= 1 || static_cast<int>(i % 2) == parity) evaluate(ks[i]);
+    };
+    if (config_.threads() > 1 && ks.size() > 1) {
+      std::thread other([&] { run(1); });
+      run(0);
+      other.join();
+    } else {
+      run(0);
+    }
   }
 
   // The advantage PPO maximises.
