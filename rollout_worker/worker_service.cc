@@ -55,6 +55,21 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
   };
 
   bool pending = false;  // `in` already holds newer weights seen while sampling
+  auto finished_at = Clock::now();
+  double share_seconds = 0;
+  auto sample_and_send = [&](int64_t version, int span) -> Status {
+    SampleResult r = sampler.Sample(span);
+    proto::Envelope out;
+    proto::FragmentBatch* f = out.mutable_fragments();
+    learner::BatchToProto(r.batch, f);
+    f->set_policy_version(version);
+    f->set_worker_id(id);
+    f->set_env_steps(r.env_steps);
+    for (auto& e : r.episodes) *f->add_episodes() = std::move(e);
+    if (Status s = push.value()->Send(out); !s.ok())
+      std::fprintf(stderr, "%s: could not send fragments: %s\n", id.c_str(), s.message().c_str());
+    return Status::Ok();
+  };
   while (true) {
     // Wait for weights newer than the ones this worker has finished its share with.
     const transport::Received got =
@@ -77,7 +92,19 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     }
     last_heard = Clock::now();
     if (handle_control(in)) return Status::Ok();
-    if (!in.has_weights() || in.weights().policy_version() <= done_version) continue;
+    if (!in.has_weights()) continue;
+    // An older version than we finished: the learner came back from a checkpoint.
+    if (in.weights().policy_version() < done_version)
+      done_version = in.weights().policy_version() - 1;
+    if (in.weights().policy_version() == done_version &&
+        Since(finished_at) > std::max(2.0, 2 * share_seconds)) {
+      // Still waiting on this version long after our share: fewer workers are alive than
+      // the trial counts on, so sample another span for the batch.
+      if (Status s = sample_and_send(done_version, trial.fragment_env_steps()); !s.ok()) return s;
+      finished_at = Clock::now();
+      continue;
+    }
+    if (in.weights().policy_version() <= done_version) continue;
     if (Status s = algo.value()->LoadWeights(in.weights()); !s.ok())
       return Status::Invalid(id + ": the learner's weights do not fit this worker: " + s.message());
     const int64_t version = in.weights().policy_version();
@@ -87,18 +114,10 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       std::fflush(stdout);
     }
 
+    const auto share_start = Clock::now();
     for (int done = 0; done < share;) {
       const int span = std::min(trial.fragment_env_steps(), share - done);
-      SampleResult r = sampler.Sample(span);
-      proto::Envelope out;
-      proto::FragmentBatch* f = out.mutable_fragments();
-      learner::BatchToProto(r.batch, f);
-      f->set_policy_version(version);
-      f->set_worker_id(id);
-      f->set_env_steps(r.env_steps);
-      for (auto& e : r.episodes) *f->add_episodes() = std::move(e);
-      if (Status s = push.value()->Send(out); !s.ok())
-        std::fprintf(stderr, "%s: could not send fragments: %s\n", id.c_str(), s.message().c_str());
+      if (Status s = sample_and_send(version, span); !s.ok()) return s;
       done += span;
       // Newer weights mean the batch is full without us: switch to them at once.
       while (!pending && sub.value()->Receive(&in, 0) == transport::Received::kMessage) {
@@ -109,6 +128,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       if (pending) break;
     }
     done_version = version;
+    share_seconds = Since(share_start);
+    finished_at = Clock::now();
   }
 }
 

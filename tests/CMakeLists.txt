@@ -52,10 +52,15 @@ set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
          $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# Learner and workers in separate network namespaces over 10.77.0.0/24 with CURVE; needs
-# root, and skips (77) where the kernel refuses namespaces.
+# deploy/: learner and workers in separate network namespaces over 10.77.0.0/24 with
+# CURVE (root; skips with 77 where the kernel refuses namespaces), the Kubernetes
+# manifests and their pod scripts without a cluster, the Slurm script with srun stand-ins.
 add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
+add_test(NAME deploy_k8s COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_check.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_k8s PROPERTIES LABELS long TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME deploy_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_check.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN_CODE 77)
 
 add_executable(learner_server_test learner/server_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)

@@ -1,10 +1,11 @@
-# A sweep (copo sweep): algorithms x scenarios x seeds, run inside one pod, each trial's
-# learner and workers on that pod's loopback (no keys needed). Apply on its own:
+# A sweep (copo sweep): algorithms x scenarios x seeds, run inside one pod, each trial a
+# `copo train` with its learner and workers on that pod's loopback (no keys needed), its
+# results in out/<scenario>/<algorithm>/seed_<s>. Apply on its own:
 #   kubectl apply -f deploy/k8s/sweep-job.yaml
 #   kubectl logs -f job/copo-sweep
-# The experiment file is a copo.proto.ExperimentConfig in YAML, keys named as the proto's
-# fields; base holds TrialConfig settings shared by every trial. Size the pod's CPUs to
-# concurrent_trials x (workers + the learner's threads).
+# The keys of the file are those of coordinator/sweep.h. Size the pod's CPUs to
+# concurrent x (workers + learner_threads). A Job that is retried continues with --resume:
+# finished trials are skipped, unfinished ones continue from their checkpoints.
 apiVersion: v1
 kind: ConfigMap
 metadata:
@@ -16,13 +17,13 @@ data:
     algorithms: [ipo, copo]
     scenarios: [roundabout]
     seeds: [0, 1, 2]
-    total_env_steps: 1000000
-    concurrent_trials: 2
+    steps: 1000000
+    concurrent: 2
     workers: 2
-    out_dir: /results/sweeps/roundabout-ipo-vs-copo
-    base:
-      train_batch_env_steps: 1024
-      checkpoint_every: 10
+    batch_steps: 1024
+    checkpoint_every: 10
+    learner_threads: 1
+    out: /results/sweeps/roundabout-ipo-vs-copo
 ---
 apiVersion: v1
 kind: PersistentVolumeClaim
@@ -52,9 +53,15 @@ spec:
         - name: sweep
           image: copo:0.1
           imagePullPolicy: IfNotPresent
-          command: ["copo", "sweep", "/etc/copo/sweep.yaml"]
+          command: ["/bin/sh", "-c"]
+          args:
+            - |
+              # The first run starts the grid; a retried pod continues it.
+              resume=
+              [ -d /results/sweeps/roundabout-ipo-vs-copo ] && resume=--resume
+              exec copo sweep /etc/copo/sweep.yaml $resume
           resources:
-            requests: {cpu: "6", memory: 6Gi}
+            requests: {cpu: "6", memory: 6Gi}  # 2 trials x (2 workers + 1)
             limits: {memory: 12Gi}
           volumeMounts:
             - {name: sweep, mountPath: /etc/copo, readOnly: true}

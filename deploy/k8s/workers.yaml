@@ -4,8 +4,10 @@
 # the pod name, so that replicas of one Deployment sample different episodes. Two equal
 # indices would only mean two workers sampling the same episodes.
 # Workers connect to the Service; one that hears nothing from the learner for 120 s exits
-# (3) and is restarted, so start order does not matter. After the learner's STOP the
-# container stays up, idle, instead of restarting against a finished learner.
+# (3) and is restarted, so start order does not matter. A worker exits 0 on the learner's
+# STOP, which the learner sends at the end of the trial and also when it is terminated
+# (pod deleted or evicted): the container is restarted and joins the next learner. When
+# the learner logs "trial finished", delete this Deployment (or scale it to 0).
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -29,17 +31,9 @@ spec:
             - |
               index=${COPO_WORKER_INDEX:-$(( $(printf %s "$POD_NAME" | cksum | cut -d' ' -f1) % 1000000 ))}
               echo "pod $POD_NAME: worker index $index"
-              copo-worker --trial /etc/copo/trial.txtpb \
+              exec copo-worker --trial /etc/copo/trial.txtpb \
                 --fragments tcp://copo-learner:5555 --weights tcp://copo-learner:5556 \
-                --index "$index" --keys /keys &
-              pid=$!
-              trap 'kill -TERM "$pid" 2>/dev/null' TERM INT
-              wait "$pid"; rc=$?
-              while kill -0 "$pid" 2>/dev/null; do wait "$pid"; rc=$?; done
-              [ "$rc" -eq 0 ] || exit "$rc"
-              echo "the learner said STOP; idle until this Deployment is deleted"
-              trap 'exit 0' TERM INT
-              while :; do sleep 3600 & wait $!; done
+                --index "$index" --keys /keys
           env:
             - name: POD_NAME
               valueFrom: {fieldRef: {fieldPath: metadata.name}}

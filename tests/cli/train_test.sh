@@ -134,6 +134,22 @@ else
   bad "intruder: $(cat "$work/i.log")"
 fi
 
+# 11. One worker where the trial counts on two: after waiting it samples extra spans, and
+#     the batches still fill.
+mkdir -p "$work/g"
+sed -e "s|^out_dir: .*|out_dir: \"$work/g\"|" -e 's/^total_env_steps: .*/total_env_steps: 512/' \
+  "$work/a/params.txtpb" > "$work/g/params.txtpb"
+timeout 60 "$bin/copo-learner" --trial "$work/g/params.txtpb" > "$work/g/l.log" 2>&1 &
+lp=$!
+for _ in $(seq 100); do [ -s "$work/g/learner.endpoints" ] && break; sleep 0.1; done
+timeout 60 "$bin/copo-worker" --trial "$work/g/params.txtpb" --endpoints "$work/g/learner.endpoints" \
+  --index 0 > "$work/g/w.log" 2>&1 &
+if wait $lp && [ "$(rows "$work/g")" -eq 2 ]; then
+  ok "one of two workers still fills the batches"
+else
+  bad "lone worker: $(tail -2 "$work/g/l.log")"
+fi
+
 # 10. A sweep: the grid, a dry run, concurrency, resume skipping finished trials, bad keys.
 cat > "$work/grid.yaml" <<'YAML'
 name: tiny

@@ -66,8 +66,7 @@ bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
 # A finished child stays a zombie until waited for, and kill -0 still finds a zombie.
 running() { [ -r "/proc/$1/stat" ] && ! awk '{exit $3 != "Z"}' "/proc/$1/stat" 2> /dev/null; }
 wait_exit() {  # wait_exit PID SECONDS: its exit status, or 124 if still running by then
-  local i
-  for i in $(seq $(($2 * 10))); do
+  for _ in $(seq $(($2 * 10))); do
     running "$1" || break
     sleep 0.1
   done
@@ -186,12 +185,12 @@ learner=$last
 if learner_started "$work/a-learner.log"; then
   grep -q "(CURVE)" "$work/a-learner.log" && ok "the learner binds 10.77.0.1 with CURVE" \
     || bad "no CURVE: $(log_tail "$work/a-learner.log")"
-  run_in w1 90 "$work/a-w1.log" "$bin/copo-worker" --trial "$work/a.txtpb" "${endpoints[@]}" \
-    --index 0 --keys "$keys"
-  w1=$last
-  run_in w2 90 "$work/a-w2.log" "$bin/copo-worker" --trial "$work/a.txtpb" "${endpoints[@]}" \
-    --index 1 --keys "$keys"
-  w2=$last
+  workers=()
+  for w in 1 2; do
+    run_in "w$w" 90 "$work/a-w$w.log" "$bin/copo-worker" --trial "$work/a.txtpb" \
+      "${endpoints[@]}" --index $((w - 1)) --keys "$keys"
+    workers+=("$last")
+  done
   wait_exit "$learner" 60
   rc=$?
   [ $rc -eq 0 ] && ok "the learner finishes the trial and exits 0" \
@@ -202,8 +201,7 @@ if learner_started "$work/a-learner.log"; then
   [ "${steps:-0}" -ge 768 ] 2> /dev/null && ok "env_steps $steps >= 768" || bad "env_steps '$steps'"
   [ -s "$work/a/checkpoints/latest" ] && ok "a checkpoint was written" || bad "no checkpoint"
   for w in 1 2; do
-    pid_var="w$w"
-    wait_exit "${!pid_var}" 20
+    wait_exit "${workers[$((w - 1))]}" 20
     rc=$?
     [ $rc -eq 0 ] && ok "worker on 10.77.0.$((w + 1)) stops on the learner's STOP (exit 0)" \
       || bad "worker $w rc=$rc: $(log_tail "$work/a-w$w.log")"
@@ -251,7 +249,7 @@ if learner_started "$work/b-learner.log"; then
     || bad "the unauthorised worker exited: $(log_tail "$work/b-rogue.log")"
   grep -q " 0 dropped messages, 0 refused" "$work/b-learner.log" \
     && ok "nothing from the rogue reached the learner's message loop" \
-    || bad "learner summary: $(grep done "$work/b-learner.log")"
+    || bad "learner summary: $(grep "done at" "$work/b-learner.log")"
 else
   bad "the second learner did not start: $(log_tail "$work/b-learner.log")"
 fi
