@@ -41,6 +41,7 @@ add_subdirectory(render)
 add_subdirectory(learner)
 add_subdirectory(rollout_worker)
 add_subdirectory(coordinator)
+add_subdirectory(deploy)
 
 enable_testing()
 add_subdirectory(tests)
