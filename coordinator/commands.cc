@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "learner/server.h"
 #include "render/episode_log.h"
 #include "render/render.h"
 #include "rollout_worker/episode_runner.h"
@@ -24,8 +25,20 @@ struct Setup {
   std::unique_ptr<worker::Policy> policy;
 };
 
-StatusOr<Setup> MakeSetup(const std::string& scenario, int agents, const std::string& policy,
-                          int max_steps = 0) {
+// The env and the policy: a built-in one by name, or the population of a results
+// folder's latest checkpoint (then the scenario defaults to the checkpoint's).
+StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& policy,
+                          const std::string& checkpoint, int max_steps = 0) {
+  StatusOr<proto::Checkpoint> ckpt = Status::NotFound("");
+  if (!checkpoint.empty()) {
+    if (!policy.empty()) return Status::Invalid("give --policy or --checkpoint, not both");
+    ckpt = learner::ReadLatestCheckpoint(checkpoint);
+    if (!ckpt.ok()) return ckpt.status();
+    if (scenario.empty()) scenario = ckpt->scenario();
+  } else if (policy.empty()) {
+    return Status::Invalid("give --policy (heuristic, random) or --checkpoint DIR");
+  }
+  if (scenario.empty()) return Status::Invalid("--env is required");
   proto::EnvConfig config;
   config.set_scenario(scenario);
   config.set_num_agents(agents);
@@ -34,6 +47,12 @@ StatusOr<Setup> MakeSetup(const std::string& scenario, int agents, const std::st
   if (!env.ok()) return env.status();
   Setup s;
   s.env = std::move(env.value());
+  if (ckpt.ok()) {
+    auto learned = worker::LearnedPolicy::FromCheckpoint(ckpt.value(), *s.env);
+    if (!learned.ok()) return Status::Invalid(checkpoint + ": " + learned.status().message());
+    s.policy = std::move(learned.value());
+    return s;
+  }
   s.policy = worker::MakeBuiltinPolicy(policy, *s.env);
   if (!s.policy)
     return Status::Invalid("unknown policy '" + policy +
@@ -44,9 +63,10 @@ StatusOr<Setup> MakeSetup(const std::string& scenario, int agents, const std::st
 }  // namespace
 
 Status RunEval(const EvalOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
+  const std::string label = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
   std::vector<double> success, efficiency, safety, length, agents;
   uint64_t combined = 0;
   for (int i = 0; i < opt.episodes; ++i) {
@@ -83,20 +103,20 @@ Status RunEval(const EvalOptions& opt) {
         "\"success_rate_mean\":%.6f,\"success_rate_std\":%.6f,\"efficiency_mean\":%.6f,"
         "\"efficiency_std\":%.6f,\"safety_mean\":%.4f,\"safety_std\":%.4f,\"length_mean\":%.2f,"
         "\"agents_mean\":%.2f,\"hash\":\"%016llx\"}\n",
-        opt.scenario.c_str(), opt.policy.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
+        env.config().scenario().c_str(), label.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
         f.mean, f.std, l.mean, a.mean, static_cast<unsigned long long>(combined));
   } else {
     std::printf(
         "%s / %s over %d episodes: success rate %.3f +- %.3f, efficiency %.4f +- %.4f, "
         "safety %.2f +- %.2f, length %.0f, agents %.1f, hash %016llx\n",
-        opt.scenario.c_str(), opt.policy.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
+        env.config().scenario().c_str(), label.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
         f.mean, f.std, l.mean, a.mean, static_cast<unsigned long long>(combined));
   }
   return Status::Ok();
 }
 
 Status RunRender(const RenderCommandOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.max_steps);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.max_steps);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   render::EpisodeRecorder recorder;
@@ -107,7 +127,7 @@ Status RunRender(const RenderCommandOptions& opt) {
   render::EpisodeLog log = recorder.Take();
   render::RenderOptions ro;
   ro.seed = opt.seed;
-  ro.note = "policy " + opt.policy;
+  ro.note = opt.checkpoint.empty() ? "policy " + opt.policy : "checkpoint " + opt.checkpoint;
   if (Status st = render::RenderTrajectories(env.map(), env.vehicle_params(), log, ro, opt.png);
       !st.ok())
     return st;

@@ -9,8 +9,9 @@
 namespace copo::coordinator {
 
 struct EvalOptions {
-  std::string scenario;
-  std::string policy;
+  std::string scenario;    // empty with a checkpoint: the checkpoint's scenario
+  std::string policy;      // heuristic | random, or empty with a checkpoint
+  std::string checkpoint;  // a results folder: its latest checkpoint drives every agent
   int episodes = 5;
   uint64_t seed = 0;
   int agents = 0;
@@ -21,6 +22,7 @@ Status RunEval(const EvalOptions& opt);
 struct RenderCommandOptions {
   std::string scenario;
   std::string policy;
+  std::string checkpoint;
   uint64_t seed = 0;
   int agents = 0;
   std::string png;

@@ -76,8 +76,10 @@ int main(int argc, char** argv) {
 
   EvalOptions eval;
   CLI::App* eval_cmd = app.add_subcommand("eval", "run whole episodes and print SPEC 3 metrics");
-  eval_cmd->add_option("--env", eval.scenario, "scenario name")->required();
-  eval_cmd->add_option("--policy", eval.policy, "heuristic | random")->required();
+  eval_cmd->add_option("--env", eval.scenario, "scenario name (default with --checkpoint: its)");
+  eval_cmd->add_option("--policy", eval.policy, "heuristic | random");
+  eval_cmd->add_option("--checkpoint", eval.checkpoint,
+                       "a results folder: its trained population drives every agent");
   eval_cmd->add_option("--episodes", eval.episodes, "episodes to run")
       ->check(CLI::Range(1, 100000));
   eval_cmd->add_option("--seed", eval.seed, "seed of the first episode (then seed + 1, ...)");
@@ -87,8 +89,11 @@ int main(int argc, char** argv) {
   RenderCommandOptions render;
   CLI::App* render_cmd =
       app.add_subcommand("render", "draw one episode: trajectories PNG, optional MP4");
-  render_cmd->add_option("--env", render.scenario, "scenario name")->required();
-  render_cmd->add_option("--policy", render.policy, "heuristic | random")->required();
+  render_cmd->add_option("--env", render.scenario,
+                         "scenario name (default with --checkpoint: its)");
+  render_cmd->add_option("--policy", render.policy, "heuristic | random");
+  render_cmd->add_option("--checkpoint", render.checkpoint,
+                         "a results folder: its trained population drives every agent");
   render_cmd->add_option("--seed", render.seed, "episode seed");
   render_cmd->add_option("--agents", render.agents, "num_agents (0: the scenario's default)");
   render_cmd->add_option("--out", render.png, "trajectories picture (.png)")->required();

@@ -93,7 +93,7 @@ StatusOr<proto::Checkpoint> ReadLatestCheckpoint(const std::string& out_dir) {
   std::ifstream latest(dir / "latest");
   std::string name;
   if (!latest || !(latest >> name))
-    return Status::NotFound("no checkpoint to resume from: " + (dir / "latest").string() +
+    return Status::NotFound("no checkpoint in " + out_dir + ": " + (dir / "latest").string() +
                             " is missing");
   const fs::path path = dir / name;
   std::ifstream f(path, std::ios::binary);

@@ -35,6 +35,15 @@ for f in params.txtpb params.json result.json checkpoints/latest logs/learner.lo
 done
 [ "$(grep -c . "$work/a/result.json")" -eq 4 ] && ok "result.json has 4 lines" || bad "result.json"
 
+# A trained population from the results folder drives an evaluation; a scenario with
+# another observation size is refused, naming the folder.
+"$copo" eval --checkpoint "$work/a" --episodes 1 --json 2>&1 | tail -1 | grep -q '"summary":true' \
+  && ok "eval --checkpoint runs the trained population" || bad "eval --checkpoint"
+"$copo" eval --checkpoint "$work/a" --env tollgate --episodes 1 > "$work/x.log" 2>&1 \
+  && bad "a checkpoint ran in a scenario of another observation size" \
+  || { grep -q "observation size 91, the env 'tollgate' has 93" "$work/x.log" \
+       && ok "eval refuses a checkpoint of another observation size" || bad "msg: $(cat "$work/x.log")"; }
+
 # 2. Folders are not silently reused.
 "$copo" train "${common[@]}" --workers 2 --algo ipo --steps 1024 --out "$work/a" > "$work/x.log" 2>&1 \
   && bad "a finished folder was overwritten" \
