@@ -28,7 +28,14 @@ struct Setup {
 // The env and the policy: a built-in one by name, or the population of a results
 // folder's latest checkpoint (then the scenario defaults to the checkpoint's).
 StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& policy,
-                          const std::string& checkpoint, int max_steps = 0) {
+                          const std::string& checkpoint, int max_steps = 0,
+                          double heuristic_fraction = 0, double lcf_degrees = std::nan("")) {
+  if (!(heuristic_fraction >= 0 && heuristic_fraction <= 1))
+    return Status::Invalid("--heuristic-fraction must be in [0, 1]");
+  if (!std::isnan(lcf_degrees) && !(lcf_degrees >= -90 && lcf_degrees <= 90))
+    return Status::Invalid("--lcf must be in [-90, 90] degrees");
+  if (checkpoint.empty() && (heuristic_fraction > 0 || !std::isnan(lcf_degrees)))
+    return Status::Invalid("--heuristic-fraction and --lcf need --checkpoint");
   StatusOr<proto::Checkpoint> ckpt = Status::NotFound("");
   if (!checkpoint.empty()) {
     if (!policy.empty()) return Status::Invalid("give --policy or --checkpoint, not both");
@@ -50,7 +57,11 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
   if (ckpt.ok()) {
     auto learned = worker::LearnedPolicy::FromCheckpoint(ckpt.value(), *s.env);
     if (!learned.ok()) return Status::Invalid(checkpoint + ": " + learned.status().message());
+    if (!std::isnan(lcf_degrees)) learned.value()->set_fixed_lcf(lcf_degrees / 90.0);
     s.policy = std::move(learned.value());
+    if (heuristic_fraction > 0)
+      s.policy =
+          std::make_unique<worker::MixedPolicy>(std::move(s.policy), *s.env, heuristic_fraction);
     return s;
   }
   s.policy = worker::MakeBuiltinPolicy(policy, *s.env);
@@ -63,7 +74,8 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
 }  // namespace
 
 Status RunEval(const EvalOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, 0,
+                         opt.heuristic_fraction, opt.lcf_degrees);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   const std::string label = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;

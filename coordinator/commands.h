@@ -1,6 +1,7 @@
 // `copo eval` and `copo render`: whole episodes with a built-in policy.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -9,9 +10,11 @@
 namespace copo::coordinator {
 
 struct EvalOptions {
-  std::string scenario;    // empty with a checkpoint: the checkpoint's scenario
-  std::string policy;      // heuristic | random, or empty with a checkpoint
-  std::string checkpoint;  // a results folder: its latest checkpoint drives every agent
+  std::string scenario;               // empty with a checkpoint: the checkpoint's scenario
+  std::string policy;                 // heuristic | random, or empty with a checkpoint
+  std::string checkpoint;             // a results folder: its latest checkpoint drives every agent
+  double heuristic_fraction = 0;      // with a checkpoint: this share driven by the heuristic
+  double lcf_degrees = std::nan("");  // with a checkpoint: every agent's LCF, degrees
   int episodes = 5;
   uint64_t seed = 0;
   int agents = 0;

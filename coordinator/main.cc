@@ -80,6 +80,10 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--policy", eval.policy, "heuristic | random");
   eval_cmd->add_option("--checkpoint", eval.checkpoint,
                        "a results folder: its trained population drives every agent");
+  eval_cmd->add_option("--heuristic-fraction", eval.heuristic_fraction,
+                       "with --checkpoint: this share of the agents driven by the heuristic");
+  eval_cmd->add_option("--lcf", eval.lcf_degrees,
+                       "with --checkpoint: every agent's LCF, degrees (paper Fig. 3)");
   eval_cmd->add_option("--episodes", eval.episodes, "episodes to run")
       ->check(CLI::Range(1, 100000));
   eval_cmd->add_option("--seed", eval.seed, "seed of the first episode (then seed + 1, ...)");

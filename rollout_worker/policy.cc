@@ -37,13 +37,21 @@ void LearnedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions)
   std::vector<float> lcf(n);
   for (int i = 0; i < n; ++i) {
     auto [it, fresh] = lcf_.try_emplace(ids[i], 0.0f);
-    if (fresh) it->second = static_cast<float>(algo_->DrawLcf(rng_));
+    if (fresh) it->second = static_cast<float>(fixed_lcf_ ? *fixed_lcf_ : algo_->DrawLcf(rng_));
     lcf[i] = it->second;
   }
   nn::MatrixF heads;
   algo_->PolicyHeads(env.observations(), lcf, n, &heads);
   const nn::MatrixF a = nn::GaussianSample(heads, rng_);
   for (int i = 0; i < 2 * n; ++i) actions[i] = std::clamp(a.data()[i], -1.0f, 1.0f);
+}
+
+void MixedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {
+  learned_->Act(env, actions);
+  const auto ids = env.agent_ids();
+  mask_.assign(ids.size(), 0);
+  for (size_t i = 0; i < ids.size(); ++i) mask_[i] = IsHeuristic(ids[i], fraction_);
+  heuristic_.Act(env, mask_, actions);
 }
 
 std::vector<std::string> BuiltinPolicyNames() { return {"heuristic", "random"}; }

@@ -3,7 +3,9 @@
 // agent in env.agent_ids() order.
 #pragma once
 
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -57,12 +59,40 @@ class LearnedPolicy : public Policy {
   void Reset(uint64_t seed) override;
   void Act(const sim::MultiAgentEnv& env, std::span<float> actions) override;
   const learner::Algorithm& algorithm() const { return *algo_; }
+  // Every agent gets this LCF (phi in [-1, 1]) instead of a draw: paper Fig. 3's test.
+  void set_fixed_lcf(std::optional<double> phi) { fixed_lcf_ = phi; }
+  // The LCF an agent acts with (after it has been seen by Act).
+  float lcf_of(sim::AgentId id) const {
+    auto it = lcf_.find(id);
+    return it == lcf_.end() ? 0.0f : it->second;
+  }
 
  private:
   LearnedPolicy() = default;
   std::unique_ptr<learner::Algorithm> algo_;
   Rng rng_;
   std::unordered_map<sim::AgentId, float> lcf_;
+  std::optional<double> fixed_lcf_;
+};
+
+// The generalisation test (SPEC 3): a share of the agents driven by the heuristic driver,
+// the rest by `learned`. Agent k (ids count up within an episode) is the heuristic's when
+// floor((k + 1) f) > floor(k f), so exactly that share of every prefix of agents is.
+class MixedPolicy : public Policy {
+ public:
+  MixedPolicy(std::unique_ptr<Policy> learned, const sim::MultiAgentEnv& env, double fraction)
+      : learned_(std::move(learned)), heuristic_(env), fraction_(fraction) {}
+  static bool IsHeuristic(sim::AgentId id, double fraction) {
+    return std::floor((id + 1) * fraction) > std::floor(id * fraction);
+  }
+  void Reset(uint64_t seed) override { learned_->Reset(seed); }
+  void Act(const sim::MultiAgentEnv& env, std::span<float> actions) override;
+
+ private:
+  std::unique_ptr<Policy> learned_;
+  sim::HeuristicDriver heuristic_;
+  double fraction_;
+  std::vector<uint8_t> mask_;
 };
 
 // The names MakeBuiltinPolicy knows.

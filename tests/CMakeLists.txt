@@ -37,7 +37,7 @@ add_executable(ppo_learns_test learner/ppo_learns_test.cc)
 target_link_libraries(ppo_learns_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
 
-add_executable(worker_test rollout_worker/sampler_test.cc)
+add_executable(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.cc)
 target_link_libraries(worker_test PRIVATE copo_worker GTest::gtest_main)
 gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
 
