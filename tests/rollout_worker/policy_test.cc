@@ -1,10 +1,10 @@
 // The paper's test-time options: a share of heuristic drivers, a fixed LCF for everyone.
+#include "rollout_worker/policy.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
-
-#include "rollout_worker/policy.h"
 
 namespace copo::worker {
 namespace {
