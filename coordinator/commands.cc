@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/strings.h"
 #include "learner/server.h"
 #include "render/episode_log.h"
 #include "render/render.h"
@@ -13,12 +14,6 @@
 
 namespace copo::coordinator {
 namespace {
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
 
 struct Setup {
   std::unique_ptr<sim::MultiAgentEnv> env;
@@ -67,7 +62,7 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
   s.policy = worker::MakeBuiltinPolicy(policy, *s.env);
   if (!s.policy)
     return Status::Invalid("unknown policy '" + policy +
-                           "'; valid: " + Join(worker::BuiltinPolicyNames()));
+                           "'; valid: " + JoinNames(worker::BuiltinPolicyNames()));
   return s;
 }
 

@@ -8,6 +8,7 @@
 
 #include "common/nn/gaussian.h"
 #include "common/nn/serialize.h"
+#include "common/strings.h"
 #include "learner/gae.h"
 #include "learner/losses.h"
 
@@ -72,9 +73,7 @@ std::vector<std::string> AlgorithmNames() {
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name) {
   for (const auto& t : AllTraits())
     if (t.name == name) return t;
-  std::string valid;
-  for (const auto& n : AlgorithmNames()) valid += (valid.empty() ? "" : ", ") + n;
-  return Status::Invalid("unknown algorithm '" + name + "'; valid: " + valid);
+  return Status::Invalid("unknown algorithm '" + name + "'; valid: " + JoinNames(AlgorithmNames()));
 }
 
 StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmConfig& config,
@@ -522,7 +521,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
 
 namespace {
 
-void SaveAdam(nn::Adam& adam, proto::OptimizerState* out) {
+void SaveAdam(const nn::Adam& adam, proto::OptimizerState* out) {
   out->mutable_m()->Assign(adam.m().begin(), adam.m().end());
   out->mutable_v()->Assign(adam.v().begin(), adam.v().end());
   out->set_steps(adam.steps());
@@ -551,8 +550,7 @@ void Algorithm::Save(proto::Checkpoint* out) const {
   out->set_obs_dim(obs_dim_);
   out->set_extra_dim(extra_dim_);
   nn::ToProto(policy_, out->mutable_policy());
-  auto* self = const_cast<Algorithm*>(this);  // Adam exposes its moments by reference
-  SaveAdam(self->policy_opt_, out->mutable_policy_optimizer());
+  SaveAdam(policy_opt_, out->mutable_policy_optimizer());
   out->clear_critics();
   out->clear_critic_optimizers();
   for (int k = 0; k < 3; ++k) {
@@ -560,11 +558,11 @@ void Algorithm::Save(proto::Checkpoint* out) const {
     proto::OptimizerState* o = out->add_critic_optimizers();
     if (!has_critic_[k]) continue;
     nn::ToProto(critics_[k], c);
-    SaveAdam(self->critic_opt_[k], o);
+    SaveAdam(critic_opt_[k], o);
   }
   out->set_lcf_p(lcf_.p);
   out->set_lcf_q(lcf_.q);
-  SaveAdam(self->lcf_opt_, out->mutable_lcf_optimizer());
+  SaveAdam(lcf_opt_, out->mutable_lcf_optimizer());
   out->set_kl_coeff(kl_coeff_);
   out->clear_rng_state();
   SaveRng(rng_, out);

@@ -654,12 +654,18 @@ Status RenderTrajectories(const sim::ScenarioMap& map, const sim::VehicleParams&
   return WritePng(canvas.surface.get(), png_path);
 }
 
-Status RenderFrame(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                   const EpisodeLog& log, int step, const RenderOptions& opt,
-                   const std::string& png_path) {
+// The log is usable and `step` lies inside it.
+static Status CheckStep(const EpisodeLog& log, int step) {
   if (Status st = CheckLog(log); !st.ok()) return st;
   if (step < 0 || step > log.num_steps)
     return Status::Invalid(Format("step %d outside the episode's 0..%d", step, log.num_steps));
+  return Status::Ok();
+}
+
+Status RenderFrame(const sim::ScenarioMap& map, const sim::VehicleParams& params,
+                   const EpisodeLog& log, int step, const RenderOptions& opt,
+                   const std::string& png_path) {
+  if (Status st = CheckStep(log, step); !st.ok()) return st;
   const View view = FitView(map, opt);
   SurfacePtr background = DrawBackground(map, view);
   Canvas canvas = StartCanvas(background.get(), view);
@@ -746,9 +752,7 @@ Status RenderVideo(const sim::ScenarioMap& map, const sim::VehicleParams& params
 Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& params,
                       const EpisodeLog& log, int step, const RenderOptions& opt,
                       const std::string& png_path) {
-  if (Status st = CheckLog(log); !st.ok()) return st;
-  if (step < 0 || step > log.num_steps)
-    return Status::Invalid(Format("step %d outside the episode's 0..%d", step, log.num_steps));
+  if (Status st = CheckStep(log, step); !st.ok()) return st;
   const View view = FitView(map, opt);
   SurfacePtr background = DrawBackground(map, view);
   Canvas canvas = StartCanvas(background.get(), view);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/hash.h"
+#include "common/strings.h"
 #include "sim/collision.h"
 
 namespace copo::sim {
@@ -25,12 +26,6 @@ float Unit(double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); }
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-std::string JoinNames() {
-  std::string s;
-  for (const auto& n : ScenarioNames()) s += (s.empty() ? "" : ", ") + n;
-  return s;
 }
 
 }  // namespace
@@ -67,7 +62,8 @@ MultiAgentEnv::~MultiAgentEnv() = default;
 StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvConfig& config) {
   std::unique_ptr<ScenarioMap> map = BuildScenario(config.scenario());
   if (!map)
-    return Status::Invalid("unknown scenario '" + config.scenario() + "'; valid: " + JoinNames());
+    return Status::Invalid("unknown scenario '" + config.scenario() +
+                           "'; valid: " + JoinNames(ScenarioNames()));
   auto range_error = [](const std::string& name, const std::string& range, double value) {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%g", value);
@@ -435,7 +431,7 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   float* lidar = out + kEgoFeatures + kNavFeatures;
   CastLidar(st.pos, st.heading, lidar_range_, boxes_,
             std::span<float>(lidar, config_.lidar_beams()), vi);
-  if (timing_enabled_) const_cast<Timing&>(timing_).lidar_s += Seconds(t0, Clock::now());
+  if (timing_enabled_) timing_.lidar_s += Seconds(t0, Clock::now());
 
   if (map_->extra_obs >= 2) {
     float* extra = lidar + config_.lidar_beams();
@@ -469,6 +465,10 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   auto touched = [](const Vehicle& v) {
     return v.hit_vehicle || v.hit_booth || v.hit_line || v.hit_curb;
   };
+  // Contacts name collision slots; vehicles_ does not change during the substeps.
+  vehicle_of_slot_.assign(num_agents_, -1);
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i)
+    vehicle_of_slot_[vehicles_[i].slot] = i;
   for (int sub = 0; sub < kSubsteps; ++sub) {
     for (size_t a = 0; a < n; ++a) {
       Vehicle& v = vehicles_[active_index_[a]];
@@ -481,9 +481,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     // Collision slots map back to vehicles.
     for (const Contact& c : contacts_) {
       auto find = [&](int slot) -> Vehicle* {
-        for (Vehicle& v : vehicles_)
-          if (v.slot == slot) return &v;
-        return nullptr;
+        const int i = vehicle_of_slot_[slot];
+        return i < 0 ? nullptr : &vehicles_[i];
       };
       Vehicle* va = find(c.vehicle);
       if (!va) continue;

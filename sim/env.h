@@ -194,7 +194,8 @@ class MultiAgentEnv {
   std::vector<Box2> boxes_;     // lidar-visible boxes, rebuilt per step
   std::vector<int> box_owner_;  // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
-  Timing timing_;
+  std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
+  mutable Timing timing_;             // ComputeObservation (const) adds its lidar time
   bool timing_enabled_ = false;
 };
 
