@@ -1,8 +1,10 @@
 # The user-facing `copo` command (later also the trial coordinator process).
 add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc process.cc
-  trial_runner.cc sweep.cc bench_train.cc)
+  trial_runner.cc sweep.cc bench_train.cc experiment.cc)
+# Where `copo plot` and `copo experiment` find plot/ and experiments/ when not installed.
+target_compile_definitions(copo_coordinator PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(copo_coordinator PUBLIC copo_worker copo_render copo_learner_service
+target_link_libraries(copo_coordinator PUBLIC copo_worker copo_render copo_evaluation copo_learner_service
   copo_config yaml-cpp)
 add_executable(copo main.cc)
 target_link_libraries(copo PRIVATE copo_coordinator)

@@ -1,6 +1,7 @@
 #include "coordinator/commands.h"
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -68,56 +69,78 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
 
 }  // namespace
 
-Status RunEval(const EvalOptions& opt) {
+std::string TestLabel(const EvalOptions& opt) {
+  std::string t;
+  auto add = [&](const std::string& part) { t += (t.empty() ? "" : ",") + part; };
+  if (opt.agents > 0) add("agents=" + std::to_string(opt.agents));
+  if (opt.heuristic_fraction > 0) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "heuristic_fraction=%g", opt.heuristic_fraction);
+    add(buf);
+  }
+  if (!std::isnan(opt.lcf_degrees)) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "lcf=%g", opt.lcf_degrees);
+    add(buf);
+  }
+  return t.empty() ? "default" : t;
+}
+
+StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
+                              const std::function<void(const evaluation::EpisodeScore&)>& each) {
   auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, 0,
                          opt.heuristic_fraction, opt.lcf_degrees);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
-  const std::string label = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
-  std::vector<double> success, efficiency, safety, length, agents;
-  uint64_t combined = 0;
+  EvalResult out;
+  out.label.scenario = env.config().scenario();
+  out.label.policy = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
+  out.label.test = TestLabel(opt);
   for (int i = 0; i < opt.episodes; ++i) {
     const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed + i);
-    combined = combined * 1099511628211ULL ^ r.hash;
-    success.push_back(r.success_rate());
-    efficiency.push_back(r.efficiency());
-    safety.push_back(r.safety());
-    length.push_back(r.steps);
-    agents.push_back(r.agents);
-    if (opt.json) {
-      std::printf(
-          "{\"episode\":%d,\"seed\":%llu,\"success_rate\":%.6f,\"efficiency\":%.6f,"
-          "\"safety\":%d,\"length\":%d,\"agents\":%d,\"successes\":%d,\"crash_vehicle\":%d,"
-          "\"crash_object\":%d,\"out_of_road\":%d,\"horizon\":%d,\"hash\":\"%016llx\"}\n",
-          i, static_cast<unsigned long long>(r.seed), r.success_rate(), r.efficiency(),
-          r.failures(), r.steps, r.agents, r.successes, r.crash_vehicle, r.crash_object,
-          r.out_of_road, r.horizon, static_cast<unsigned long long>(r.hash));
-    } else {
-      std::printf(
-          "episode %d (seed %llu): success %.3f  efficiency %.4f  safety %d  length %d  agents %d"
-          "  [crash_vehicle %d crash_object %d out_of_road %d horizon %d]  hash %016llx\n",
-          i, static_cast<unsigned long long>(r.seed), r.success_rate(), r.efficiency(),
-          r.failures(), r.steps, r.agents, r.crash_vehicle, r.crash_object, r.out_of_road,
-          r.horizon, static_cast<unsigned long long>(r.hash));
-    }
+    evaluation::EpisodeCounts c;
+    c.length = r.steps;
+    c.agents = r.agents;
+    c.successes = r.successes;
+    c.crash_vehicle = r.crash_vehicle;
+    c.crash_object = r.crash_object;
+    c.out_of_road = r.out_of_road;
+    c.horizon = r.horizon;
+    c.unfinished = r.agents - r.successes - r.failures() - r.horizon;
+    evaluation::EpisodeScore s = evaluation::Score(c);
+    s.episode = i;
+    s.seed = r.seed;
+    s.hash = r.hash;
+    out.combined_hash = out.combined_hash * 1099511628211ULL ^ r.hash;
+    if (each) each(s);
+    out.scores.push_back(s);
   }
-  const auto s = worker::Summarize(success), e = worker::Summarize(efficiency),
-             f = worker::Summarize(safety), l = worker::Summarize(length),
-             a = worker::Summarize(agents);
+  out.summary = evaluation::Summarise(out.scores);
+  return out;
+}
+
+Status RunEval(const EvalOptions& opt) {
+  auto result = Evaluate(opt, [&](const evaluation::EpisodeScore& s) {
+    const std::string line = opt.json ? evaluation::EpisodeJson(s) : evaluation::EpisodeText(s);
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  });
+  if (!result.ok()) return result.status();
+  const EvalResult& r = result.value();
   if (opt.json) {
-    std::printf(
-        "{\"summary\":true,\"scenario\":\"%s\",\"policy\":\"%s\",\"episodes\":%d,"
-        "\"success_rate_mean\":%.6f,\"success_rate_std\":%.6f,\"efficiency_mean\":%.6f,"
-        "\"efficiency_std\":%.6f,\"safety_mean\":%.4f,\"safety_std\":%.4f,\"length_mean\":%.2f,"
-        "\"agents_mean\":%.2f,\"hash\":\"%016llx\"}\n",
-        env.config().scenario().c_str(), label.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
-        f.mean, f.std, l.mean, a.mean, static_cast<unsigned long long>(combined));
+    std::string line = evaluation::SummaryJson(r.label, r.summary);
+    char hash[40];
+    std::snprintf(hash, sizeof(hash), ",\"hash\":\"%016llx\"}",
+                  static_cast<unsigned long long>(r.combined_hash));
+    line.pop_back();
+    std::printf("%s%s\n", line.c_str(), hash);
   } else {
-    std::printf(
-        "%s / %s over %d episodes: success rate %.3f +- %.3f, efficiency %.4f +- %.4f, "
-        "safety %.2f +- %.2f, length %.0f, agents %.1f, hash %016llx\n",
-        env.config().scenario().c_str(), label.c_str(), opt.episodes, s.mean, s.std, e.mean, e.std,
-        f.mean, f.std, l.mean, a.mean, static_cast<unsigned long long>(combined));
+    std::printf("%s, hash %016llx\n", evaluation::SummaryText(r.label, r.summary).c_str(),
+                static_cast<unsigned long long>(r.combined_hash));
+  }
+  if (!opt.csv.empty()) {
+    if (Status st = evaluation::WriteCsv(opt.csv, r.scores, r.summary); !st.ok()) return st;
+    if (!opt.json) std::printf("wrote %s\n", opt.csv.c_str());
   }
   return Status::Ok();
 }

@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "common/status.h"
+#include "evaluation/metrics.h"
 
 namespace copo::coordinator {
 
@@ -15,11 +18,26 @@ struct EvalOptions {
   std::string checkpoint;             // a results folder: its latest checkpoint drives every agent
   double heuristic_fraction = 0;      // with a checkpoint: this share driven by the heuristic
   double lcf_degrees = std::nan("");  // with a checkpoint: every agent's LCF, degrees
-  int episodes = 5;
+  int episodes = 20;
   uint64_t seed = 0;
   int agents = 0;
   bool json = false;
+  std::string csv;  // also write the episodes and their mean / std here
 };
+
+struct EvalResult {
+  evaluation::EvalLabel label;
+  std::vector<evaluation::EpisodeScore> scores;
+  evaluation::EvalSummary summary;
+  uint64_t combined_hash = 0;  // of every episode's trajectory hash, in order
+};
+// Runs the test episodes (seeds opt.seed, opt.seed + 1, ...); `each` sees every episode
+// as it ends.
+StatusOr<EvalResult> Evaluate(
+    const EvalOptions& opt, const std::function<void(const evaluation::EpisodeScore&)>& each = {});
+// The name copo eval gives a test: "default", or e.g. "agents=20,heuristic_fraction=0.25".
+std::string TestLabel(const EvalOptions& opt);
+// `copo eval`: Evaluate, then print per episode and overall (text or JSON), optional CSV.
 Status RunEval(const EvalOptions& opt);
 
 struct RenderCommandOptions {

@@ -13,6 +13,7 @@
 #include "coordinator/bench_sim.h"
 #include "coordinator/bench_train.h"
 #include "coordinator/commands.h"
+#include "coordinator/experiment.h"
 #include "coordinator/sweep.h"
 #include "coordinator/trial_runner.h"
 #include "learner/replay.h"
@@ -84,11 +85,12 @@ int main(int argc, char** argv) {
                        "with --checkpoint: this share of the agents driven by the heuristic");
   eval_cmd->add_option("--lcf", eval.lcf_degrees,
                        "with --checkpoint: every agent's LCF, degrees (paper Fig. 3)");
-  eval_cmd->add_option("--episodes", eval.episodes, "episodes to run")
+  eval_cmd->add_option("--episodes", eval.episodes, "test episodes (stochastic actions)")
       ->check(CLI::Range(1, 100000));
   eval_cmd->add_option("--seed", eval.seed, "seed of the first episode (then seed + 1, ...)");
   eval_cmd->add_option("--agents", eval.agents, "num_agents (0: the scenario's default)");
   eval_cmd->add_flag("--json", eval.json, "one JSON object per episode and a summary");
+  eval_cmd->add_option("--csv", eval.csv, "also write one row per episode, then mean and std");
 
   RenderCommandOptions render;
   CLI::App* render_cmd =
@@ -138,6 +140,34 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("file", sweep_file, "sweep file (.yaml)")->required();
   sweep_cmd->add_flag("--dry-run", sweep_dry, "list the trials and stop");
   sweep_cmd->add_flag("--resume", sweep_resume, "continue unfinished trials, skip finished ones");
+
+  ExperimentOptions experiment;
+  CLI::App* experiment_cmd = app.add_subcommand(
+      "experiment", "one of the paper's experiments end to end: train, test, tables, figures");
+  experiment_cmd->add_option("name", experiment.name,
+                             "experiment name (experiments/NAME.yaml) or a .yaml file")
+      ->required();
+  experiment_cmd->add_option("--profile", experiment.profile, "full | reduced");
+  experiment_cmd->add_option("--dir", experiment.dir,
+                             "folder of experiment files (default: ./experiments)");
+  experiment_cmd->add_option("--algorithms", experiment.only_algorithms, "only these algorithms")
+      ->delimiter(',');
+  experiment_cmd->add_option("--scenarios", experiment.only_scenarios, "only these scenarios")
+      ->delimiter(',');
+  experiment_cmd->add_option("--seeds", experiment.only_seeds, "only these seeds")
+      ->delimiter(',');
+  experiment_cmd->add_flag("--dry-run", experiment.dry_run, "list the trials and tests, run nothing");
+  experiment_cmd->add_flag("--retest", experiment.retest, "rerun tests that have results");
+
+  std::vector<std::string> plot_dirs;
+  std::string plot_out, plot_report, plot_title;
+  CLI::App* plot_cmd =
+      app.add_subcommand("plot", "learning curves, LCF, radar and test-sweep figures (PNG)");
+  plot_cmd->add_option("results", plot_dirs, "results folders (trials or trees of trials)")
+      ->required();
+  plot_cmd->add_option("--out", plot_out, "folder for the figures (default: the first folder)");
+  plot_cmd->add_option("--report", plot_report, "also write Markdown tables to this file");
+  plot_cmd->add_option("--title", plot_title, "title of the report");
 
   std::string keys_out;
   std::vector<std::string> clients = {"worker"};
@@ -202,6 +232,10 @@ int main(int argc, char** argv) {
     status = RunTrial(train);
   else if (*sweep_cmd)
     status = RunSweep(sweep_file, sweep_dry, sweep_resume);
+  else if (*experiment_cmd)
+    status = RunExperiment(experiment);
+  else if (*plot_cmd)
+    status = RunPlot(plot_dirs, plot_out, plot_report, plot_title);
   else if (*keygen_cmd)
     status = RunKeygen(keys_out, clients);
   else if (*replay_cmd)

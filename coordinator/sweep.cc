@@ -18,8 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The last env_steps value of a trial's progress.csv (0 when none).
-int64_t StepsDone(const fs::path& out) {
+}  // namespace
+
+int64_t StepsDone(const std::string& out_dir) {
+  const fs::path out(out_dir);
   std::ifstream f(out / "progress.csv");
   std::string line, last;
   std::getline(f, line);
@@ -30,8 +32,6 @@ int64_t StepsDone(const fs::path& out) {
   return comma == std::string::npos ? 0 : std::atoll(last.c_str() + comma + 1);
 }
 
-}  // namespace
-
 StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
   YAML::Node root;
   try {
@@ -40,14 +40,22 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
     return Status::Invalid(path + ": " + e.what());
   }
   if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
-  static const std::set<std::string> kKeys = {"name",           "algorithms",    "scenarios",
-                                              "seeds",          "steps",         "concurrent",
-                                              "workers",        "out",           "agents",
-                                              "batch_steps",    "episode_steps", "checkpoint_every",
-                                              "learner_threads"};
+  auto plan = ParseSweep(root, path, fs::path(path).parent_path().string(), {"name"});
+  if (!plan.ok()) return plan.status();
+  plan->name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
+  return plan;
+}
+
+StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
+                               const std::string& dir, const std::set<std::string>& other_keys) {
+  if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
+  static const std::set<std::string> kKeys = {"algorithms",    "scenarios",      "seeds",
+                                              "steps",         "concurrent",     "workers",
+                                              "out",           "agents",         "batch_steps",
+                                              "episode_steps", "checkpoint_every", "learner_threads"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    if (!kKeys.count(key))
+    if (!kKeys.count(key) && !other_keys.count(key))
       return Status::Invalid(path + ": unknown key '" + key + "' (line " +
                              std::to_string(kv.first.Mark().line + 1) + ")");
   }
@@ -93,12 +101,11 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
         integer("checkpoint_every", 1, 100000, &every), integer("learner_threads", 1, 2, &threads)})
     if (!s.ok()) return s;
   if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
-  const fs::path base = fs::path(path).parent_path() / root["out"].as<std::string>();
-  plan.name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
+  const fs::path base = fs::path(dir) / root["out"].as<std::string>();
   plan.concurrent = static_cast<int>(concurrent);
   for (const auto& scenario : scenarios)
-    for (const auto& algo : algorithms)
-      for (const auto& seed : seeds) {
+    for (const auto& seed : seeds)
+      for (const auto& algo : algorithms) {
         TrainOptions t;
         t.scenario = scenario;
         t.algorithm = algo;
@@ -124,6 +131,11 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
 Status RunSweep(const std::string& path, bool dry_run, bool resume) {
   auto plan = ReadSweepFile(path);
   if (!plan.ok()) return plan.status();
+  return RunSweepPlan(plan.value(), dry_run, resume);
+}
+
+Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
+  const SweepPlan* plan = &p;
   std::printf("sweep %s: %zu trials, %d at once\n", plan->name.c_str(), plan->trials.size(),
               plan->concurrent);
   for (const auto& t : plan->trials)

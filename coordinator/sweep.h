@@ -18,6 +18,9 @@
 //   learner_threads: 2
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,8 +36,16 @@ struct SweepPlan {
 };
 
 StatusOr<SweepPlan> ReadSweepFile(const std::string& path);
+// The grid of one YAML mapping with the keys above (not `name`); `path` names it in errors,
+// `out` is relative to `dir`, and `other_keys` are the caller's, allowed and left alone.
+StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
+                               const std::string& dir, const std::set<std::string>& other_keys);
 
 // dry_run: list the trials and stop. resume: continue unfinished trials, skip finished ones.
 Status RunSweep(const std::string& path, bool dry_run, bool resume);
+Status RunSweepPlan(const SweepPlan& plan, bool dry_run, bool resume);
+
+// The last env_steps value of a trial folder's progress.csv (0 when none).
+int64_t StepsDone(const std::string& out);
 
 }  // namespace copo::coordinator

@@ -25,6 +25,10 @@ add_executable(render_test render/render_test.cc)
 target_link_libraries(render_test PRIVATE copo_render copo_worker PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)
 
+add_executable(evaluation_test evaluation/metrics_test.cc)
+target_link_libraries(evaluation_test PRIVATE copo_evaluation copo_worker GTest::gtest_main)
+gtest_discover_tests(evaluation_test DISCOVERY_TIMEOUT 60)
+
 add_executable(nn_test common/nn_test.cc)
 target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)

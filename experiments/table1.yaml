@@ -1,0 +1,27 @@
+# Paper Table 1 and the radar chart (paper Fig. 4): IPO, MFPO, CL and CoPO, each tested on
+# 20 stochastic episodes at the end of training (CoPO with its learned LCF).
+title: "Paper Table 1: success, efficiency and safety of IPO, MFPO, CL and CoPO"
+episodes: 20
+tests:
+  - {}
+profiles:
+  # The paper's protocol: 5 scenarios, 8 seeds, 1M env steps each (40 trials). Sized for a
+  # 64-core machine: 8 trials at once with 4 rollout workers each.
+  full:
+    algorithms: [ipo, mfpo, cl, copo]
+    scenarios: [roundabout, intersection, tollgate, bottleneck, parkinglot]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 8
+    workers: 4
+    out: ../results/table1-full
+  # This 2-core machine: the two densest scenarios, 3 seeds, 300k env steps (24 trials of
+  # about 7-12 minutes each, one at a time).
+  reduced:
+    algorithms: [ipo, mfpo, cl, copo]
+    scenarios: [intersection, roundabout]
+    seeds: [0, 1, 2]
+    steps: 300000
+    concurrent: 1
+    workers: 2
+    out: ../results/table1-reduced

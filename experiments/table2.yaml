@@ -1,0 +1,24 @@
+# Paper Table 2, the ablations of global coordination (SPEC 2.4): (a) CoPO with a fixed LCF
+# distribution N(0, 0.1^2) and no meta update, (b) IPO maximising the global reward,
+# (c) IPO maximising the neighbourhood reward; CoPO itself for comparison.
+title: "Paper Table 2: ablations of CoPO's global coordination"
+episodes: 20
+tests:
+  - {}
+profiles:
+  full:
+    algorithms: [copo_fixed_lcf, ipo_global, ipo_neighbour, copo]
+    scenarios: [roundabout, intersection, tollgate, bottleneck, parkinglot]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 8
+    workers: 4
+    out: ../results/table1-full    # shares the CoPO populations of Table 1
+  reduced:
+    algorithms: [copo_fixed_lcf, ipo_global, ipo_neighbour, copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 300000
+    concurrent: 1
+    workers: 2
+    out: ../results/table1-reduced

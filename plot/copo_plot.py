@@ -1,0 +1,436 @@
+#!/usr/bin/python3
+"""Figures and tables of copo results folders (run through `copo plot`).
+
+Reads every trial folder below the given folders (a trial folder holds progress.csv and
+params.txtpb, as `copo train` writes them) and the test results that `copo experiment`
+keeps in each trial's eval/ folder, and writes PNG figures with matplotlib:
+
+  learning_curves.png  success rate over env steps, mean and std over seeds, per algorithm
+  lcf.png              the LCF distribution's mean and std over training (CoPO family)
+  radar.png            success / efficiency / safety normalised per scenario (paper Fig. 4)
+  varying_agents.png   success rate against the number of agents at test time
+  generalisation.png   success rate against the share of heuristic vehicles
+  lcf_sweep.png        success rate against a fixed LCF for every agent (paper Fig. 3)
+
+With --report FILE it also writes Markdown tables (mean +- std over seeds).
+"""
+import argparse
+import json
+import math
+import os
+import re
+import sys
+import warnings
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+# Paper Table 1 success rates (%), SPEC 4, for the reports' comparison rows.
+PAPER_SUCCESS = {
+    "ipo": {"roundabout": (70.81, 1.95), "intersection": (60.47, 5.79), "tollgate": (82.90, 2.81),
+            "bottleneck": (72.43, 3.79), "parkinglot": (61.05, 2.81)},
+    "mfpo": {"roundabout": (64.27, 3.68), "intersection": (67.74, 4.19), "tollgate": (81.05, 3.07),
+             "bottleneck": (67.40, 4.77), "parkinglot": (53.96, 4.65)},
+    "cl": {"roundabout": (65.48, 3.96), "intersection": (62.03, 4.41), "tollgate": (73.72, 3.46),
+           "bottleneck": (68.81, 4.39), "parkinglot": (60.62, 2.25)},
+    "copo": {"roundabout": (73.67, 3.71), "intersection": (78.97, 4.23), "tollgate": (86.13, 1.76),
+             "bottleneck": (79.68, 2.91), "parkinglot": (65.04, 1.59)},
+}
+SCENARIO_ORDER = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot"]
+ALGO_ORDER = ["ipo", "mfpo", "cl", "copo", "copo_fixed_lcf", "ipo_global", "ipo_neighbour",
+              "ipo_lcf_sweep"]
+LCF_ALGOS = {"copo", "copo_fixed_lcf"}
+
+
+class PlotError(Exception):
+    pass
+
+
+def read_params(trial_dir):
+    """scenario, algorithm and seed of a trial, from params.txtpb (else from its path)."""
+    text = ""
+    path = os.path.join(trial_dir, "params.txtpb")
+    if os.path.exists(path):
+        with open(path) as f:
+            text = f.read()
+    scenario = re.search(r'scenario:\s*"([^"]+)"', text)
+    algorithm = re.search(r'name:\s*"([^"]+)"', text)
+    seed = re.search(r'\bseed:\s*(\d+)', text)
+    parts = os.path.normpath(trial_dir).split(os.sep)
+    if not (scenario and algorithm):
+        if len(parts) < 3:
+            raise PlotError(f"{trial_dir}: no params.txtpb and no <scenario>/<algo>/seed_<s> path")
+        return parts[-3], parts[-2], parts[-1].replace("seed_", "")
+    return scenario.group(1), algorithm.group(1), seed.group(1) if seed else "0"
+
+
+def find_trials(folders):
+    trials = []
+    for folder in folders:
+        if not os.path.isdir(folder):
+            raise PlotError(f"{folder}: no such folder")
+        found = 0
+        for root, dirs, files in os.walk(folder):
+            dirs.sort()
+            if "progress.csv" not in files:
+                continue
+            csv = os.path.join(root, "progress.csv")
+            try:
+                progress = pd.read_csv(csv)
+            except Exception as e:  # pandas raises several kinds for a broken file
+                raise PlotError(f"{csv}: cannot read: {e}")
+            for col in ("env_steps", "success_rate"):
+                if col not in progress.columns:
+                    raise PlotError(f"{csv}: no '{col}' column (not a copo progress.csv)")
+            scenario, algorithm, seed = read_params(root)
+            trials.append({"dir": root, "scenario": scenario, "algorithm": algorithm,
+                           "seed": seed, "progress": progress, "eval": read_evals(root)})
+            found += 1
+            dirs[:] = []  # a trial folder holds no further trials
+        if found == 0:
+            raise PlotError(f"{folder}: no progress.csv found (not a copo results folder)")
+    return trials
+
+
+def read_evals(trial_dir):
+    """test name -> summary dict, from eval/*.json."""
+    out = {}
+    d = os.path.join(trial_dir, "eval")
+    if not os.path.isdir(d):
+        return out
+    for name in sorted(os.listdir(d)):
+        if not name.endswith(".json"):
+            continue
+        path = os.path.join(d, name)
+        try:
+            with open(path) as f:
+                summary = json.load(f)["summary"]
+        except (OSError, ValueError, KeyError) as e:
+            raise PlotError(f"{path}: not a copo evaluation file: {e}")
+        out[summary.get("test", name[:-5])] = summary
+    return out
+
+
+def ordered(values, order):
+    return sorted(set(values), key=lambda v: (order.index(v) if v in order else len(order), v))
+
+
+def groups(trials):
+    scenarios = ordered([t["scenario"] for t in trials], SCENARIO_ORDER)
+    algorithms = ordered([t["algorithm"] for t in trials], ALGO_ORDER)
+    return scenarios, algorithms
+
+
+def seed_curves(trials, column, grid):
+    """One row per seed: `column` interpolated on the env-steps grid (NaN beyond its end)."""
+    rows = []
+    for t in trials:
+        p = t["progress"][["env_steps", column]].dropna()
+        if p.empty:
+            continue
+        x, y = p["env_steps"].to_numpy(float), p[column].to_numpy(float)
+        row = np.interp(grid, x, y, left=np.nan, right=np.nan)
+        row[grid > x[-1]] = np.nan
+        rows.append(row)
+    return np.array(rows)
+
+
+def band(ax, grid, curves, label, color):
+    if len(curves) == 0:
+        return
+    mean = np.nanmean(curves, axis=0)
+    std = np.nanstd(curves, axis=0)
+    ax.plot(grid, mean, label=f"{label} ({len(curves)} seeds)", color=color)
+    ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2)
+
+
+def subplots(n):
+    cols = min(n, 3)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.8 * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, list(axes.flat[:n])
+
+
+def color_of(algorithms):
+    cmap = plt.get_cmap("tab10")
+    return {a: cmap(i % 10) for i, a in enumerate(algorithms)}
+
+
+def max_steps(trials):
+    return max(float(t["progress"]["env_steps"].max()) for t in trials)
+
+
+def plot_learning_curves(trials, out):
+    scenarios, algorithms = groups(trials)
+    colors = color_of(algorithms)
+    fig, axes = subplots(len(scenarios))
+    for ax, scenario in zip(axes, scenarios):
+        ts = [t for t in trials if t["scenario"] == scenario]
+        grid = np.linspace(0, max_steps(ts), 200)
+        for a in algorithms:
+            # A moving mean over ~5 % of training: progress rows are noisy test windows.
+            curves = seed_curves([t for t in ts if t["algorithm"] == a], "success_rate", grid)
+            if len(curves):
+                curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
+            band(ax, grid, curves, a, colors[a])
+        ax.set_title(scenario)
+        ax.set_xlabel("env steps")
+        ax.set_ylabel("success rate")
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Success rate during training (mean and std over seeds)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def plot_lcf(trials, out):
+    ts = [t for t in trials if t["algorithm"] in LCF_ALGOS
+          and "lcf_mu_deg" in t["progress"].columns]
+    if not ts:
+        return None
+    scenarios, algorithms = groups(ts)
+    colors = color_of(algorithms)
+    fig, axes = subplots(len(scenarios))
+    for ax, scenario in zip(axes, scenarios):
+        sts = [t for t in ts if t["scenario"] == scenario]
+        grid = np.linspace(0, max_steps(sts), 200)
+        for a in algorithms:
+            at = [t for t in sts if t["algorithm"] == a]
+            band(ax, grid, seed_curves(at, "lcf_mu_deg", grid), f"{a} LCF mean", colors[a])
+            sig = seed_curves(at, "lcf_sigma_deg", grid)
+            if len(sig):
+                ax.plot(grid, np.nanmean(sig, axis=0), "--", color=colors[a],
+                        label=f"{a} LCF std")
+        ax.set_title(scenario)
+        ax.set_xlabel("env steps")
+        ax.set_ylabel("degrees")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Local coordination factor during training (mean over seeds)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def final_metrics(t):
+    """success, efficiency, safety of a trial: its 'default' test if evaluated, else the mean
+    of the last 10 % of its progress rows (then marked as training-time numbers)."""
+    e = t["eval"].get("default")
+    if e:
+        return e["success_rate_mean"], e["efficiency_mean"], e["safety_mean"], "test"
+    p = t["progress"].dropna(subset=["success_rate"])
+    if p.empty:
+        return math.nan, math.nan, math.nan, "training"
+    tail = p.tail(max(1, len(p) // 10))
+    return (tail["success_rate"].mean(), tail["efficiency"].mean(), tail["safety"].mean(),
+            "training")
+
+
+def plot_radar(trials, out):
+    scenarios, algorithms = groups(trials)
+    colors = color_of(algorithms)
+    metric_names = ["success", "efficiency", "safety"]
+    axes_labels, values = [], {a: [] for a in algorithms}
+    for scenario in scenarios:
+        per_algo = {}
+        for a in algorithms:
+            ms = [final_metrics(t)[:3] for t in trials
+                  if t["scenario"] == scenario and t["algorithm"] == a]
+            per_algo[a] = np.nanmean(np.array(ms), axis=0) if ms else [math.nan] * 3
+        for k, name in enumerate(metric_names):
+            axes_labels.append(f"{scenario}\n{name}")
+            col = np.array([per_algo[a][k] for a in algorithms], float)
+            if name == "safety":
+                col = -col  # fewer failures is better
+            lo, hi = np.nanmin(col), np.nanmax(col)
+            for a, v in zip(algorithms, col):
+                # Per scenario and metric: the worst algorithm at 0.2, the best at 1.
+                values[a].append(0.6 if hi - lo < 1e-12 else 0.2 + 0.8 * (v - lo) / (hi - lo))
+    n = len(axes_labels)
+    if n < 3:
+        return None
+    angles = np.linspace(0, 2 * np.pi, n, endpoint=False).tolist()
+    fig = plt.figure(figsize=(6.5, 6.5))
+    ax = fig.add_subplot(projection="polar")
+    for a in algorithms:
+        v = values[a] + values[a][:1]
+        ax.plot(angles + angles[:1], v, color=colors[a], label=a)
+        ax.fill(angles + angles[:1], v, color=colors[a], alpha=0.12)
+    ax.set_xticks(angles)
+    ax.set_xticklabels(axes_labels, fontsize=8)
+    ax.set_ylim(0, 1)
+    ax.set_yticklabels([])
+    ax.legend(loc="upper right", bbox_to_anchor=(1.25, 1.1), fontsize=8)
+    ax.set_title("Success / efficiency / safety, normalised per scenario", pad=24)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def test_values(trials, key):
+    """(scenario, algorithm) -> {x: [per-seed success means]} for tests named key=x."""
+    out = {}
+    for t in trials:
+        for test, s in t["eval"].items():
+            m = re.fullmatch(re.escape(key) + r"=([-0-9.e+]+)", test)
+            if m:
+                x = float(m.group(1))
+            elif test == "default" and key == "heuristic_fraction":
+                x = 0.0
+            else:
+                continue
+            out.setdefault((t["scenario"], t["algorithm"]), {}).setdefault(x, []).append(
+                s["success_rate_mean"])
+    return out
+
+
+def plot_test_curve(trials, key, xlabel, title, out):
+    data = test_values(trials, key)
+    if not data or all(len(v) < 2 for v in data.values()):
+        return None
+    scenarios = ordered([s for s, _ in data], SCENARIO_ORDER)
+    algorithms = ordered([a for _, a in data], ALGO_ORDER)
+    colors = color_of(algorithms)
+    fig, axes = subplots(len(scenarios))
+    for ax, scenario in zip(axes, scenarios):
+        for a in algorithms:
+            pts = data.get((scenario, a))
+            if not pts:
+                continue
+            xs = sorted(pts)
+            mean = np.array([np.mean(pts[x]) for x in xs])
+            std = np.array([np.std(pts[x]) for x in xs])
+            ax.errorbar(xs, mean, yerr=std, marker="o", capsize=3, color=colors[a], label=a)
+        ax.set_title(scenario)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("success rate")
+        ax.set_ylim(0, 1)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def pm(values, scale=1.0, digits=1):
+    values = [v for v in values if not (isinstance(v, float) and math.isnan(v))]
+    if not values:
+        return "-"
+    return f"{np.mean(values) * scale:.{digits}f} ± {np.std(values) * scale:.{digits}f}"
+
+
+def write_report(trials, path, title):
+    scenarios, algorithms = groups(trials)
+    lines = [f"# {title}", ""]
+    sources = {final_metrics(t)[3] for t in trials}
+    episodes = sorted({int(t["eval"]["default"]["episodes"]) for t in trials
+                       if "default" in t["eval"]})
+    seeds = sorted({len([t for t in trials if t["scenario"] == s and t["algorithm"] == a])
+                    for s in scenarios for a in algorithms} - {0})
+    where = ("test episodes" + (f" ({', '.join(map(str, episodes))} per seed)" if episodes else "")
+             if sources == {"test"} else "the last 10 % of training (no test results)"
+             if sources == {"training"} else "test episodes where present, else late training")
+    lines.append(f"Success rate (%), mean ± std over seeds ({'/'.join(map(str, seeds))} per "
+                 f"cell); each seed scored on {where}.")
+    lines.append("")
+    lines.append("| Algorithm | " + " | ".join(scenarios) + " |")
+    lines.append("|---|" + "---|" * len(scenarios))
+    for a in algorithms:
+        cells = []
+        for s in scenarios:
+            cells.append(pm([final_metrics(t)[0] for t in trials
+                             if t["scenario"] == s and t["algorithm"] == a], 100))
+        lines.append(f"| {a} | " + " | ".join(cells) + " |")
+    paper = [a for a in algorithms if a in PAPER_SUCCESS]
+    if paper:
+        lines += ["", "The paper's Table 1 (SPEC 4), for comparison:", "",
+                  "| Algorithm | " + " | ".join(scenarios) + " |",
+                  "|---|" + "---|" * len(scenarios)]
+        for a in paper:
+            cells = [("%.2f ± %.2f" % PAPER_SUCCESS[a][s]) if s in PAPER_SUCCESS[a] else "-"
+                     for s in scenarios]
+            lines.append(f"| {a} (paper) | " + " | ".join(cells) + " |")
+    for s in scenarios:
+        lines += ["", f"## {s}", "",
+                  "| Algorithm | Seeds | Success rate (%) | Efficiency (per 1000 steps) | "
+                  "Safety (failures / episode) | Env steps trained |",
+                  "|---|---|---|---|---|---|"]
+        for a in algorithms:
+            ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
+            if not ts:
+                continue
+            m = [final_metrics(t) for t in ts]
+            steps = int(np.mean([t["progress"]["env_steps"].max() for t in ts]))
+            lines.append(f"| {a} | {len(ts)} | {pm([x[0] for x in m], 100)} | "
+                         f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | {steps} |")
+    for key, name in (("heuristic_fraction", "Generalisation: share of heuristic vehicles"),
+                      ("agents", "Generalisation: agents at test time"),
+                      ("lcf", "LCF sweep: one fixed LCF (degrees) for every agent")):
+        data = test_values(trials, key)
+        if not data or all(len(v) < 2 for v in data.values()):
+            continue
+        xs = sorted({x for v in data.values() for x in v})
+        lines += ["", f"## {name}", "", "Success rate (%), mean ± std over seeds.", "",
+                  "| Scenario | Algorithm | " + " | ".join(f"{x:g}" for x in xs) + " |",
+                  "|---|---|" + "---|" * len(xs)]
+        for (s, a), pts in sorted(data.items(), key=lambda kv: (
+                SCENARIO_ORDER.index(kv[0][0]) if kv[0][0] in SCENARIO_ORDER else 99,
+                ALGO_ORDER.index(kv[0][1]) if kv[0][1] in ALGO_ORDER else 99)):
+            lines.append(f"| {s} | {a} | " + " | ".join(pm(pts.get(x, []), 100) for x in xs)
+                         + " |")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser(prog="copo plot", description=__doc__.splitlines()[0])
+    ap.add_argument("results", nargs="+", help="results folders (trials or trees of trials)")
+    ap.add_argument("--out", help="folder for the PNG files (default: the first results folder)")
+    ap.add_argument("--report", help="also write Markdown tables to this file")
+    ap.add_argument("--title", default="copo results", help="title of the report")
+    args = ap.parse_args()
+    # Means over seeds of steps that only some seeds reached: NaN is the intended answer.
+    warnings.simplefilter("ignore", RuntimeWarning)
+    try:
+        trials = find_trials(args.results)
+        out = args.out or args.results[0]
+        os.makedirs(out, exist_ok=True)
+        written = [
+            plot_learning_curves(trials, os.path.join(out, "learning_curves.png")),
+            plot_lcf(trials, os.path.join(out, "lcf.png")),
+            plot_radar(trials, os.path.join(out, "radar.png")),
+            plot_test_curve(trials, "agents", "agents at test time",
+                            "Success rate with a different number of agents",
+                            os.path.join(out, "varying_agents.png")),
+            plot_test_curve(trials, "heuristic_fraction", "share of heuristic vehicles",
+                            "Success rate of the learned vehicles among heuristic ones",
+                            os.path.join(out, "generalisation.png")),
+            plot_test_curve(trials, "lcf", "LCF of every agent (degrees)",
+                            "Success rate with one fixed LCF (paper Fig. 3)",
+                            os.path.join(out, "lcf_sweep.png")),
+        ]
+        if args.report:
+            written.append(write_report(trials, args.report, args.title))
+    except PlotError as e:
+        print(f"copo plot: error: {e}", file=sys.stderr)
+        return 1
+    print(f"{len(trials)} trials; wrote " + ", ".join(w for w in written if w))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
