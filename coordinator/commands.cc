@@ -96,8 +96,23 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
   out.label.scenario = env.config().scenario();
   out.label.policy = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
   out.label.test = TestLabel(opt);
+  // The learned vehicles' own outcomes, for the generalisation test's mixed populations.
+  int learned_agents = 0, learned_successes = 0;
+  worker::EpisodeHooks hooks;
+  hooks.after_step = [&](const sim::MultiAgentEnv& e) {
+    const sim::StepBatch& b = e.last_step();
+    for (size_t k = 0; k < b.ids.size(); ++k) {
+      if (b.info[k].event == sim::Event::kNone) continue;
+      if (opt.heuristic_fraction > 0 &&
+          worker::MixedPolicy::IsHeuristic(b.ids[k], opt.heuristic_fraction))
+        continue;
+      ++learned_agents;
+      learned_successes += b.info[k].event == sim::Event::kSuccess;
+    }
+  };
   for (int i = 0; i < opt.episodes; ++i) {
-    const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed + i);
+    learned_agents = learned_successes = 0;
+    const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed + i, hooks);
     evaluation::EpisodeCounts c;
     c.length = r.steps;
     c.agents = r.agents;
@@ -107,6 +122,8 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     c.out_of_road = r.out_of_road;
     c.horizon = r.horizon;
     c.unfinished = r.agents - r.successes - r.failures() - r.horizon;
+    c.learned_agents = learned_agents;
+    c.learned_successes = learned_successes;
     evaluation::EpisodeScore s = evaluation::Score(c);
     s.episode = i;
     s.seed = r.seed;

@@ -41,6 +41,8 @@ EpisodeCounts CountLog(const render::EpisodeLog& log) {
   c.out_of_road = sum.out_of_road;
   c.horizon = sum.horizon;
   c.unfinished = sum.unfinished;
+  c.learned_agents = c.agents;
+  c.learned_successes = c.successes;
   return c;
 }
 
@@ -52,6 +54,9 @@ EpisodeScore Score(const EpisodeCounts& counts) {
                      ? static_cast<double>(counts.successes - counts.failures()) / counts.length
                      : 0;
   s.safety = counts.failures();
+  s.learned_success_rate =
+      counts.learned_agents > 0 ? static_cast<double>(counts.learned_successes) / counts.learned_agents
+                                : 0;
   return s;
 }
 
@@ -66,13 +71,14 @@ Stat MeanStd(const std::vector<double>& values) {
 }
 
 EvalSummary Summarise(const std::vector<EpisodeScore>& scores) {
-  std::vector<double> success, efficiency, safety, length, agents;
+  std::vector<double> success, efficiency, safety, length, agents, learned;
   for (const EpisodeScore& s : scores) {
     success.push_back(s.success_rate);
     efficiency.push_back(s.efficiency);
     safety.push_back(s.safety);
     length.push_back(s.counts.length);
     agents.push_back(s.counts.agents);
+    learned.push_back(s.learned_success_rate);
   }
   EvalSummary sum;
   sum.episodes = static_cast<int>(scores.size());
@@ -81,6 +87,7 @@ EvalSummary Summarise(const std::vector<EpisodeScore>& scores) {
   sum.safety = MeanStd(safety);
   sum.length = MeanStd(length);
   sum.agents = MeanStd(agents);
+  sum.learned_success_rate = MeanStd(learned);
   return sum;
 }
 
@@ -95,13 +102,18 @@ std::string EpisodeText(const EpisodeScore& s) {
 }
 
 std::string SummaryText(const EvalLabel& label, const EvalSummary& sum) {
+  const std::string learned =
+      label.test.find("heuristic_fraction") == std::string::npos
+          ? ""
+          : Format(", learned vehicles' success rate %.3f +- %.3f", sum.learned_success_rate.mean,
+                   sum.learned_success_rate.std);
   return Format(
       "%s / %s%s%s over %d episodes: success rate %.3f +- %.3f, efficiency %.4f +- %.4f, "
-      "safety %.2f +- %.2f, length %.0f, agents %.1f",
+      "safety %.2f +- %.2f, length %.0f, agents %.1f%s",
       label.scenario.c_str(), label.policy.c_str(), label.test.empty() ? "" : " / ",
       label.test.c_str(), sum.episodes, sum.success_rate.mean, sum.success_rate.std,
       sum.efficiency.mean, sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean,
-      sum.agents.mean);
+      sum.agents.mean, learned.c_str());
 }
 
 std::string EpisodeJson(const EpisodeScore& s) {
@@ -109,9 +121,11 @@ std::string EpisodeJson(const EpisodeScore& s) {
   return Format(
       "{\"episode\":%d,\"seed\":%llu,\"success_rate\":%.6f,\"efficiency\":%.6f,\"safety\":%.0f,"
       "\"length\":%d,\"agents\":%d,\"successes\":%d,\"crash_vehicle\":%d,\"crash_object\":%d,"
-      "\"out_of_road\":%d,\"horizon\":%d,\"hash\":\"%016llx\"}",
+      "\"out_of_road\":%d,\"horizon\":%d,\"learned_agents\":%d,\"learned_successes\":%d,"
+      "\"learned_success_rate\":%.6f,\"hash\":\"%016llx\"}",
       s.episode, static_cast<unsigned long long>(s.seed), s.success_rate, s.efficiency, s.safety,
       c.length, c.agents, c.successes, c.crash_vehicle, c.crash_object, c.out_of_road, c.horizon,
+      c.learned_agents, c.learned_successes, s.learned_success_rate,
       static_cast<unsigned long long>(s.hash));
 }
 
@@ -121,10 +135,11 @@ std::string SummaryJson(const EvalLabel& label, const EvalSummary& sum) {
          Format(
              ",\"episodes\":%d,\"success_rate_mean\":%.6f,\"success_rate_std\":%.6f,"
              "\"efficiency_mean\":%.6f,\"efficiency_std\":%.6f,\"safety_mean\":%.4f,"
-             "\"safety_std\":%.4f,\"length_mean\":%.2f,\"agents_mean\":%.2f}",
+             "\"safety_std\":%.4f,\"length_mean\":%.2f,\"agents_mean\":%.2f,"
+             "\"learned_success_rate_mean\":%.6f,\"learned_success_rate_std\":%.6f}",
              sum.episodes, sum.success_rate.mean, sum.success_rate.std, sum.efficiency.mean,
              sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean,
-             sum.agents.mean);
+             sum.agents.mean, sum.learned_success_rate.mean, sum.learned_success_rate.std);
 }
 
 Status WriteCsv(const std::string& path, const std::vector<EpisodeScore>& scores,
@@ -132,18 +147,20 @@ Status WriteCsv(const std::string& path, const std::vector<EpisodeScore>& scores
   std::ofstream f(path);
   if (!f) return Status::IoError("cannot write " + path);
   f << "episode,seed,success_rate,efficiency,safety,length,agents,successes,crash_vehicle,"
-       "crash_object,out_of_road,horizon\n";
+       "crash_object,out_of_road,horizon,learned_agents,learned_successes,learned_success_rate\n";
   for (const EpisodeScore& s : scores) {
     const EpisodeCounts& c = s.counts;
-    f << Format("%d,%llu,%.6f,%.6f,%.0f,%d,%d,%d,%d,%d,%d,%d\n", s.episode,
+    f << Format("%d,%llu,%.6f,%.6f,%.0f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.6f\n", s.episode,
                 static_cast<unsigned long long>(s.seed), s.success_rate, s.efficiency, s.safety,
                 c.length, c.agents, c.successes, c.crash_vehicle, c.crash_object, c.out_of_road,
-                c.horizon);
+                c.horizon, c.learned_agents, c.learned_successes, s.learned_success_rate);
   }
-  f << Format("mean,,%.6f,%.6f,%.4f,%.2f,%.2f,,,,,\n", sum.success_rate.mean, sum.efficiency.mean,
-              sum.safety.mean, sum.length.mean, sum.agents.mean);
-  f << Format("std,,%.6f,%.6f,%.4f,%.2f,%.2f,,,,,\n", sum.success_rate.std, sum.efficiency.std,
-              sum.safety.std, sum.length.std, sum.agents.std);
+  f << Format("mean,,%.6f,%.6f,%.4f,%.2f,%.2f,,,,,,,,%.6f\n", sum.success_rate.mean,
+              sum.efficiency.mean, sum.safety.mean, sum.length.mean, sum.agents.mean,
+              sum.learned_success_rate.mean);
+  f << Format("std,,%.6f,%.6f,%.4f,%.2f,%.2f,,,,,,,,%.6f\n", sum.success_rate.std,
+              sum.efficiency.std, sum.safety.std, sum.length.std, sum.agents.std,
+              sum.learned_success_rate.std);
   f.close();
   if (!f) return Status::IoError("cannot write " + path);
   return Status::Ok();

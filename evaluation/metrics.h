@@ -19,11 +19,14 @@ struct EpisodeCounts {
   int agents = 0;  // every agent that took part (spawned at reset or respawned)
   int successes = 0, crash_vehicle = 0, crash_object = 0, out_of_road = 0, horizon = 0;
   int unfinished = 0;  // still driving when the log stops (only in cut-short logs)
+  // The agents driven by the learned policy, and their successes: all of them, unless a
+  // share of the vehicles was given to the heuristic driver (the generalisation test).
+  int learned_agents = 0, learned_successes = 0;
 
   int failures() const { return crash_vehicle + crash_object + out_of_road; }
 };
 
-// Counts every agent of a log by the event of its last row.
+// Counts every agent of a log by the event of its last row (all of them learned).
 EpisodeCounts CountLog(const render::EpisodeLog& log);
 
 struct EpisodeScore {
@@ -33,6 +36,7 @@ struct EpisodeScore {
   double success_rate = 0;  // successes / agents
   double efficiency = 0;    // (successes - failures) / length, per env step
   double safety = 0;        // failures; lower is better
+  double learned_success_rate = 0;  // learned_successes / learned_agents
   uint64_t hash = 0;        // of the whole trajectory (determinism checks)
 };
 
@@ -48,7 +52,7 @@ Stat MeanStd(const std::vector<double>& values);
 
 struct EvalSummary {
   int episodes = 0;
-  Stat success_rate, efficiency, safety, length, agents;
+  Stat success_rate, efficiency, safety, length, agents, learned_success_rate;
 };
 EvalSummary Summarise(const std::vector<EpisodeScore>& scores);
 

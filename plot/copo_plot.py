@@ -60,12 +60,14 @@ def read_params(trial_dir):
     scenario = re.search(r'scenario:\s*"([^"]+)"', text)
     algorithm = re.search(r'name:\s*"([^"]+)"', text)
     seed = re.search(r'\bseed:\s*(\d+)', text)
+    agents = re.search(r'\bnum_agents:\s*(\d+)', text)
     parts = os.path.normpath(trial_dir).split(os.sep)
     if not (scenario and algorithm):
         if len(parts) < 3:
             raise PlotError(f"{trial_dir}: no params.txtpb and no <scenario>/<algo>/seed_<s> path")
-        return parts[-3], parts[-2], parts[-1].replace("seed_", "")
-    return scenario.group(1), algorithm.group(1), seed.group(1) if seed else "0"
+        return parts[-3], parts[-2], parts[-1].replace("seed_", ""), None
+    return (scenario.group(1), algorithm.group(1), seed.group(1) if seed else "0",
+            int(agents.group(1)) if agents else None)
 
 
 def find_trials(folders):
@@ -86,9 +88,10 @@ def find_trials(folders):
             for col in ("env_steps", "success_rate"):
                 if col not in progress.columns:
                     raise PlotError(f"{csv}: no '{col}' column (not a copo progress.csv)")
-            scenario, algorithm, seed = read_params(root)
+            scenario, algorithm, seed, agents = read_params(root)
             trials.append({"dir": root, "scenario": scenario, "algorithm": algorithm,
-                           "seed": seed, "progress": progress, "eval": read_evals(root)})
+                           "seed": seed, "agents": agents, "progress": progress,
+                           "eval": read_evals(root)})
             found += 1
             dirs[:] = []  # a trial folder holds no further trials
         if found == 0:
@@ -278,25 +281,28 @@ def plot_radar(trials, out):
     return out
 
 
-def test_values(trials, key):
-    """(scenario, algorithm) -> {x: [per-seed success means]} for tests named key=x."""
+def test_values(trials, key, metric="success_rate_mean"):
+    """(scenario, algorithm) -> {x: [per-seed success means]} for tests named key=x; the
+    'default' test counts as x = 0 heuristic share, or x = the trained number of agents."""
     out = {}
     for t in trials:
+        points = {}
+        default = t["eval"].get("default")
+        if default and key == "heuristic_fraction":
+            points[0.0] = default.get(metric, math.nan)
+        if default and key == "agents" and t["agents"]:
+            points[float(t["agents"])] = default.get(metric, math.nan)
         for test, s in t["eval"].items():
             m = re.fullmatch(re.escape(key) + r"=([-0-9.e+]+)", test)
             if m:
-                x = float(m.group(1))
-            elif test == "default" and key == "heuristic_fraction":
-                x = 0.0
-            else:
-                continue
-            out.setdefault((t["scenario"], t["algorithm"]), {}).setdefault(x, []).append(
-                s["success_rate_mean"])
+                points[float(m.group(1))] = s.get(metric, math.nan)
+        for x, v in points.items():
+            out.setdefault((t["scenario"], t["algorithm"]), {}).setdefault(x, []).append(v)
     return out
 
 
-def plot_test_curve(trials, key, xlabel, title, out):
-    data = test_values(trials, key)
+def plot_test_curve(trials, key, xlabel, title, out, metric="success_rate_mean"):
+    data = test_values(trials, key, metric)
     if not data or all(len(v) < 2 for v in data.values()):
         return None
     scenarios = ordered([s for s, _ in data], SCENARIO_ORDER)
@@ -376,14 +382,22 @@ def write_report(trials, path, title):
             steps = int(np.mean([t["progress"]["env_steps"].max() for t in ts]))
             lines.append(f"| {a} | {len(ts)} | {pm([x[0] for x in m], 100)} | "
                          f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | {steps} |")
-    for key, name in (("heuristic_fraction", "Generalisation: share of heuristic vehicles"),
-                      ("agents", "Generalisation: agents at test time"),
-                      ("lcf", "LCF sweep: one fixed LCF (degrees) for every agent")):
-        data = test_values(trials, key)
+    for key, metric, name, what in (
+            ("heuristic_fraction", "learned_success_rate_mean",
+             "Generalisation: share of heuristic vehicles",
+             "Success rate (%) of the learned vehicles, mean ± std over seeds."),
+            ("heuristic_fraction", "success_rate_mean",
+             "Generalisation: share of heuristic vehicles, all vehicles",
+             "Success rate (%) of every vehicle (learned and heuristic), mean ± std over seeds."),
+            ("agents", "success_rate_mean", "Generalisation: agents at test time",
+             "Success rate (%), mean ± std over seeds; the trained number is the default test."),
+            ("lcf", "success_rate_mean", "LCF sweep: one fixed LCF (degrees) for every agent",
+             "Success rate (%), mean ± std over seeds.")):
+        data = test_values(trials, key, metric)
         if not data or all(len(v) < 2 for v in data.values()):
             continue
         xs = sorted({x for v in data.values() for x in v})
-        lines += ["", f"## {name}", "", "Success rate (%), mean ± std over seeds.", "",
+        lines += ["", f"## {name}", "", what, "",
                   "| Scenario | Algorithm | " + " | ".join(f"{x:g}" for x in xs) + " |",
                   "|---|---|" + "---|" * len(xs)]
         for (s, a), pts in sorted(data.items(), key=lambda kv: (
@@ -418,7 +432,7 @@ def main():
                             os.path.join(out, "varying_agents.png")),
             plot_test_curve(trials, "heuristic_fraction", "share of heuristic vehicles",
                             "Success rate of the learned vehicles among heuristic ones",
-                            os.path.join(out, "generalisation.png")),
+                            os.path.join(out, "generalisation.png"), "learned_success_rate_mean"),
             plot_test_curve(trials, "lcf", "LCF of every agent (degrees)",
                             "Success rate with one fixed LCF (paper Fig. 3)",
                             os.path.join(out, "lcf_sweep.png")),

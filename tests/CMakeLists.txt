@@ -53,6 +53,13 @@ add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
 
+add_test(NAME cli_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh
+         $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_experiment PROPERTIES TIMEOUT 300)
+add_test(NAME cli_experiment_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_run_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_experiment_run PROPERTIES LABELS long TIMEOUT 600)
+
 add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
          $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 

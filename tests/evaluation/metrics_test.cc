@@ -114,7 +114,7 @@ TEST(Metrics, CsvHasEveryEpisodeThenMeanAndStd) {
   for (std::string l; std::getline(f, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0].substr(0, 36), "episode,seed,success_rate,efficiency");
-  EXPECT_EQ(lines[1], "0,7,0.166667,-0.020000,3,100,6,1,1,1,1,1");
+  EXPECT_EQ(lines[1], "0,7,0.166667,-0.020000,3,100,6,1,1,1,1,1,6,1,0.166667");
   EXPECT_EQ(lines[3].substr(0, 31), "mean,,0.166667,-0.020000,3.0000");
   EXPECT_EQ(lines[4].substr(0, 30), "std,,0.000000,0.000000,0.0000,");
   EXPECT_FALSE(WriteCsv("/nonexistent/dir/x.csv", scores, Summarise(scores)).ok());

@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# experiments/ and copo plot: every experiment file resolves to the intended trials in both
+# profiles (dry runs), plot draws the figures and tables of the small results folder in
+# tests/data, and bad input (unknown experiment, bad test key, a folder without
+# progress.csv) is one clear line and a non-zero exit. Fast: nothing is trained.
+set -u
+copo="$1"
+root="$2"  # the source tree
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0; failed=0
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
+bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
+cd "$root"
+
+# 1. Every experiment and profile: the number of trials and evaluations it resolves to.
+#    name profile trials evaluations
+while read -r name profile trials evals; do
+  if "$copo" experiment "$name" --profile "$profile" --dry-run > "$work/dry.log" 2>&1; then
+    n=$(grep -c " steps, [0-9]* workers -> " "$work/dry.log")
+    e=$(sed -n 's/^\([0-9]*\) evaluations;.*/\1/p' "$work/dry.log")
+    [ "$n" -eq "$trials" ] && [ "$e" = "$evals" ] \
+      && ok "$name/$profile: $trials trials, $evals evaluations" \
+      || bad "$name/$profile: $n trials (want $trials), $e evaluations (want $evals)"
+  else
+    bad "$name/$profile dry run: $(tail -2 "$work/dry.log")"
+  fi
+done <<'TABLE'
+table1 full 160 160
+table1 reduced 24 24
+table2 full 160 160
+table2 reduced 12 12
+generalisation full 80 320
+generalisation reduced 12 48
+varying_agents full 96 576
+varying_agents reduced 6 36
+lcf_sweep full 8 56
+lcf_sweep reduced 3 21
+TABLE
+# The grids are the intended ones: the paper's algorithms, scenarios, seeds and steps.
+"$copo" experiment table1 --profile full --dry-run > "$work/t1.log" 2>&1
+for a in ipo mfpo cl copo; do
+  for s in roundabout intersection tollgate bottleneck parkinglot; do
+    grep -q "$s/$a/7 .* 1000000 steps" "$work/t1.log" || bad "table1 full lacks $s/$a/7 at 1M steps"
+  done
+done && ok "table1 full: 4 algorithms x 5 scenarios x 8 seeds at 1M steps"
+"$copo" experiment table2 --profile reduced --dry-run > "$work/t2.log" 2>&1
+for a in copo_fixed_lcf ipo_global ipo_neighbour copo; do
+  grep -q "intersection/$a/2 .* 300000 steps" "$work/t2.log" || bad "table2 reduced lacks $a"
+done && ok "table2 reduced: the three ablations and CoPO"
+grep -q "tests of every population, 20 episodes each: default, heuristic_fraction=0.25, heuristic_fraction=0.5, heuristic_fraction=0.75" \
+  <("$copo" experiment generalisation --dry-run 2>&1) && ok "generalisation tests 25 / 50 / 75 % heuristic" \
+  || bad "generalisation tests"
+grep -q "lcf=0, lcf=15, lcf=30, lcf=45, lcf=60, lcf=75, lcf=90" <("$copo" experiment lcf_sweep --dry-run 2>&1) \
+  && ok "lcf_sweep tests 0 .. 90 degrees" || bad "lcf_sweep tests"
+# Restricting the grid, as the README's run does.
+n=$("$copo" experiment table1 --dry-run --algorithms ipo,copo --scenarios intersection | grep -c " steps, ")
+[ "$n" -eq 6 ] && ok "--algorithms ipo,copo --scenarios intersection: 6 trials" || bad "restricted: $n"
+
+# 2. Bad experiment input: a clear line naming the file, a non-zero exit.
+expect_error() {  # expect_error PATTERN ARGS...: fails with one "copo: error:" line matching
+  local pattern="$1"; shift
+  if "$copo" "$@" > "$work/err.log" 2>&1; then bad "accepted: $*"; return; fi
+  grep -q "copo: error: .*$pattern" "$work/err.log" && ok "refused ($pattern): $*" \
+    || bad "message for $*: $(cat "$work/err.log")"
+}
+expect_error "unknown experiment 'table9' (no experiments/table9.yaml); valid: generalisation, lcf_sweep, table1, table2, varying_agents" \
+  experiment table9 --dry-run
+expect_error "experiments/table1.yaml: no profile 'huge'; valid: full, reduced" experiment table1 --profile huge
+expect_error "--scenarios tollgate is not in this profile" experiment table1 --scenarios tollgate --dry-run
+cat > "$work/bad_test.yaml" <<'YAML'
+profiles:
+  reduced: {algorithms: [ipo], scenarios: [parkinglot], seeds: [0], out: r}
+tests:
+  - {agentz: 4}
+YAML
+expect_error "bad_test.yaml (line 4): unknown test key 'agentz'" experiment "$work/bad_test.yaml" --dry-run
+cat > "$work/too_many.yaml" <<'YAML'
+profiles:
+  reduced: {algorithms: [ipo], scenarios: [parkinglot], seeds: [0], out: r}
+tests:
+  - {agents: 30}
+YAML
+expect_error "too_many.yaml: test agents=30 on parkinglot: .*spawn capacity 11" \
+  experiment "$work/too_many.yaml" --dry-run
+cat > "$work/bad_grid.yaml" <<'YAML'
+profiles:
+  reduced: {algorithms: [ipo, qmix], scenarios: [parkinglot], seeds: [0], out: r}
+YAML
+expect_error "bad_grid.yaml profile reduced: .*qmix" experiment "$work/bad_grid.yaml" --dry-run
+
+# 3. copo plot on the small results folder: every figure, non-empty PNGs, and the tables.
+data="$root/tests/data/results_small"
+if "$copo" plot "$data" --out "$work/fig" --report "$work/report.md" > "$work/plot.log" 2>&1; then
+  ok "plot runs"
+else
+  bad "plot: $(tail -3 "$work/plot.log")"
+fi
+for f in learning_curves lcf radar varying_agents generalisation lcf_sweep; do
+  [ "$(head -c 8 "$work/fig/$f.png" 2>/dev/null | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] \
+    && [ "$(stat -c %s "$work/fig/$f.png")" -gt 10000 ] && ok "$f.png drawn" || bad "$f.png missing or empty"
+done
+grep -q "^| ipo | " "$work/report.md" && grep -q "^| copo | " "$work/report.md" \
+  && ok "report has a row per algorithm" || bad "report rows: $(head -20 "$work/report.md")"
+grep -q "copo (paper) | 78.97 ± 4.23" "$work/report.md" && ok "report quotes the paper's Table 1" \
+  || bad "report lacks the paper's numbers"
+grep -q "## Generalisation: share of heuristic vehicles" "$work/report.md" \
+  && ok "report has the generalisation table" || bad "no generalisation table"
+# The report's numbers are the test results': mean ± std over the seeds of each seed's
+# test mean (here the efficiency column of the scenario table, per 1000 steps).
+want=$(/usr/bin/python3 -c "
+import json, statistics
+v = [json.load(open('$data/intersection/copo/seed_%d/eval/default.json' % s))['summary']['efficiency_mean'] for s in (0, 1)]
+print('%.2f ± %.2f' % (1000 * sum(v) / 2, 1000 * statistics.pstdev(v)))")
+grep -q "^| copo | 2 | [^|]* | $want |" "$work/report.md" \
+  && ok "report cell = mean ± std over seeds of their tests ($want)" \
+  || bad "report copo efficiency, want $want: $(grep '^| copo | 2' "$work/report.md" | head -1)"
+
+# 4. Bad plot input.
+mkdir -p "$work/empty/trial"
+expect_error "$work/empty: no progress.csv found" plot "$work/empty"
+expect_error "/nonexistent: no such folder" plot /nonexistent
+mkdir -p "$work/broken"; echo "a,b" > "$work/broken/progress.csv"
+expect_error "broken/progress.csv: no 'env_steps' column" plot "$work/broken"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
