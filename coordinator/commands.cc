@@ -24,7 +24,7 @@ struct Setup {
 // The env and the policy: a built-in one by name, or the population of a results
 // folder's latest checkpoint (then the scenario defaults to the checkpoint's).
 StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& policy,
-                          const std::string& checkpoint, int max_steps = 0,
+                          const std::string& checkpoint, bool cross_scenario, int max_steps = 0,
                           double heuristic_fraction = 0, double lcf_degrees = std::nan("")) {
   if (!(heuristic_fraction >= 0 && heuristic_fraction <= 1))
     return Status::Invalid("--heuristic-fraction must be in [0, 1]");
@@ -38,6 +38,10 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
     ckpt = learner::ReadLatestCheckpoint(checkpoint);
     if (!ckpt.ok()) return ckpt.status();
     if (scenario.empty()) scenario = ckpt->scenario();
+    // Testing a population outside the scenario it learned is a deliberate choice.
+    if (scenario != ckpt->scenario() && !cross_scenario)
+      return Status::Invalid(checkpoint + ": its population was trained on '" + ckpt->scenario() +
+                             "', not '" + scenario + "' (add --cross-scenario to test it there)");
   } else if (policy.empty()) {
     return Status::Invalid("give --policy (heuristic, random) or --checkpoint DIR");
   }
@@ -88,8 +92,8 @@ std::string TestLabel(const EvalOptions& opt) {
 
 StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
                               const std::function<void(const evaluation::EpisodeScore&)>& each) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, 0,
-                         opt.heuristic_fraction, opt.lcf_degrees);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint,
+                         opt.cross_scenario, 0, opt.heuristic_fraction, opt.lcf_degrees);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   EvalResult out;
@@ -163,7 +167,8 @@ Status RunEval(const EvalOptions& opt) {
 }
 
 Status RunRender(const RenderCommandOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.max_steps);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint,
+                         opt.cross_scenario, opt.max_steps);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   render::EpisodeRecorder recorder;

@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
                        "with --checkpoint: this share of the agents driven by the heuristic");
   eval_cmd->add_option("--lcf", eval.lcf_degrees,
                        "with --checkpoint: every agent's LCF, degrees (paper Fig. 3)");
+  eval_cmd->add_flag("--cross-scenario", eval.cross_scenario,
+                     "with --checkpoint and --env: test the population in another scenario");
   eval_cmd->add_option("--episodes", eval.episodes, "test episodes (stochastic actions)")
       ->check(CLI::Range(1, 100000));
   eval_cmd->add_option("--seed", eval.seed, "seed of the first episode (then seed + 1, ...)");
@@ -100,6 +102,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--policy", render.policy, "heuristic | random");
   render_cmd->add_option("--checkpoint", render.checkpoint,
                          "a results folder: its trained population drives every agent");
+  render_cmd->add_flag("--cross-scenario", render.cross_scenario,
+                       "with --checkpoint and --env: draw the population in another scenario");
   render_cmd->add_option("--seed", render.seed, "episode seed");
   render_cmd->add_option("--agents", render.agents, "num_agents (0: the scenario's default)");
   render_cmd->add_option("--out", render.png, "trajectories picture (.png)")->required();

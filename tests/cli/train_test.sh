@@ -35,11 +35,18 @@ for f in params.txtpb params.json result.json checkpoints/latest logs/learner.lo
 done
 [ "$(grep -c . "$work/a/result.json")" -eq 4 ] && ok "result.json has 4 lines" || bad "result.json"
 
-# A trained population from the results folder drives an evaluation; a scenario with
-# another observation size is refused, naming the folder.
+# A trained population from the results folder drives an evaluation; another scenario is
+# refused unless asked for, and one of another observation size always, naming the folder.
 "$copo" eval --checkpoint "$work/a" --episodes 1 --json 2>&1 | tail -1 | grep -q '"summary":true' \
   && ok "eval --checkpoint runs the trained population" || bad "eval --checkpoint"
-"$copo" eval --checkpoint "$work/a" --env tollgate --episodes 1 > "$work/x.log" 2>&1 \
+"$copo" eval --checkpoint "$work/a" --env intersection --episodes 1 > "$work/x.log" 2>&1 \
+  && bad "a checkpoint ran in another scenario unasked" \
+  || { grep -q "copo: error: $work/a: its population was trained on 'bottleneck', not 'intersection'" "$work/x.log" \
+       && ok "eval refuses a checkpoint of another scenario" || bad "msg: $(cat "$work/x.log")"; }
+"$copo" eval --checkpoint "$work/a" --env intersection --cross-scenario --agents 5 --episodes 1 > /dev/null 2>&1 \
+  && ok "--cross-scenario tests a population in another scenario of its observation size" \
+  || bad "--cross-scenario"
+"$copo" eval --checkpoint "$work/a" --env tollgate --cross-scenario --episodes 1 > "$work/x.log" 2>&1 \
   && bad "a checkpoint ran in a scenario of another observation size" \
   || { grep -q "observation size 91, the env 'tollgate' has 93" "$work/x.log" \
        && ok "eval refuses a checkpoint of another observation size" || bad "msg: $(cat "$work/x.log")"; }
