@@ -92,8 +92,8 @@ std::string TestLabel(const EvalOptions& opt) {
 
 StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
                               const std::function<void(const evaluation::EpisodeScore&)>& each) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint,
-                         opt.cross_scenario, 0, opt.heuristic_fraction, opt.lcf_degrees);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.cross_scenario,
+                         0, opt.heuristic_fraction, opt.lcf_degrees);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   EvalResult out;
@@ -167,8 +167,8 @@ Status RunEval(const EvalOptions& opt) {
 }
 
 Status RunRender(const RenderCommandOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint,
-                         opt.cross_scenario, opt.max_steps);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.cross_scenario,
+                         opt.max_steps);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   render::EpisodeRecorder recorder;

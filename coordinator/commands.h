@@ -18,7 +18,7 @@ struct EvalOptions {
   std::string checkpoint;             // a results folder: its latest checkpoint drives every agent
   double heuristic_fraction = 0;      // with a checkpoint: this share driven by the heuristic
   double lcf_degrees = std::nan("");  // with a checkpoint: every agent's LCF, degrees
-  bool cross_scenario = false;       // with a checkpoint: allow --env other than its scenario
+  bool cross_scenario = false;        // with a checkpoint: allow --env other than its scenario
   int episodes = 20;
   uint64_t seed = 0;
   int agents = 0;

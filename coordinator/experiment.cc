@@ -116,8 +116,8 @@ bool TestIsCurrent(const TrainOptions& t, const ExperimentTest& test) {
 }
 
 bool TestApplies(const ExperimentTest& test, const TrainOptions& t) {
-  return test.scenarios.empty() ||
-         std::find(test.scenarios.begin(), test.scenarios.end(), t.scenario) != test.scenarios.end();
+  return test.scenarios.empty() || std::find(test.scenarios.begin(), test.scenarios.end(),
+                                             t.scenario) != test.scenarios.end();
 }
 
 }  // namespace
@@ -141,13 +141,9 @@ StatusOr<ExperimentPlan> ReadExperiment(const std::string& name, const std::stri
       return Status::NotFound("unknown experiment '" + name + "' (no " + path +
                               "); valid: " + JoinNames(ExperimentNames(dir)));
   }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return Status::Invalid(path + ": " + e.what());
-  }
-  if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
+  auto loaded = LoadYamlMapping(path);
+  if (!loaded.ok()) return loaded.status();
+  const YAML::Node& root = loaded.value();
   static const std::set<std::string> kKeys = {"title", "episodes", "tests", "profiles"};
   for (const auto& kv : root)
     if (!kKeys.count(kv.first.as<std::string>()))
@@ -225,8 +221,8 @@ Status RunExperiment(const ExperimentOptions& opt) {
   for (const auto& t : trials)
     for (const auto& test : plan.tests) evaluations += TestApplies(test, t);
   std::printf("%zu evaluations; report -> %s/report_%s.md, figures -> %s/figures_%s/\n",
-              evaluations, plan.out.c_str(), plan.name.c_str(),
-              plan.out.c_str(), plan.name.c_str());
+              evaluations, plan.out.c_str(), plan.name.c_str(), plan.out.c_str(),
+              plan.name.c_str());
   // A test the scenario cannot hold (too many agents) fails now, not hours into the run.
   std::set<std::pair<std::string, int>> sizes;
   for (const auto& t : trials)
@@ -263,9 +259,10 @@ Status RunExperiment(const ExperimentOptions& opt) {
       e.heuristic_fraction = test.heuristic_fraction;
       e.lcf_degrees = test.lcf_degrees;
       auto r = Evaluate(e);
-      if (!r.ok()) return Status::Invalid(t.label + " / " + test.name + ": " + r.status().message());
-      if (Status s = evaluation::WriteJson(EvalPath(t, test, ".json"), r->label, r->scores,
-                                           r->summary);
+      if (!r.ok())
+        return Status::Invalid(t.label + " / " + test.name + ": " + r.status().message());
+      if (Status s =
+              evaluation::WriteJson(EvalPath(t, test, ".json"), r->label, r->scores, r->summary);
           !s.ok())
         return s;
       if (Status s = evaluation::WriteCsv(EvalPath(t, test, ".csv"), r->scores, r->summary);
@@ -273,8 +270,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
         return s;
       std::printf("  %s / %s: success rate %.3f +- %.3f, efficiency %.4f, safety %.2f\n",
                   t.label.c_str(), test.name.c_str(), r->summary.success_rate.mean,
-                  r->summary.success_rate.std, r->summary.efficiency.mean,
-                  r->summary.safety.mean);
+                  r->summary.success_rate.std, r->summary.efficiency.mean, r->summary.safety.mean);
       std::fflush(stdout);
     }
   }

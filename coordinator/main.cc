@@ -148,8 +148,9 @@ int main(int argc, char** argv) {
   ExperimentOptions experiment;
   CLI::App* experiment_cmd = app.add_subcommand(
       "experiment", "one of the paper's experiments end to end: train, test, tables, figures");
-  experiment_cmd->add_option("name", experiment.name,
-                             "experiment name (experiments/NAME.yaml) or a .yaml file")
+  experiment_cmd
+      ->add_option("name", experiment.name,
+                   "experiment name (experiments/NAME.yaml) or a .yaml file")
       ->required();
   experiment_cmd->add_option("--profile", experiment.profile, "full | reduced");
   experiment_cmd->add_option("--dir", experiment.dir,
@@ -158,9 +159,9 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   experiment_cmd->add_option("--scenarios", experiment.only_scenarios, "only these scenarios")
       ->delimiter(',');
-  experiment_cmd->add_option("--seeds", experiment.only_seeds, "only these seeds")
-      ->delimiter(',');
-  experiment_cmd->add_flag("--dry-run", experiment.dry_run, "list the trials and tests, run nothing");
+  experiment_cmd->add_option("--seeds", experiment.only_seeds, "only these seeds")->delimiter(',');
+  experiment_cmd->add_flag("--dry-run", experiment.dry_run,
+                           "list the trials and tests, run nothing");
   experiment_cmd->add_flag("--retest", experiment.retest, "rerun tests that have results");
 
   std::vector<std::string> plot_dirs;

@@ -32,7 +32,7 @@ int64_t StepsDone(const std::string& out_dir) {
   return comma == std::string::npos ? 0 : std::atoll(last.c_str() + comma + 1);
 }
 
-StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
+StatusOr<YAML::Node> LoadYamlMapping(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -40,6 +40,13 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
     return Status::Invalid(path + ": " + e.what());
   }
   if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
+  return root;
+}
+
+StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
+  auto loaded = LoadYamlMapping(path);
+  if (!loaded.ok()) return loaded.status();
+  const YAML::Node& root = loaded.value();
   auto plan = ParseSweep(root, path, fs::path(path).parent_path().string(), {"name"});
   if (!plan.ok()) return plan.status();
   plan->name = root["name"] ? root["name"].as<std::string>() : fs::path(path).stem().string();
@@ -49,10 +56,11 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
 StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
                                const std::string& dir, const std::set<std::string>& other_keys) {
   if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
-  static const std::set<std::string> kKeys = {"algorithms",    "scenarios",      "seeds",
-                                              "steps",         "concurrent",     "workers",
-                                              "out",           "agents",         "batch_steps",
-                                              "episode_steps", "checkpoint_every", "learner_threads"};
+  static const std::set<std::string> kKeys = {
+      "algorithms",    "scenarios",        "seeds",
+      "steps",         "concurrent",       "workers",
+      "out",           "agents",           "batch_steps",
+      "episode_steps", "checkpoint_every", "learner_threads"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!kKeys.count(key) && !other_keys.count(key))

@@ -36,6 +36,8 @@ struct SweepPlan {
 };
 
 StatusOr<SweepPlan> ReadSweepFile(const std::string& path);
+// A YAML file whose top level is a mapping; parse errors name the file and line.
+StatusOr<YAML::Node> LoadYamlMapping(const std::string& path);
 // The grid of one YAML mapping with the keys above (not `name`); `path` names it in errors,
 // `out` is relative to `dir`, and `other_keys` are the caller's, allowed and left alone.
 StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,

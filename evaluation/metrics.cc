@@ -55,8 +55,9 @@ EpisodeScore Score(const EpisodeCounts& counts) {
                      : 0;
   s.safety = counts.failures();
   s.learned_success_rate =
-      counts.learned_agents > 0 ? static_cast<double>(counts.learned_successes) / counts.learned_agents
-                                : 0;
+      counts.learned_agents > 0
+          ? static_cast<double>(counts.learned_successes) / counts.learned_agents
+          : 0;
   return s;
 }
 
@@ -138,8 +139,8 @@ std::string SummaryJson(const EvalLabel& label, const EvalSummary& sum) {
              "\"safety_std\":%.4f,\"length_mean\":%.2f,\"agents_mean\":%.2f,"
              "\"learned_success_rate_mean\":%.6f,\"learned_success_rate_std\":%.6f}",
              sum.episodes, sum.success_rate.mean, sum.success_rate.std, sum.efficiency.mean,
-             sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean,
-             sum.agents.mean, sum.learned_success_rate.mean, sum.learned_success_rate.std);
+             sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean, sum.agents.mean,
+             sum.learned_success_rate.mean, sum.learned_success_rate.std);
 }
 
 Status WriteCsv(const std::string& path, const std::vector<EpisodeScore>& scores,

@@ -33,11 +33,11 @@ struct EpisodeScore {
   int episode = 0;    // index within the evaluation
   uint64_t seed = 0;  // env seed of the episode
   EpisodeCounts counts;
-  double success_rate = 0;  // successes / agents
-  double efficiency = 0;    // (successes - failures) / length, per env step
-  double safety = 0;        // failures; lower is better
+  double success_rate = 0;          // successes / agents
+  double efficiency = 0;            // (successes - failures) / length, per env step
+  double safety = 0;                // failures; lower is better
   double learned_success_rate = 0;  // learned_successes / learned_agents
-  uint64_t hash = 0;        // of the whole trajectory (determinism checks)
+  uint64_t hash = 0;                // of the whole trajectory (determinism checks)
 };
 
 // SPEC 3: success rate = successes / all agents that took part; efficiency = (successes -

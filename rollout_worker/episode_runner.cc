@@ -1,7 +1,5 @@
 #include "rollout_worker/episode_runner.h"
 
-#include <cmath>
-
 #include "common/hash.h"
 
 namespace copo::worker {
@@ -50,16 +48,6 @@ EpisodeResult RunEpisode(sim::MultiAgentEnv& env, Policy& policy, uint64_t seed,
   r.steps = env.episode_step();
   r.agents = static_cast<int>(env.agents_spawned());
   return r;
-}
-
-Summary Summarize(const std::vector<double>& values) {
-  Summary s;
-  if (values.empty()) return s;
-  for (double v : values) s.mean += v;
-  s.mean /= values.size();
-  for (double v : values) s.std += (v - s.mean) * (v - s.mean);
-  s.std = std::sqrt(s.std / values.size());
-  return s;
 }
 
 }  // namespace copo::worker

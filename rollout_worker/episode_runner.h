@@ -38,9 +38,4 @@ struct EpisodeHooks {
 EpisodeResult RunEpisode(sim::MultiAgentEnv& env, Policy& policy, uint64_t seed,
                          const EpisodeHooks& hooks = {});
 
-struct Summary {
-  double mean = 0, std = 0;
-};
-Summary Summarize(const std::vector<double>& values);
-
 }  // namespace copo::worker

@@ -26,8 +26,9 @@ void AddAgent(render::EpisodeLog* log, sim::AgentId id, int from, int to, Event 
 
 // Rows in step order, as the recorder writes them.
 void SortByStep(render::EpisodeLog* log) {
-  std::stable_sort(log->rows.begin(), log->rows.end(),
-                   [](const render::LogRow& a, const render::LogRow& b) { return a.step < b.step; });
+  std::stable_sort(
+      log->rows.begin(), log->rows.end(),
+      [](const render::LogRow& a, const render::LogRow& b) { return a.step < b.step; });
 }
 
 // 6 agents over 100 steps: 1 success, 1 crash into a vehicle, 1 out of road, 1 crash into
@@ -61,9 +62,9 @@ TEST(Metrics, HandBuiltLogGivesExactCounts) {
 
 TEST(Metrics, HandBuiltLogGivesSpec3Scores) {
   const EpisodeScore s = Score(CountLog(HandBuiltLog()));
-  EXPECT_DOUBLE_EQ(s.success_rate, 1.0 / 6.0);    // successes / every agent that took part
+  EXPECT_DOUBLE_EQ(s.success_rate, 1.0 / 6.0);        // successes / every agent that took part
   EXPECT_DOUBLE_EQ(s.efficiency, (1.0 - 3.0) / 100);  // (successes - failures) / length
-  EXPECT_DOUBLE_EQ(s.safety, 3.0);                  // crashes + out of road
+  EXPECT_DOUBLE_EQ(s.safety, 3.0);                    // crashes + out of road
 }
 
 TEST(Metrics, AllSuccessfulAndEmptyEpisodes) {
