@@ -71,7 +71,7 @@ def read_params(trial_dir):
 
 
 def find_trials(folders):
-    trials = []
+    trials, seen = [], set()
     for folder in folders:
         if not os.path.isdir(folder):
             raise PlotError(f"{folder}: no such folder")
@@ -80,6 +80,11 @@ def find_trials(folders):
             dirs.sort()
             if "progress.csv" not in files:
                 continue
+            dirs[:] = []  # a trial folder holds no further trials
+            found += 1
+            if os.path.realpath(root) in seen:  # named twice on the command line
+                continue
+            seen.add(os.path.realpath(root))
             csv = os.path.join(root, "progress.csv")
             try:
                 progress = pd.read_csv(csv)
@@ -92,8 +97,6 @@ def find_trials(folders):
             trials.append({"dir": root, "scenario": scenario, "algorithm": algorithm,
                            "seed": seed, "agents": agents, "progress": progress,
                            "eval": read_evals(root)})
-            found += 1
-            dirs[:] = []  # a trial folder holds no further trials
         if found == 0:
             raise PlotError(f"{folder}: no progress.csv found (not a copo results folder)")
     return trials
