@@ -276,11 +276,13 @@ Status RunExperiment(const ExperimentOptions& opt) {
   }
   const std::string report = (fs::path(plan.out) / ("report_" + plan.name + ".md")).string();
   const std::string figures = (fs::path(plan.out) / ("figures_" + plan.name)).string();
-  return RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)");
+  return RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)",
+                 test_names);
 }
 
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,
-               const std::string& report, const std::string& title) {
+               const std::string& report, const std::string& title,
+               const std::vector<std::string>& tests) {
   const char* env_script = std::getenv("COPO_PLOT_SCRIPT");
   const std::string script = env_script ? env_script : SharedFile("plot/copo_plot.py");
   if (!fs::exists(script))
@@ -292,6 +294,11 @@ Status RunPlot(const std::vector<std::string>& results, const std::string& out,
   if (!out.empty()) argv.insert(argv.end(), {"--out", out});
   if (!report.empty()) argv.insert(argv.end(), {"--report", report});
   if (!title.empty()) argv.insert(argv.end(), {"--title", title});
+  if (!tests.empty()) {
+    std::string list;
+    for (const auto& t : tests) list += (list.empty() ? "" : ",") + t;
+    argv.insert(argv.end(), {"--tests", list});
+  }
   char err_path[] = "/tmp/copo-plot-XXXXXX";
   const int err_fd = mkstemp(err_path);
   if (err_fd < 0) return Status::IoError("cannot create a temporary file");

@@ -64,8 +64,10 @@ struct ExperimentOptions {
 Status RunExperiment(const ExperimentOptions& opt);
 
 // `copo plot RESULTS_DIR...`: the figures (and with `report`, the Markdown tables) of
-// results folders, drawn by plot/copo_plot.py with Debian's python3-matplotlib.
+// results folders, drawn by plot/copo_plot.py with Debian's python3-matplotlib; `tests`,
+// if given, are the only test results it reads (an experiment's own).
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,
-               const std::string& report, const std::string& title);
+               const std::string& report, const std::string& title,
+               const std::vector<std::string>& tests = {});
 
 }  // namespace copo::coordinator

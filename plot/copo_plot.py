@@ -70,7 +70,7 @@ def read_params(trial_dir):
             int(agents.group(1)) if agents else None)
 
 
-def find_trials(folders):
+def find_trials(folders, tests=None):
     trials, seen = [], set()
     for folder in folders:
         if not os.path.isdir(folder):
@@ -96,14 +96,14 @@ def find_trials(folders):
             scenario, algorithm, seed, agents = read_params(root)
             trials.append({"dir": root, "scenario": scenario, "algorithm": algorithm,
                            "seed": seed, "agents": agents, "progress": progress,
-                           "eval": read_evals(root)})
+                           "eval": read_evals(root, tests)})
         if found == 0:
             raise PlotError(f"{folder}: no progress.csv found (not a copo results folder)")
     return trials
 
 
-def read_evals(trial_dir):
-    """test name -> summary dict, from eval/*.json."""
+def read_evals(trial_dir, tests=None):
+    """test name -> summary dict, from eval/*.json (only the named tests, if given)."""
     out = {}
     d = os.path.join(trial_dir, "eval")
     if not os.path.isdir(d):
@@ -117,7 +117,9 @@ def read_evals(trial_dir):
                 summary = json.load(f)["summary"]
         except (OSError, ValueError, KeyError) as e:
             raise PlotError(f"{path}: not a copo evaluation file: {e}")
-        out[summary.get("test", name[:-5])] = summary
+        test = summary.get("test", name[:-5])
+        if tests is None or test in tests:
+            out[test] = summary
     return out
 
 
@@ -419,11 +421,12 @@ def main():
     ap.add_argument("--out", help="folder for the PNG files (default: the first results folder)")
     ap.add_argument("--report", help="also write Markdown tables to this file")
     ap.add_argument("--title", default="copo results", help="title of the report")
+    ap.add_argument("--tests", help="read only these test results (comma-separated names)")
     args = ap.parse_args()
     # Means over seeds of steps that only some seeds reached: NaN is the intended answer.
     warnings.simplefilter("ignore", RuntimeWarning)
     try:
-        trials = find_trials(args.results)
+        trials = find_trials(args.results, set(args.tests.split(",")) if args.tests else None)
         out = args.out or args.results[0]
         os.makedirs(out, exist_ok=True)
         written = [
