@@ -276,8 +276,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
   }
   const std::string report = (fs::path(plan.out) / ("report_" + plan.name + ".md")).string();
   const std::string figures = (fs::path(plan.out) / ("figures_" + plan.name)).string();
-  return RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)",
-                 test_names);
+  return RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)", test_names);
 }
 
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,
