@@ -210,19 +210,6 @@ Status RunExperiment(const ExperimentOptions& opt) {
                           [](const TrainOptions& t) { return std::to_string(t.seed); });
       !s.ok())
     return s;
-  std::printf("experiment %s, profile %s (%s): %s\n", plan.name.c_str(), plan.profile.c_str(),
-              plan.file.c_str(), plan.title.c_str());
-  if (Status s = RunSweepPlan(plan.sweep, opt.dry_run, /*resume=*/true); !s.ok()) return s;
-  std::vector<std::string> test_names;
-  for (const auto& t : plan.tests) test_names.push_back(t.name);
-  std::printf("tests of every population, %d episodes each: %s\n", plan.episodes,
-              JoinNames(test_names).c_str());
-  size_t evaluations = 0;
-  for (const auto& t : trials)
-    for (const auto& test : plan.tests) evaluations += TestApplies(test, t);
-  std::printf("%zu evaluations; report -> %s/report_%s.md, figures -> %s/figures_%s/\n",
-              evaluations, plan.out.c_str(), plan.name.c_str(), plan.out.c_str(),
-              plan.name.c_str());
   // A test the scenario cannot hold (too many agents) fails now, not hours into the run.
   std::set<std::pair<std::string, int>> sizes;
   for (const auto& t : trials)
@@ -236,6 +223,19 @@ Status RunExperiment(const ExperimentOptions& opt) {
       return Status::Invalid(plan.file + ": test agents=" + std::to_string(agents) + " on " +
                              scenario + ": " + env.status().message());
   }
+  std::printf("experiment %s, profile %s (%s): %s\n", plan.name.c_str(), plan.profile.c_str(),
+              plan.file.c_str(), plan.title.c_str());
+  if (Status s = RunSweepPlan(plan.sweep, opt.dry_run, /*resume=*/true); !s.ok()) return s;
+  std::vector<std::string> test_names;
+  for (const auto& t : plan.tests) test_names.push_back(t.name);
+  std::printf("tests of every population, %d episodes each: %s\n", plan.episodes,
+              JoinNames(test_names).c_str());
+  size_t evaluations = 0;
+  for (const auto& t : trials)
+    for (const auto& test : plan.tests) evaluations += TestApplies(test, t);
+  std::printf("%zu evaluations; report -> %s/report_%s.md, figures -> %s/figures_%s/\n",
+              evaluations, plan.out.c_str(), plan.name.c_str(), plan.out.c_str(),
+              plan.name.c_str());
   if (opt.dry_run) return Status::Ok();
 
   std::vector<std::string> dirs;

@@ -81,8 +81,10 @@ profiles:
 tests:
   - {agents: 30}
 YAML
+# Refused before anything is trained (no --dry-run here, and no results folder after).
 expect_error "too_many.yaml: test agents=30 on parkinglot: .*spawn capacity 11" \
-  experiment "$work/too_many.yaml" --dry-run
+  experiment "$work/too_many.yaml"
+[ ! -e "$work/r" ] && ok "nothing trained for a test the scenario cannot hold" || bad "it trained first"
 cat > "$work/bad_grid.yaml" <<'YAML'
 profiles:
   reduced: {algorithms: [ipo, qmix], scenarios: [parkinglot], seeds: [0], out: r}
