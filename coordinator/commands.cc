@@ -100,39 +100,24 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
   out.label.scenario = env.config().scenario();
   out.label.policy = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
   out.label.test = TestLabel(opt);
-  // The learned vehicles' own outcomes, for the generalisation test's mixed populations.
-  int learned_agents = 0, learned_successes = 0;
+  // Each episode is recorded and scored from its log: the one counting path the metrics
+  // tests check. In a mixed population only the learned vehicles count as learned.
+  std::function<bool(sim::AgentId)> is_heuristic;
+  if (opt.heuristic_fraction > 0)
+    is_heuristic = [f = opt.heuristic_fraction](sim::AgentId id) {
+      return worker::MixedPolicy::IsHeuristic(id, f);
+    };
+  render::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
-  hooks.after_step = [&](const sim::MultiAgentEnv& e) {
-    const sim::StepBatch& b = e.last_step();
-    for (size_t k = 0; k < b.ids.size(); ++k) {
-      if (b.info[k].event == sim::Event::kNone) continue;
-      if (opt.heuristic_fraction > 0 &&
-          worker::MixedPolicy::IsHeuristic(b.ids[k], opt.heuristic_fraction))
-        continue;
-      ++learned_agents;
-      learned_successes += b.info[k].event == sim::Event::kSuccess;
-    }
-  };
+  hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
+  hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };
   for (int i = 0; i < opt.episodes; ++i) {
-    learned_agents = learned_successes = 0;
     const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed + i, hooks);
-    evaluation::EpisodeCounts c;
-    c.length = r.steps;
-    c.agents = r.agents;
-    c.successes = r.successes;
-    c.crash_vehicle = r.crash_vehicle;
-    c.crash_object = r.crash_object;
-    c.out_of_road = r.out_of_road;
-    c.horizon = r.horizon;
-    c.unfinished = r.agents - r.successes - r.failures() - r.horizon;
-    c.learned_agents = learned_agents;
-    c.learned_successes = learned_successes;
-    evaluation::EpisodeScore s = evaluation::Score(c);
+    evaluation::EpisodeScore s =
+        evaluation::Score(evaluation::CountLog(recorder.Take(), is_heuristic));
     s.episode = i;
     s.seed = r.seed;
     s.hash = r.hash;
-    out.combined_hash = out.combined_hash * 1099511628211ULL ^ r.hash;
     if (each) each(s);
     out.scores.push_back(s);
   }
@@ -148,17 +133,9 @@ Status RunEval(const EvalOptions& opt) {
   });
   if (!result.ok()) return result.status();
   const EvalResult& r = result.value();
-  if (opt.json) {
-    std::string line = evaluation::SummaryJson(r.label, r.summary);
-    char hash[40];
-    std::snprintf(hash, sizeof(hash), ",\"hash\":\"%016llx\"}",
-                  static_cast<unsigned long long>(r.combined_hash));
-    line.pop_back();
-    std::printf("%s%s\n", line.c_str(), hash);
-  } else {
-    std::printf("%s, hash %016llx\n", evaluation::SummaryText(r.label, r.summary).c_str(),
-                static_cast<unsigned long long>(r.combined_hash));
-  }
+  const std::string line = opt.json ? evaluation::SummaryJson(r.label, r.summary)
+                                    : evaluation::SummaryText(r.label, r.summary);
+  std::printf("%s\n", line.c_str());
   if (!opt.csv.empty()) {
     if (Status st = evaluation::WriteCsv(opt.csv, r.scores, r.summary); !st.ok()) return st;
     if (!opt.json) std::printf("wrote %s\n", opt.csv.c_str());

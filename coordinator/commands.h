@@ -30,7 +30,6 @@ struct EvalResult {
   evaluation::EvalLabel label;
   std::vector<evaluation::EpisodeScore> scores;
   evaluation::EvalSummary summary;
-  uint64_t combined_hash = 0;  // of every episode's trajectory hash, in order
 };
 // Runs the test episodes (seeds opt.seed, opt.seed + 1, ...); `each` sees every episode
 // as it ends.

@@ -1,15 +1,21 @@
 #include "evaluation/metrics.h"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <fstream>
 
 namespace copo::evaluation {
 namespace {
 
-std::string Format(const char* fmt, auto... args) {
+// printf into a string; the attribute lets the compiler check every format against its
+// arguments.
+[[gnu::format(printf, 1, 2)]] std::string Format(const char* fmt, ...) {
   char buf[1024];
-  std::snprintf(buf, sizeof(buf), fmt, args...);
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof(buf), fmt, args);
+  va_end(args);
   return buf;
 }
 
@@ -30,7 +36,8 @@ std::string JsonString(const std::string& s) {
 
 }  // namespace
 
-EpisodeCounts CountLog(const render::EpisodeLog& log) {
+EpisodeCounts CountLog(const render::EpisodeLog& log,
+                       const std::function<bool(sim::AgentId)>& is_heuristic) {
   const render::EpisodeSummary sum = render::Summarize(log);
   EpisodeCounts c;
   c.length = log.num_steps;
@@ -43,6 +50,14 @@ EpisodeCounts CountLog(const render::EpisodeLog& log) {
   c.unfinished = sum.unfinished;
   c.learned_agents = c.agents;
   c.learned_successes = c.successes;
+  if (is_heuristic) {
+    c.learned_agents = c.learned_successes = 0;
+    for (const render::AgentTrack& t : render::BuildTracks(log)) {
+      if (is_heuristic(t.id)) continue;
+      ++c.learned_agents;
+      c.learned_successes += t.end == sim::Event::kSuccess;
+    }
+  }
   return c;
 }
 
@@ -73,6 +88,7 @@ Stat MeanStd(const std::vector<double>& values) {
 
 EvalSummary Summarise(const std::vector<EpisodeScore>& scores) {
   std::vector<double> success, efficiency, safety, length, agents, learned;
+  EvalSummary sum;
   for (const EpisodeScore& s : scores) {
     success.push_back(s.success_rate);
     efficiency.push_back(s.efficiency);
@@ -80,8 +96,8 @@ EvalSummary Summarise(const std::vector<EpisodeScore>& scores) {
     length.push_back(s.counts.length);
     agents.push_back(s.counts.agents);
     learned.push_back(s.learned_success_rate);
+    sum.hash = sum.hash * 1099511628211ULL ^ s.hash;
   }
-  EvalSummary sum;
   sum.episodes = static_cast<int>(scores.size());
   sum.success_rate = MeanStd(success);
   sum.efficiency = MeanStd(efficiency);
@@ -110,11 +126,11 @@ std::string SummaryText(const EvalLabel& label, const EvalSummary& sum) {
                    sum.learned_success_rate.std);
   return Format(
       "%s / %s%s%s over %d episodes: success rate %.3f +- %.3f, efficiency %.4f +- %.4f, "
-      "safety %.2f +- %.2f, length %.0f, agents %.1f%s",
+      "safety %.2f +- %.2f, length %.0f, agents %.1f%s, hash %016llx",
       label.scenario.c_str(), label.policy.c_str(), label.test.empty() ? "" : " / ",
       label.test.c_str(), sum.episodes, sum.success_rate.mean, sum.success_rate.std,
       sum.efficiency.mean, sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean,
-      sum.agents.mean, learned.c_str());
+      sum.agents.mean, learned.c_str(), static_cast<unsigned long long>(sum.hash));
 }
 
 std::string EpisodeJson(const EpisodeScore& s) {
@@ -137,10 +153,12 @@ std::string SummaryJson(const EvalLabel& label, const EvalSummary& sum) {
              ",\"episodes\":%d,\"success_rate_mean\":%.6f,\"success_rate_std\":%.6f,"
              "\"efficiency_mean\":%.6f,\"efficiency_std\":%.6f,\"safety_mean\":%.4f,"
              "\"safety_std\":%.4f,\"length_mean\":%.2f,\"agents_mean\":%.2f,"
-             "\"learned_success_rate_mean\":%.6f,\"learned_success_rate_std\":%.6f}",
+             "\"learned_success_rate_mean\":%.6f,\"learned_success_rate_std\":%.6f,"
+             "\"hash\":\"%016llx\"}",
              sum.episodes, sum.success_rate.mean, sum.success_rate.std, sum.efficiency.mean,
              sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean, sum.agents.mean,
-             sum.learned_success_rate.mean, sum.learned_success_rate.std);
+             sum.learned_success_rate.mean, sum.learned_success_rate.std,
+             static_cast<unsigned long long>(sum.hash));
 }
 
 Status WriteCsv(const std::string& path, const std::vector<EpisodeScore>& scores,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,10 @@ struct EpisodeCounts {
   int failures() const { return crash_vehicle + crash_object + out_of_road; }
 };
 
-// Counts every agent of a log by the event of its last row (all of them learned).
-EpisodeCounts CountLog(const render::EpisodeLog& log);
+// Counts every agent of a log by the event of its last row. `is_heuristic`, if given, names
+// the agents the heuristic driver drove; the others count as learned.
+EpisodeCounts CountLog(const render::EpisodeLog& log,
+                       const std::function<bool(sim::AgentId)>& is_heuristic = {});
 
 struct EpisodeScore {
   int episode = 0;    // index within the evaluation
@@ -53,6 +56,7 @@ Stat MeanStd(const std::vector<double>& values);
 struct EvalSummary {
   int episodes = 0;
   Stat success_rate, efficiency, safety, length, agents, learned_success_rate;
+  uint64_t hash = 0;  // of every episode's trajectory hash, in order
 };
 EvalSummary Summarise(const std::vector<EpisodeScore>& scores);
 

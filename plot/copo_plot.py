@@ -165,6 +165,25 @@ def subplots(n):
     return fig, list(axes.flat[:n])
 
 
+def label_panel(ax, title, xlabel, ylabel, unit_range=False):
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if unit_range:
+        ax.set_ylim(0, 1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def save(fig, out, title=None):
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 def color_of(algorithms):
     cmap = plt.get_cmap("tab10")
     return {a: cmap(i % 10) for i, a in enumerate(algorithms)}
@@ -187,17 +206,8 @@ def plot_learning_curves(trials, out):
             if len(curves):
                 curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
             band(ax, grid, curves, a, colors[a])
-        ax.set_title(scenario)
-        ax.set_xlabel("env steps")
-        ax.set_ylabel("success rate")
-        ax.set_ylim(0, 1)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle("Success rate during training (mean and std over seeds)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+        label_panel(ax, scenario, "env steps", "success rate", unit_range=True)
+    return save(fig, out, "Success rate during training (mean and std over seeds)")
 
 
 def plot_lcf(trials, out):
@@ -218,16 +228,8 @@ def plot_lcf(trials, out):
             if len(sig):
                 ax.plot(grid, np.nanmean(sig, axis=0), "--", color=colors[a],
                         label=f"{a} LCF std")
-        ax.set_title(scenario)
-        ax.set_xlabel("env steps")
-        ax.set_ylabel("degrees")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle("Local coordination factor during training (mean over seeds)")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+        label_panel(ax, scenario, "env steps", "degrees")
+    return save(fig, out, "Local coordination factor during training (mean over seeds)")
 
 
 def final_metrics(t):
@@ -280,10 +282,7 @@ def plot_radar(trials, out):
     ax.set_yticklabels([])
     ax.legend(loc="upper right", bbox_to_anchor=(1.25, 1.1), fontsize=8)
     ax.set_title("Success / efficiency / safety, normalised per scenario", pad=24)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return save(fig, out)
 
 
 def test_values(trials, key, metric="success_rate_mean"):
@@ -323,17 +322,8 @@ def plot_test_curve(trials, key, xlabel, title, out, metric="success_rate_mean")
             mean = np.array([np.mean(pts[x]) for x in xs])
             std = np.array([np.std(pts[x]) for x in xs])
             ax.errorbar(xs, mean, yerr=std, marker="o", capsize=3, color=colors[a], label=a)
-        ax.set_title(scenario)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("success rate")
-        ax.set_ylim(0, 1)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+        label_panel(ax, scenario, xlabel, "success rate", unit_range=True)
+    return save(fig, out, title)
 
 
 def pm(values, scale=1.0, digits=1):

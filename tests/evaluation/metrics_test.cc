@@ -67,6 +67,16 @@ TEST(Metrics, HandBuiltLogGivesSpec3Scores) {
   EXPECT_DOUBLE_EQ(s.safety, 3.0);                    // crashes + out of road
 }
 
+TEST(Metrics, HeuristicAgentsAreLeftOutOfTheLearnedCounts) {
+  const auto odd = [](sim::AgentId id) { return id % 2 == 1; };
+  const EpisodeCounts c = CountLog(HandBuiltLog(), odd);
+  EXPECT_EQ(c.agents, 6);             // every vehicle still counts in the population's numbers
+  EXPECT_EQ(c.learned_agents, 3);     // ids 0, 2, 4
+  EXPECT_EQ(c.learned_successes, 1);  // id 0
+  EXPECT_DOUBLE_EQ(Score(c).learned_success_rate, 1.0 / 3.0);
+  EXPECT_EQ(CountLog(HandBuiltLog()).learned_agents, 6);  // no heuristic: all are learned
+}
+
 TEST(Metrics, AllSuccessfulAndEmptyEpisodes) {
   render::EpisodeLog log;
   log.num_steps = 200;
