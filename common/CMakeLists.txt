@@ -2,6 +2,7 @@
 # config).
 find_package(Eigen3 CONFIG REQUIRED)
 find_library(OPENBLAS_LIB openblas REQUIRED)
+find_package(ZLIB REQUIRED)  # .npz members are deflated
 
 add_library(copo_common STATIC
   nn/mlp.cc
@@ -9,11 +10,12 @@ add_library(copo_common STATIC
   nn/gaussian.cc
   nn/serialize.cc
   nn/blas_bench.cc
+  nn/npz.cc
 )
 target_include_directories(copo_common PUBLIC ${CMAKE_SOURCE_DIR})
 # Eigen hands its large products to OpenBLAS's sgemm / sgemv.
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
-target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} copo_proto)
+target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} ZLIB::ZLIB copo_proto)
 
 add_subdirectory(transport)
 add_subdirectory(config)

@@ -21,29 +21,36 @@ struct Setup {
   std::unique_ptr<worker::Policy> policy;
 };
 
-// The env and the policy: a built-in one by name, or the population of a results
-// folder's latest checkpoint (then the scenario defaults to the checkpoint's).
-StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& policy,
-                          const std::string& checkpoint, bool cross_scenario, int max_steps = 0,
-                          double heuristic_fraction = 0, double lcf_degrees = std::nan("")) {
+// The env and the policy: a built-in one by name, the population of a results folder's
+// latest checkpoint (then the scenario defaults to the checkpoint's), or a .npz policy.
+StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSource& src,
+                          bool cross_scenario, int max_steps = 0, double heuristic_fraction = 0,
+                          double lcf_degrees = std::nan("")) {
   if (!(heuristic_fraction >= 0 && heuristic_fraction <= 1))
     return Status::Invalid("--heuristic-fraction must be in [0, 1]");
   if (!std::isnan(lcf_degrees) && !(lcf_degrees >= -90 && lcf_degrees <= 90))
     return Status::Invalid("--lcf must be in [-90, 90] degrees");
-  if (checkpoint.empty() && (heuristic_fraction > 0 || !std::isnan(lcf_degrees)))
-    return Status::Invalid("--heuristic-fraction and --lcf need --checkpoint");
+  const int sources = !src.policy.empty() + !src.checkpoint.empty() + !src.policy_npz.empty();
+  if (sources > 1) return Status::Invalid("give one of --policy, --checkpoint and --policy-npz");
+  if (sources == 0)
+    return Status::Invalid(
+        "give --policy (heuristic, random), --checkpoint DIR or --policy-npz FILE");
+  if (!src.policy.empty() && (heuristic_fraction > 0 || !std::isnan(lcf_degrees)))
+    return Status::Invalid("--heuristic-fraction and --lcf need --checkpoint or --policy-npz");
+  if (src.policy_npz.empty() && (!std::isnan(src.lcf_mean) || !std::isnan(src.lcf_std)))
+    return Status::Invalid("--lcf-mean and --lcf-std need --policy-npz");
+  if (!std::isnan(lcf_degrees) && (!std::isnan(src.lcf_mean) || !std::isnan(src.lcf_std)))
+    return Status::Invalid("give --lcf or --lcf-mean / --lcf-std, not both");
   StatusOr<proto::Checkpoint> ckpt = Status::NotFound("");
-  if (!checkpoint.empty()) {
-    if (!policy.empty()) return Status::Invalid("give --policy or --checkpoint, not both");
-    ckpt = learner::ReadLatestCheckpoint(checkpoint);
+  if (!src.checkpoint.empty()) {
+    ckpt = learner::ReadLatestCheckpoint(src.checkpoint);
     if (!ckpt.ok()) return ckpt.status();
     if (scenario.empty()) scenario = ckpt->scenario();
     // Testing a population outside the scenario it learned is a deliberate choice.
     if (scenario != ckpt->scenario() && !cross_scenario)
-      return Status::Invalid(checkpoint + ": its population was trained on '" + ckpt->scenario() +
-                             "', not '" + scenario + "' (add --cross-scenario to test it there)");
-  } else if (policy.empty()) {
-    return Status::Invalid("give --policy (heuristic, random) or --checkpoint DIR");
+      return Status::Invalid(src.checkpoint + ": its population was trained on '" +
+                             ckpt->scenario() + "', not '" + scenario +
+                             "' (add --cross-scenario to test it there)");
   }
   if (scenario.empty()) return Status::Invalid("--env is required");
   proto::EnvConfig config;
@@ -54,24 +61,38 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const std::string& p
   if (!env.ok()) return env.status();
   Setup s;
   s.env = std::move(env.value());
-  if (ckpt.ok()) {
-    auto learned = worker::LearnedPolicy::FromCheckpoint(ckpt.value(), *s.env);
-    if (!learned.ok()) return Status::Invalid(checkpoint + ": " + learned.status().message());
-    if (!std::isnan(lcf_degrees)) learned.value()->set_fixed_lcf(lcf_degrees / 90.0);
-    s.policy = std::move(learned.value());
-    if (heuristic_fraction > 0)
-      s.policy =
-          std::make_unique<worker::MixedPolicy>(std::move(s.policy), *s.env, heuristic_fraction);
+  if (!src.policy.empty()) {
+    s.policy = worker::MakeBuiltinPolicy(src.policy, *s.env);
+    if (!s.policy)
+      return Status::Invalid("unknown policy '" + src.policy +
+                             "'; valid: " + JoinNames(worker::BuiltinPolicyNames()));
     return s;
   }
-  s.policy = worker::MakeBuiltinPolicy(policy, *s.env);
-  if (!s.policy)
-    return Status::Invalid("unknown policy '" + policy +
-                           "'; valid: " + JoinNames(worker::BuiltinPolicyNames()));
+  StatusOr<std::unique_ptr<worker::LearnedPolicy>> learned = Status::NotFound("");
+  if (ckpt.ok()) {
+    learned = worker::LearnedPolicy::FromCheckpoint(ckpt.value(), *s.env);
+    if (!learned.ok()) return Status::Invalid(src.checkpoint + ": " + learned.status().message());
+  } else {
+    auto opt = [](double v) { return std::isnan(v) ? std::nullopt : std::optional<double>(v); };
+    learned =
+        worker::LearnedPolicy::FromNpz(src.policy_npz, *s.env, opt(src.lcf_mean), opt(src.lcf_std));
+    if (!learned.ok()) return learned.status();
+  }
+  if (!std::isnan(lcf_degrees)) learned.value()->set_fixed_lcf(lcf_degrees / 90.0);
+  s.policy = std::move(learned.value());
+  if (heuristic_fraction > 0)
+    s.policy =
+        std::make_unique<worker::MixedPolicy>(std::move(s.policy), *s.env, heuristic_fraction);
   return s;
 }
 
 }  // namespace
+
+std::string PopulationName(const PopulationSource& src) {
+  if (!src.checkpoint.empty()) return "checkpoint " + src.checkpoint;
+  if (!src.policy_npz.empty()) return "npz " + src.policy_npz;
+  return src.policy;
+}
 
 std::string TestLabel(const EvalOptions& opt) {
   std::string t;
@@ -92,13 +113,13 @@ std::string TestLabel(const EvalOptions& opt) {
 
 StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
                               const std::function<void(const evaluation::EpisodeScore&)>& each) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.cross_scenario,
-                         0, opt.heuristic_fraction, opt.lcf_degrees);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt, opt.cross_scenario, 0,
+                         opt.heuristic_fraction, opt.lcf_degrees);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   EvalResult out;
   out.label.scenario = env.config().scenario();
-  out.label.policy = opt.checkpoint.empty() ? opt.policy : "checkpoint " + opt.checkpoint;
+  out.label.policy = PopulationName(opt);
   out.label.test = TestLabel(opt);
   // Each episode is recorded and scored from its log: the one counting path the metrics
   // tests check. In a mixed population only the learned vehicles count as learned.
@@ -144,8 +165,7 @@ Status RunEval(const EvalOptions& opt) {
 }
 
 Status RunRender(const RenderCommandOptions& opt) {
-  auto setup = MakeSetup(opt.scenario, opt.agents, opt.policy, opt.checkpoint, opt.cross_scenario,
-                         opt.max_steps);
+  auto setup = MakeSetup(opt.scenario, opt.agents, opt, opt.cross_scenario, opt.max_steps);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
   render::EpisodeRecorder recorder;
@@ -156,7 +176,7 @@ Status RunRender(const RenderCommandOptions& opt) {
   render::EpisodeLog log = recorder.Take();
   render::RenderOptions ro;
   ro.seed = opt.seed;
-  ro.note = opt.checkpoint.empty() ? "policy " + opt.policy : "checkpoint " + opt.checkpoint;
+  ro.note = opt.policy.empty() ? PopulationName(opt) : "policy " + opt.policy;
   if (Status st = render::RenderTrajectories(env.map(), env.vehicle_params(), log, ro, opt.png);
       !st.ok())
     return st;

@@ -12,10 +12,18 @@
 
 namespace copo::coordinator {
 
-struct EvalOptions {
+// Where the driving population comes from: a built-in policy, a results folder's latest
+// checkpoint, or a CoPO-repo .npz (learner/npz_policy.h). Exactly one is given.
+struct PopulationSource {
+  std::string policy;              // heuristic | random
+  std::string checkpoint;          // a results folder: its latest checkpoint drives every agent
+  std::string policy_npz;          // a .npz policy (needs the scenario)
+  double lcf_mean = std::nan("");  // .npz CoPO: the LCF every agent gets (phi units)
+  double lcf_std = std::nan("");   // .npz CoPO: draw each agent's LCF from N(mean, std)
+};
+
+struct EvalOptions : PopulationSource {
   std::string scenario;               // empty with a checkpoint: the checkpoint's scenario
-  std::string policy;                 // heuristic | random, or empty with a checkpoint
-  std::string checkpoint;             // a results folder: its latest checkpoint drives every agent
   double heuristic_fraction = 0;      // with a checkpoint: this share driven by the heuristic
   double lcf_degrees = std::nan("");  // with a checkpoint: every agent's LCF, degrees
   bool cross_scenario = false;        // with a checkpoint: allow --env other than its scenario
@@ -35,15 +43,15 @@ struct EvalResult {
 // as it ends.
 StatusOr<EvalResult> Evaluate(
     const EvalOptions& opt, const std::function<void(const evaluation::EpisodeScore&)>& each = {});
+// "checkpoint DIR", "npz FILE" or the built-in policy's name.
+std::string PopulationName(const PopulationSource& src);
 // The name copo eval gives a test: "default", or e.g. "agents=20,heuristic_fraction=0.25".
 std::string TestLabel(const EvalOptions& opt);
 // `copo eval`: Evaluate, then print per episode and overall (text or JSON), optional CSV.
 Status RunEval(const EvalOptions& opt);
 
-struct RenderCommandOptions {
+struct RenderCommandOptions : PopulationSource {
   std::string scenario;
-  std::string policy;
-  std::string checkpoint;
   bool cross_scenario = false;
   uint64_t seed = 0;
   int agents = 0;

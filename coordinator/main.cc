@@ -15,6 +15,7 @@
 #include "coordinator/commands.h"
 #include "coordinator/experiment.h"
 #include "coordinator/sweep.h"
+#include "coordinator/transplant.h"
 #include "coordinator/trial_runner.h"
 #include "learner/replay.h"
 #include "learner/server.h"
@@ -68,6 +69,17 @@ copo::Status RunReplay(const std::string& stream, const std::string& trial_path,
   return copo::Status::Ok();
 }
 
+// --policy-npz and its LCF settings, shared by eval and render.
+void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
+  cmd->add_option("--policy-npz", src->policy_npz,
+                  "a .npz policy (CoPO-repo TensorFlow or torch layout, or copo export)");
+  cmd->add_option("--lcf-mean", src->lcf_mean,
+                  "with a CoPO .npz: every agent's LCF, phi units (1 = 90 deg; default: the "
+                  "file's copo/lcf_mean, else 0)");
+  cmd->add_option("--lcf-std", src->lcf_std,
+                  "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,6 +93,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--policy", eval.policy, "heuristic | random");
   eval_cmd->add_option("--checkpoint", eval.checkpoint,
                        "a results folder: its trained population drives every agent");
+  AddNpzOptions(eval_cmd, &eval);
   eval_cmd->add_option("--heuristic-fraction", eval.heuristic_fraction,
                        "with --checkpoint: this share of the agents driven by the heuristic");
   eval_cmd->add_option("--lcf", eval.lcf_degrees,
@@ -102,6 +115,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--policy", render.policy, "heuristic | random");
   render_cmd->add_option("--checkpoint", render.checkpoint,
                          "a results folder: its trained population drives every agent");
+  AddNpzOptions(render_cmd, &render);
   render_cmd->add_flag("--cross-scenario", render.cross_scenario,
                        "with --checkpoint and --env: draw the population in another scenario");
   render_cmd->add_option("--seed", render.seed, "episode seed");
@@ -137,6 +151,23 @@ int main(int argc, char** argv) {
   train_cmd->add_flag("--resume", train.resume, "continue the trial in --out");
   train_cmd->add_option("--keys", train.keys, "CURVE keys directory (copo keygen)");
   train_cmd->add_flag("!--no-picture", train.picture, "skip the final trajectories picture");
+
+  std::string export_checkpoint, export_npz;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "a trained policy as .npz in the CoPO authors' TensorFlow layout");
+  export_cmd->add_option("--checkpoint", export_checkpoint, "a results folder or checkpoint file")
+      ->required();
+  export_cmd->add_option("--npz", export_npz, "output file (.npz)")->required();
+
+  TransplantOptions transplant;
+  CLI::App* transplant_cmd = app.add_subcommand(
+      "transplant",
+      "every .npz population in a folder drives its scenario; a table beside MetaDrive's figures");
+  transplant_cmd->add_option("dir", transplant.dir, "folder of .npz policies")->required();
+  transplant_cmd->add_option("--out", transplant.out, "also write the Markdown table here");
+  transplant_cmd->add_option("--episodes", transplant.episodes, "test episodes per population")
+      ->check(CLI::Range(1, 10000));
+  transplant_cmd->add_option("--seed", transplant.seed, "seed of the first episode");
 
   std::string sweep_file;
   bool sweep_dry = false, sweep_resume = false;
@@ -233,6 +264,10 @@ int main(int argc, char** argv) {
     status = RunEval(eval);
   else if (*render_cmd)
     status = RunRender(render);
+  else if (*export_cmd)
+    status = RunExport(export_checkpoint, export_npz);
+  else if (*transplant_cmd)
+    status = RunTransplant(transplant);
   else if (*train_cmd)
     status = RunTrial(train);
   else if (*sweep_cmd)

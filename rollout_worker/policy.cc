@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "common/nn/gaussian.h"
+#include "learner/lcf.h"
+#include "learner/npz_policy.h"
 
 namespace copo::worker {
 
@@ -21,6 +23,36 @@ StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
   if (!algo.ok()) return algo.status();
   if (Status s = algo.value()->Load(ckpt); !s.ok()) return s;
   std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
+  p->algo_ = std::move(algo.value());
+  return p;
+}
+
+StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromNpz(const std::string& path,
+                                                                const sim::MultiAgentEnv& env,
+                                                                std::optional<double> lcf_mean,
+                                                                std::optional<double> lcf_std) {
+  auto npz = learner::ReadPolicyNpz(path);
+  if (!npz.ok()) return npz.status();
+  auto algo = learner::AlgorithmFromNpz(npz.value(), env.obs_dim(), path);
+  if (!algo.ok()) return algo.status();
+  const bool copo = algo.value()->traits().lcf_in_obs;
+  if (!copo && (lcf_mean || lcf_std))
+    return Status::Invalid(path +
+                           ": --lcf-mean / --lcf-std apply to CoPO populations only (this "
+                           "policy takes no LCF input)");
+  if (lcf_mean && !(*lcf_mean >= -1 && *lcf_mean <= 1))
+    return Status::Invalid("--lcf-mean must be in [-1, 1] (phi units, 1 = 90 deg)");
+  if (lcf_std && !(*lcf_std > 0 && *lcf_std <= 1))
+    return Status::Invalid("--lcf-std must be in (0, 1]");
+  std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
+  if (copo) {
+    const double mean = lcf_mean.value_or(npz->lcf_mean.value_or(0.0));
+    if (lcf_std)
+      algo.value()->set_lcf(
+          learner::LcfDistribution::FromMuSigma(std::clamp(mean, -0.999999, 0.999999), *lcf_std));
+    else
+      p->fixed_lcf_ = mean;
+  }
   p->algo_ = std::move(algo.value());
   return p;
 }

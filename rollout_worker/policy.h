@@ -56,6 +56,14 @@ class LearnedPolicy : public Policy {
   // Fails when the checkpoint's observation size differs from the env's.
   static StatusOr<std::unique_ptr<LearnedPolicy>> FromCheckpoint(const proto::Checkpoint& ckpt,
                                                                  const sim::MultiAgentEnv& env);
+  // A population in a .npz of the CoPO authors' layouts (learner/npz_policy.h). A CoPO
+  // policy acts with every agent's LCF fixed at the mean (the authors' test protocol):
+  // lcf_mean, else the file's copo/lcf_mean, else 0; with lcf_std each agent draws from
+  // N(mean, std) instead. lcf_mean / lcf_std on a policy without LCF input are refused.
+  static StatusOr<std::unique_ptr<LearnedPolicy>> FromNpz(const std::string& path,
+                                                          const sim::MultiAgentEnv& env,
+                                                          std::optional<double> lcf_mean,
+                                                          std::optional<double> lcf_std);
   void Reset(uint64_t seed) override;
   void Act(const sim::MultiAgentEnv& env, std::span<float> actions) override;
   const learner::Algorithm& algorithm() const { return *algo_; }

@@ -5,7 +5,7 @@ pkgs=(build-essential cmake pkg-config
       libbullet-dev libeigen3-dev libzmq3-dev cppzmq-dev
       libprotobuf-dev protobuf-compiler libspdlog-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      libcairo2-dev libcli11-dev libyaml-cpp-dev libopenblas-dev ffmpeg
+      zlib1g-dev libcairo2-dev libcli11-dev libyaml-cpp-dev libopenblas-dev ffmpeg
       python3 python3-zmq python3-yaml python3-matplotlib python3-pandas iproute2 procps)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -1,0 +1,154 @@
+#include "coordinator/transplant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "coordinator/commands.h"
+#include "learner/npz_policy.h"
+#include "learner/server.h"
+
+namespace copo::coordinator {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What the CoPO authors published about their best populations in MetaDrive 0.2.5 (CoPO
+// repository, commit 86975e9): the LCF mean each CoPO population was tested with, and the
+// success rates measured there. `benchmark` is the repository's MetaDrive-0.2.5 benchmark
+// table (mean over 8 seeds of each seed's best training success, %); `checkpoint` is the
+// authors' own figure for the kept checkpoint where they give one.
+struct Published {
+  const char* file;
+  double lcf_mean;  // phi units; NaN for IPPO
+  double benchmark;
+  const char* checkpoint;
+};
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+const Published kPublished[] = {
+    {"ippo_inter.npz", kNone, 71.91, "27 - 65 (20-episode evaluations)"},
+    {"copo_inter.npz", 0.3682, 79.47, "65 - 85 (20-episode evaluations)"},
+    {"ippo_round.npz", kNone, 66.43, ""},
+    {"copo_round.npz", 0.2914, 72.82, "85.8"},
+    {"ippo_bottle.npz", kNone, 24.04, ""},
+    {"copo_bottle.npz", 0.2068, 47.39, "86.7"},
+    {"ippo_tollgate.npz", kNone, 4.41, ""},
+    {"copo_tollgate.npz", 0.5575, 27.19, ""},
+    {"ippo_parking.npz", kNone, 16.98, ""},
+    {"copo_parking.npz", 0.2107, 19.51, ""},
+};
+
+const Published* FindPublished(const std::string& name) {
+  for (const Published& p : kPublished)
+    if (name == p.file) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string ScenarioOfPolicyFile(const std::string& file_name) {
+  struct Key {
+    const char* part;
+    const char* scenario;
+  };
+  static const Key keys[] = {{"inter", "intersection"},
+                             {"round", "roundabout"},
+                             {"parking", "parkinglot"},
+                             {"bottle", "bottleneck"},
+                             {"tollgate", "tollgate"}};
+  for (const Key& k : keys)
+    if (file_name.find(k.part) != std::string::npos) return k.scenario;
+  return "";
+}
+
+Status RunExport(const std::string& checkpoint, const std::string& npz) {
+  StatusOr<proto::Checkpoint> ckpt = Status::NotFound("");
+  if (fs::is_regular_file(checkpoint)) {
+    std::ifstream f(checkpoint, std::ios::binary);
+    proto::Checkpoint c;
+    if (!f || !c.ParseFromIstream(&f) || !c.has_algorithm())
+      return Status::Invalid("checkpoint " + checkpoint + " is corrupt");
+    ckpt = std::move(c);
+  } else {
+    ckpt = learner::ReadLatestCheckpoint(checkpoint);
+  }
+  if (!ckpt.ok()) return ckpt.status();
+  auto algo = learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
+  if (!algo.ok()) return algo.status();
+  if (Status s = algo.value()->Load(ckpt.value()); !s.ok()) return s;
+  if (Status s = learner::WritePolicyNpz(*algo.value(), npz); !s.ok()) return s;
+  const auto& a = *algo.value();
+  std::printf("wrote %s: %s policy of scenario '%s', input %d%s\n", npz.c_str(),
+              ckpt->algorithm().name().c_str(), ckpt->scenario().c_str(), a.policy_input_dim(),
+              a.traits().lcf_in_obs ? (", LCF mean " + std::to_string(a.lcf().mu()) + " std " +
+                                       std::to_string(a.lcf().sigma()))
+                                          .c_str()
+                                    : "");
+  return Status::Ok();
+}
+
+Status RunTransplant(const TransplantOptions& opt) {
+  if (opt.episodes < 1) return Status::Invalid("--episodes must be at least 1");
+  std::error_code ec;
+  if (!fs::is_directory(opt.dir, ec)) return Status::NotFound(opt.dir + " is not a folder");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(opt.dir, ec))
+    if (e.path().extension() == ".npz") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) return Status::NotFound("no .npz files in " + opt.dir);
+
+  std::string table =
+      "| population | scenario | episodes | agents / episode | success (%) | crash (%) | out of "
+      "road (%) | timeout (%) | MetaDrive 0.2.5: benchmark mean (%) | MetaDrive: this checkpoint "
+      "(%) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const fs::path& f : files) {
+    const std::string name = f.filename().string();
+    const std::string scenario = ScenarioOfPolicyFile(name);
+    if (scenario.empty())
+      return Status::Invalid(f.string() +
+                             ": the file name names no scenario (inter, round, "
+                             "parking, bottle, tollgate)");
+    const Published* pub = FindPublished(name);
+    EvalOptions eval;
+    eval.scenario = scenario;
+    eval.policy_npz = f.string();
+    eval.episodes = opt.episodes;
+    eval.seed = opt.seed;
+    if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
+    auto r = Evaluate(eval);
+    if (!r.ok()) return r.status();
+    int agents = 0, succ = 0, crash = 0, oor = 0, timeout = 0;
+    for (const auto& s : r->scores) {
+      agents += s.counts.agents;
+      succ += s.counts.successes;
+      crash += s.counts.crash_vehicle + s.counts.crash_object;
+      oor += s.counts.out_of_road;
+      timeout += s.counts.horizon;
+    }
+    auto pct = [&](int k) { return agents ? 100.0 * k / agents : 0.0; };
+    char row[512];
+    std::snprintf(
+        row, sizeof(row), "| %s | %s | %d | %.1f | %.1f ± %.1f | %.1f | %.1f | %.1f | %s | %s |\n",
+        name.c_str(), scenario.c_str(), opt.episodes, static_cast<double>(agents) / opt.episodes,
+        100 * r->summary.success_rate.mean, 100 * r->summary.success_rate.std, pct(crash), pct(oor),
+        pct(timeout), pub ? (std::to_string(pub->benchmark).substr(0, 5)).c_str() : "-",
+        pub && *pub->checkpoint ? pub->checkpoint : "-");
+    std::printf("%s", row);
+    std::fflush(stdout);
+    table += row;
+  }
+  if (!opt.out.empty()) {
+    std::ofstream out(opt.out);
+    out << table;
+    if (!out) return Status::IoError("cannot write " + opt.out);
+    std::printf("wrote %s\n", opt.out.c_str());
+  }
+  return Status::Ok();
+}
+
+}  // namespace copo::coordinator

@@ -1,0 +1,47 @@
+// Policies that move between copo and the CoPO authors' code (RLlib on MetaDrive 0.2.5):
+// the shared policy network as a NumPy .npz, in either of the layouts their files use.
+//
+// - TensorFlow (their best_checkpoints): default/fc_1/kernel (in x 256), default/fc_1/bias,
+//   default/fc_2/..., default/fc_out/kernel (256 x 4), default/fc_out/bias; the CoPO files
+//   add "_1" to every layer name (default/fc_1_1/kernel, ...).
+// - torch (their centralised-critic files): _hidden_layers.K._model.0.weight (out x in),
+//   _hidden_layers.K._model.0.bias, _logits._model.0.weight, _logits._model.0.bias.
+// Both compute x -> tanh(.) -> tanh(.) -> (mean steer, mean throttle, log-std steer,
+// log-std throttle), as our Mlp does. A CoPO file may also hold copo/lcf_mean and
+// copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/nn/mlp.h"
+#include "common/status.h"
+#include "learner/algorithm.h"
+
+namespace copo::learner {
+
+enum class NpzLayout { kTensorFlow, kTorch };
+const char* NpzLayoutName(NpzLayout layout);
+
+struct NpzPolicy {
+  nn::Mlp policy;
+  NpzLayout layout = NpzLayout::kTensorFlow;
+  std::optional<double> lcf_mean, lcf_std;
+};
+
+// Reads and checks a policy file: consistent layer shapes, tanh MLP with 4 outputs. An
+// unknown layout is an error listing the array names found.
+StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path);
+
+// Writes the algorithm's policy in the TensorFlow layout. A policy with the LCF in its
+// input is written with the CoPO files' names (suffix "_1") and its LCF mean and std.
+Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path);
+
+// An inference-only Algorithm ("copo" when the policy takes the LCF as its last input,
+// else "ipo") holding the imported policy and, for CoPO, the LCF N(mean, std).
+// obs_dim: the env's observation size; the policy's input must be obs_dim or obs_dim + 1.
+StatusOr<std::unique_ptr<Algorithm>> AlgorithmFromNpz(const NpzPolicy& npz, int obs_dim,
+                                                      const std::string& path);
+
+}  // namespace copo::learner
