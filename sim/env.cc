@@ -20,6 +20,15 @@ constexpr double kLineWidth = 0.15;
 constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
 constexpr int kNavFeatures = 10;
 constexpr int kEgoFeatures = 9;
+// MetaDrive 0.2.5's normalisers: (BaseMap.MAX_LANE_NUM 3 + 1) x MAX_LANE_WIDTH 4.5 for the
+// side distances; BaseVehicle.MAX_STEERING; NAVI_POINT_DIST; the CURVE block's largest
+// radius (60 m) and angle (135 deg) in utils/space.py.
+constexpr double kMaxLaneWidth = 4.5;
+constexpr double kSideNorm = (3 + 1) * kMaxLaneWidth;
+constexpr double kMetaDriveMaxSteering = 60.0;
+constexpr double kNaviPointDist = 50.0;
+constexpr double kCurveRadiusMax = 60.0;
+constexpr double kCurveAngleMaxDeg = 135.0;
 
 float Unit(double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); }
 
@@ -138,9 +147,12 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     nav.end_middle = net.RoadEndMiddle(r.id);
     const LaneShape& shape = net.lane(r.lanes[0]).shape;
     if (shape.is_arc()) {
-      nav.radius = Unit(shape.radius() / (60.0 + r.lanes.size() * kLaneWidth));
+      // MetaDrive's CircularLane.direction is +1 for its "clockwise" lanes, which turn
+      // clockwise here (its frame is mirrored): encoded (dir + 1) / 2. The bend angle in
+      // degrees is encoded (deg / 135 + 1) / 2, so a straight road reads 0.5 for both.
+      nav.radius = static_cast<float>(shape.radius());
       nav.direction = shape.sweep() < 0 ? 1.0f : 0.0f;
-      nav.angle = Unit(std::fabs(shape.sweep()) / Deg(135));
+      nav.angle = Unit((std::fabs(shape.sweep()) * 180 / M_PI / kCurveAngleMaxDeg + 1) / 2);
     }
     env->road_nav_.push_back(nav);
   }
@@ -393,35 +405,43 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const Road& road = net.road(lane.road);
   const VehicleState& st = v.state;
 
-  // Ego state (SPEC 1.6).
+  // Ego state, exactly MetaDrive 0.2.5's (obs/state_obs.py StateObservation.vehicle_state).
+  // MetaDrive's 2D frame is this one mirrored (y to the right of x, as its Panda3D world
+  // has y to the left), so its "lateral" and "right-hand side" are -d and -y here.
   const Lane& left_lane = net.lane(road.lanes.front());
   const Lane& right_lane = net.lane(road.lanes.back());
   double s0, d0, sn, dn;
   left_lane.shape.LocalCoordinates(st.pos, &s0, &d0);
   right_lane.shape.LocalCoordinates(st.pos, &sn, &dn);
-  const double s_clamped = std::clamp(v.ref_s, 0.0, lane.shape.length());
-  const double heading_error = WrapAngle(st.heading - lane.shape.HeadingAt(s_clamped));
-  out[0] = Unit((left_lane.width / 2 - d0) / 18.0);
-  out[1] = Unit((right_lane.width / 2 + dn) / 18.0);
-  out[2] = Unit((heading_error / M_PI + 1) / 2);
-  out[3] = Unit((st.speed * 3.6 + 1) / 81.0);
-  out[4] = Unit((st.steer + 1) / 2);
-  out[5] = Unit((v.last_action[0] + 1) / 2);
-  out[6] = Unit((v.last_action[1] + 1) / 2);
-  out[7] = Unit((std::clamp(v.yaw_rate, -1.0, 1.0) + 1) / 2);
-  out[8] = Unit((v.ref_d / 2.25 + 1) / 2);
+  // BaseVehicle.heading_diff: cos(heading, the lane's lateral) / 2 + 0.5, the lateral
+  // pointing right of the lane, at the vehicle's own projection on it.
+  const double heading_error = WrapAngle(st.heading - lane.shape.HeadingAt(v.ref_s));
+  out[0] = Unit((left_lane.width / 2 - d0) / kSideNorm);
+  out[1] = Unit((right_lane.width / 2 + dn) / kSideNorm);
+  out[2] = Unit(0.5 - 0.5 * std::sin(heading_error));
+  out[3] = Unit((std::fabs(st.speed) * 3.6 + 1) / (params_.max_speed * 3.6 + 1));
+  // vehicle.steering holds the action in [-1, 1], divided by the class constant
+  // MAX_STEERING = 60 (not the 40 deg wheel limit): MetaDrive's value stays near 0.5.
+  out[4] = Unit((st.steer / kMetaDriveMaxSteering + 1) / 2);
+  out[5] = Unit((v.prev_action[0] + 1) / 2);
+  out[6] = Unit((v.prev_action[1] + 1) / 2);
+  out[7] = Unit(v.yaw_rate);
+  out[8] = Unit((-v.ref_d * 2 / kMaxLaneWidth + 1) / 2);
 
-  // Navigation: the ends of the current and the next route road.
+  // Navigation (vehicle_navigation_module/base_navigation.py _get_info_for_checkpoint):
+  // the ends of the current and the next route road, forward and right of the heading.
   const int last = static_cast<int>(v.route.size()) - 1;
   for (int c = 0; c < 2; ++c) {
     const RoadNav& nav = road_nav_[v.route[std::min(v.route_index + c, last)]];
     Vec2 rel = (nav.end_middle - st.pos).Rotated(-st.heading);
     const double norm = rel.Norm();
-    if (norm > 50.0) rel = rel * (50.0 / norm);
+    if (norm > kNaviPointDist) rel = rel * (kNaviPointDist / norm);
     float* o = out + kEgoFeatures + 5 * c;
-    o[0] = Unit((rel.x / 50 + 1) / 2);
-    o[1] = Unit((rel.y / 50 + 1) / 2);
-    o[2] = nav.radius;
+    o[0] = Unit((rel.x / kNaviPointDist + 1) / 2);
+    o[1] = Unit((-rel.y / kNaviPointDist + 1) / 2);
+    // The radius is normalised by the current road's lanes, whichever road it belongs to.
+    o[2] = nav.radius == 0 ? 0.0f
+                           : Unit(nav.radius / (kCurveRadiusMax + road.lanes.size() * lane.width));
     o[3] = nav.direction;
     o[4] = nav.angle;
   }
@@ -458,6 +478,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     Vehicle& v = vehicles_[active_index_[a]];
     v.prev_pos = v.state.pos;
     v.prev_heading = v.state.heading;
+    v.prev_action[0] = v.last_action[0];
+    v.prev_action[1] = v.last_action[1];
     v.last_action[0] = std::clamp(actions[2 * a], -1.0f, 1.0f);
     v.last_action[1] = std::clamp(actions[2 * a + 1], -1.0f, 1.0f);
     v.hit_vehicle = v.hit_booth = v.hit_line = v.hit_curb = false;
@@ -523,7 +545,9 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   for (size_t a = 0; a < n; ++a) {
     Vehicle& v = vehicles_[active_index_[a]];
     ++v.steps;
-    v.yaw_rate = WrapAngle(v.state.heading - v.prev_heading) / kStepDt;
+    // state_obs.py: arccos of the clipped cosine between the headings, per 0.1 s.
+    v.yaw_rate = std::acos(std::clamp(std::cos(v.state.heading - v.prev_heading), 0.0, 1.0)) /
+                 kStepDt;
     const int road_before = v.route[v.route_index];
     const double progress = UpdateReference(&v);
     const int road_now = v.route[v.route_index];

@@ -71,8 +71,9 @@ struct Vehicle {
   int ref_lane = -1;
   double ref_s = 0, ref_d = 0;
   int steps = 0;
-  float last_action[2] = {0, 0};
-  double yaw_rate = 0;
+  float last_action[2] = {0, 0};  // (steer, throttle) of the step just taken, clipped
+  float prev_action[2] = {0, 0};  // the one before: what MetaDrive's observation reports
+  double yaw_rate = 0;            // |heading change| / 0.1 s over the last step (unsigned)
   int toll_steps = 0;  // env steps inside the toll block
   bool toll_left_early = false;
   int spawn_road = -1;   // index into ScenarioMap::spawn_roads (-1: placed by hand)
@@ -174,7 +175,7 @@ class MultiAgentEnv {
   // Navigation features of each road (SPEC 1.6), fixed for the map.
   struct RoadNav {
     Vec2 end_middle;
-    float radius = 0, direction = 0.5f, angle = 0;
+    float radius = 0, direction = 0.5f, angle = 0.5f;  // radius in metres, 0 when straight
   };
   std::vector<RoadNav> road_nav_;
   std::vector<uint8_t> is_toll_road_;

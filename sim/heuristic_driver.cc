@@ -334,7 +334,7 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
       if (lidar[k] >= 1.0f) continue;
       const double r = lidar[k] * env.lidar_range();
       if (r > reach + vp.width) continue;
-      const Vec2 hit = v.state.pos + Heading(v.state.heading + 2 * M_PI * k / beams) * r;
+      const Vec2 hit = v.state.pos + Heading(v.state.heading - 2 * M_PI * k / beams) * r;  // beams run clockwise
       for (const PathPoint& p : path_) {
         if (p.s > reach) break;
         if ((hit - p.pos).Norm() < vp.width / 2 + 0.3 &&

@@ -97,6 +97,8 @@ void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> 
         out[beam] = std::min(out[beam], static_cast<float>(t_enter / range));
     }
   }
+  // Cast counter-clockwise above; beam k clockwise is beam (beams - k) counter-clockwise.
+  std::reverse(out.begin() + 1, out.end());
 }
 
 bool BoxesOverlap(const Box2& a, const Box2& b) {

@@ -24,8 +24,9 @@ struct Box2 {
 double RayBoxDistance(Vec2 origin, Vec2 dir, const Box2& box);
 
 // Fills `out` (size = beams) with hit distance / range, 1 where nothing is within range.
-// Beam k points at heading + k * 2pi / beams (counter-clockwise). Box `skip` (the ego
-// vehicle's own box) is ignored.
+// Beam k points at heading - k * 2pi / beams: clockwise from the front, as MetaDrive's
+// lidar runs in its mirrored frame (component/vehicle_module/distance_detector.py), so with
+// 72 beams beam 18 looks right. Box `skip` (the ego vehicle's own box) is ignored.
 void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> boxes,
                std::span<float> out, int skip = -1);
 
