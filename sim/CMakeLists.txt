@@ -5,6 +5,7 @@ add_library(copo_sim STATIC
   road_network.cc
   scenario.cc
   vehicle.cc
+  raycast_vehicle.cc
   collision.cc
   lidar.cc
   env.cc

@@ -7,6 +7,7 @@
 #include "common/hash.h"
 #include "common/strings.h"
 #include "sim/collision.h"
+#include "sim/raycast_vehicle.h"
 
 namespace copo::sim {
 namespace {
@@ -113,6 +114,8 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   env->obs_dim_ = kEgoFeatures + kNavFeatures + config.lidar_beams() + env->map_->extra_obs;
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
+  if (config.dynamics() == proto::EnvConfig::RAYCAST)
+    env->fleet_ = std::make_unique<RaycastFleet>(agents);
   env->BuildStatics();
 
   const RoadNetwork& net = env->map_->net;
@@ -269,6 +272,7 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   }
   if (assign_destination) SetDestination(&v, slot.road_index, dest);
   collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
+  if (fleet_) fleet_->Spawn(v.slot, v.state.pos, v.state.heading, 0, /*drop=*/true);
   vehicles_.push_back(std::move(v));
   return true;
 }
@@ -276,6 +280,7 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
 void MultiAgentEnv::ClearEpisode(uint64_t seed) {
   rng_.Seed(seed);
   collision_->RemoveAllVehicles();
+  if (fleet_) fleet_->RemoveAll();
   vehicles_.clear();
   free_slots_.clear();
   for (int i = num_agents_ - 1; i >= 0; --i) free_slots_.push_back(i);
@@ -362,6 +367,7 @@ Status MultiAgentEnv::ResetWith(uint64_t seed, std::span<const PlacedVehicle> pl
       space_owner_[v.space] = v.id;
     }
     collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
+    if (fleet_) fleet_->Spawn(v.slot, v.state.pos, v.state.heading, p.speed, /*drop=*/false);
     vehicles_.push_back(std::move(v));
   }
   FinishReset();
@@ -463,6 +469,7 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
 void MultiAgentEnv::ReleaseVehicle(int vi) {
   Vehicle& v = vehicles_[vi];
   collision_->RemoveVehicle(v.slot);
+  if (fleet_) fleet_->Remove(v.slot);
   free_slots_.push_back(v.slot);
 }
 
@@ -491,12 +498,22 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   vehicle_of_slot_.assign(num_agents_, -1);
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i)
     vehicle_of_slot_[vehicles_[i].slot] = i;
+  // The raycast vehicles take the action once per env step (BaseVehicle._set_action).
+  if (fleet_)
+    for (size_t a = 0; a < n; ++a) {
+      const Vehicle& v = vehicles_[active_index_[a]];
+      fleet_->SetControls(v.slot, v.last_action[0], v.last_action[1], rules.allow_reverse);
+    }
   for (int sub = 0; sub < kSubsteps; ++sub) {
+    if (fleet_) fleet_->Step(kSubstepDt);
     for (size_t a = 0; a < n; ++a) {
       Vehicle& v = vehicles_[active_index_[a]];
       if (touched(v)) continue;  // a crashed vehicle stays where it crashed
-      StepVehicle(params_, rules.allow_reverse, v.last_action[0], v.last_action[1], kSubstepDt,
-                  &v.state);
+      if (fleet_)
+        v.state = fleet_->State(v.slot);
+      else
+        StepVehicle(params_, rules.allow_reverse, v.last_action[0], v.last_action[1], kSubstepDt,
+                    &v.state);
       collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
     }
     collision_->Detect(&contacts_);
@@ -529,7 +546,9 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   }
   for (size_t a = 0; a < n; ++a) {
     Vehicle& v = vehicles_[active_index_[a]];
-    if (touched(v)) v.state.speed = 0;
+    if (!touched(v)) continue;
+    v.state.speed = 0;
+    if (fleet_) fleet_->Remove(v.slot);  // frozen where it touched
   }
   const auto t_physics = Clock::now();
 
@@ -546,8 +565,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     Vehicle& v = vehicles_[active_index_[a]];
     ++v.steps;
     // state_obs.py: arccos of the clipped cosine between the headings, per 0.1 s.
-    v.yaw_rate = std::acos(std::clamp(std::cos(v.state.heading - v.prev_heading), 0.0, 1.0)) /
-                 kStepDt;
+    v.yaw_rate =
+        std::acos(std::clamp(std::cos(v.state.heading - v.prev_heading), 0.0, 1.0)) / kStepDt;
     const int road_before = v.route[v.route_index];
     const double progress = UpdateReference(&v);
     const int road_now = v.route[v.route_index];
@@ -601,7 +620,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   for (size_t a = 0; a < n; ++a) ComputeObservation(active_index_[a], &batch_.obs[a * obs_dim_]);
   const auto t_obs = Clock::now();
 
-  // Ended agents: successes and truncations leave at once, failures stay as obstacles.
+  // Ended agents: successes leave at once, the others stay as obstacles.
   for (Vehicle& v : vehicles_) {
     if (v.dead && --v.dead_steps_left < 0) v.dead_steps_left = 0;
   }
@@ -610,16 +629,19 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     if (v.event == Event::kNone) continue;
     for (int* sp : {&v.space, &v.spawn_space})
       if (*sp >= 0 && space_owner_[*sp] == v.id) space_owner_[*sp] = -1;
-    if (IsFailure(v.event)) {
+    // Every ending but success leaves the vehicle in place (agent_manager.py finish):
+    // MetaDrive counts delay_done down in each later step's before_step and removes the
+    // vehicle when it reaches 0, so it is present for delay_done - 1 more steps' physics.
+    if (v.event != Event::kSuccess) {
       v.dead = true;
-      v.dead_steps_left = dead_steps_;
+      v.dead_steps_left = dead_steps_ - 1;
+      if (fleet_) fleet_->Remove(v.slot);  // set_static: a frozen obstacle
     }
   }
   std::vector<int> keep;
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
     const Vehicle& v = vehicles_[i];
-    const bool gone = (v.event == Event::kSuccess || v.event == Event::kHorizon) ||
-                      (v.dead && v.dead_steps_left <= 0);
+    const bool gone = v.event == Event::kSuccess || (v.dead && v.dead_steps_left <= 0);
     if (gone)
       ReleaseVehicle(i);
     else

@@ -74,7 +74,7 @@ struct Vehicle {
   float last_action[2] = {0, 0};  // (steer, throttle) of the step just taken, clipped
   float prev_action[2] = {0, 0};  // the one before: what MetaDrive's observation reports
   double yaw_rate = 0;            // |heading change| / 0.1 s over the last step (unsigned)
-  int toll_steps = 0;  // env steps inside the toll block
+  int toll_steps = 0;             // env steps inside the toll block
   bool toll_left_early = false;
   int spawn_road = -1;   // index into ScenarioMap::spawn_roads (-1: placed by hand)
   int space = -1;        // Parking Lot: reserved destination space
@@ -161,6 +161,7 @@ class MultiAgentEnv {
   std::unique_ptr<ScenarioMap> map_;
   VehicleParams params_;
   std::unique_ptr<class CollisionWorld> collision_;
+  std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model
   Rng rng_;
 
   int num_agents_ = 0;

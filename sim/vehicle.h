@@ -7,9 +7,10 @@
 namespace copo::sim {
 
 struct VehicleParams {
-  double length = 4.515, width = 1.852, height = 1.19;  // metres
-  double mass = 1100;                                   // kg
-  double front_axle = 1.05, rear_axle = 1.42;           // from the centre, metres
+  // MetaDrive 0.2.5's DefaultVehicle (component/vehicle/vehicle_type.py).
+  double length = 4.51, width = 1.852, height = 1.19;  // metres
+  double mass = 1100;                                  // kg
+  double front_axle = 1.05234, rear_axle = 1.4166;     // from the centre, metres
   double max_steer = Deg(40);                           // front wheel angle at steer = 1
   double engine_force_per_wheel = 800;                  // N, 4 driven wheels
   double max_speed = 80 / 3.6;                          // no engine force above, m/s

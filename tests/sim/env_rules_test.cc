@@ -108,8 +108,8 @@ TEST(Crash, DeadVehiclesBlockForTwoSecondsThenVanish) {
     }
     if (crash_ab > 0) {
       const int since = env->episode_step() - crash_ab;
-      // dead_vehicle_time_s = 2 s = 20 env steps (SPEC 1.5, paper).
-      if (since < 20) {
+      // MetaDrive's delay_done of 25 env steps: the wreck takes part in the next 24 steps.
+      if (since < 24) {
         ASSERT_NE(env->FindVehicle(0), nullptr) << "step " << since;
         EXPECT_TRUE(env->FindVehicle(0)->dead);
       } else {
@@ -120,7 +120,7 @@ TEST(Crash, DeadVehiclesBlockForTwoSecondsThenVanish) {
   }
   ASSERT_GT(crash_ab, 0);
   ASSERT_GT(crash_c, crash_ab);
-  EXPECT_LT(crash_c - crash_ab, 20);
+  EXPECT_LT(crash_c - crash_ab, 24);
 }
 
 TEST(OutOfRoad, RoundaboutTouchingTheEdgeLineEndsTheAgent) {

@@ -35,10 +35,19 @@ TEST(Lidar, BoxStraightAhead) {
 }
 
 TEST(Lidar, BoxAtKnownBearingWithRotatedEgo) {
-  // Ego at (5, 5) facing +y; box to its left (world -x) 7 m away: beam 18 (90 deg ccw).
+  // Ego at (5, 5) facing +y; box to its left (world -x) 7 m away. Beams run clockwise as
+  // MetaDrive's do, so the left is beam 54 (270 deg clockwise) and the right beam 18.
   const auto out = Cast({5, 5}, M_PI / 2, {Box2{{-3, 5}, M_PI / 2, 2.25, 1.0}});
   // The box's long side is along y, so its face towards the ego is at x = -3 + 1 = -2.
-  EXPECT_NEAR(out[18], 7 / kRange, 1e-6);
+  EXPECT_NEAR(out[54], 7 / kRange, 1e-6);
+  EXPECT_EQ(out[18], 1.0f);
+}
+
+TEST(Lidar, Beam18SeesACarOnTheRight) {
+  // MetaDrive's beam 18 points to the vehicle's right: a car 6 m to the right of an ego
+  // facing +x (right is -y here) reads (6 - 0.926) / 40 on beam 18 and nothing on 54.
+  const auto out = Cast({0, 0}, 0, {Box2{{0, -6}, 0, 2.2575, 0.926}});
+  EXPECT_NEAR(out[18], (6 - 0.926) / kRange, 1e-6);
   EXPECT_EQ(out[54], 1.0f);
 }
 
@@ -54,12 +63,13 @@ TEST(Lidar, NearestOfTwoBoxesWinsAndSkipIgnoresOwnBox) {
 }
 
 TEST(Lidar, BoxBehindAcrossTheWrap) {
-  // A box straddling the beam at 180 deg, and one at -5 deg (beam 71).
+  // A box straddling the beam at 180 deg, and one 5 deg to the right (clockwise: beam 1).
   const auto out = Cast(
       {0, 0}, 0, {Box2{{-6, 0}, 0, 1, 1}, Box2{{15, -15 * std::tan(5 * M_PI / 180)}, 0, 0.5, 0.5}});
   EXPECT_NEAR(out[36], 5 / kRange, 1e-6);
-  EXPECT_LT(out[71], 1.0f);
-  EXPECT_EQ(out[70], 1.0f);
+  EXPECT_LT(out[1], 1.0f);
+  EXPECT_EQ(out[2], 1.0f);
+  EXPECT_EQ(out[71], 1.0f);
 }
 
 TEST(Lidar, AgreesWithBruteForceRayTests) {
@@ -73,7 +83,7 @@ TEST(Lidar, AgreesWithBruteForceRayTests) {
   for (int k = 0; k < 72; ++k) {
     double best = kRange;
     for (const Box2& b : boxes) {
-      const double t = RayBoxDistance(origin, Heading(heading + k * M_PI / 36), b);
+      const double t = RayBoxDistance(origin, Heading(heading - k * M_PI / 36), b);
       if (t >= 0) best = std::min(best, t);
     }
     EXPECT_NEAR(out[k], std::min(best, kRange) / kRange, 1e-6) << "beam " << k;

@@ -1,0 +1,226 @@
+#include "sim/raycast_vehicle.h"
+
+#include <BulletDynamics/Vehicle/btRaycastVehicle.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace copo::sim {
+namespace {
+
+// Wheel rays against the road plane z = 0, without a broadphase query. Bullet's vehicle
+// only needs a non-null object to know the wheel touches the fixed ground.
+class GroundRaycaster : public btVehicleRaycaster {
+ public:
+  void* castRay(const btVector3& from, const btVector3& to,
+                btVehicleRaycasterResult& result) override {
+    if (!(from.z() >= 0 && to.z() < 0)) return nullptr;
+    const btScalar t = from.z() / (from.z() - to.z());
+    result.m_hitPointInWorld = from + (to - from) * t;
+    result.m_hitNormalInWorld = btVector3(0, 0, 1);
+    result.m_distFraction = t;
+    return this;
+  }
+};
+
+// Collision groups of this world: chassis meet the ground only (car-to-car contacts are
+// CollisionWorld's business).
+constexpr int kChassisGroup = 1, kGroundGroup = 2;
+
+}  // namespace
+
+struct RaycastFleet::Impl {
+  RaycastVehicleParams p;
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  std::unique_ptr<btDiscreteDynamicsWorld> world;
+  GroundRaycaster raycaster;
+  btBoxShape box;
+  btCompoundShape chassis_shape;
+  btVector3 inertia;
+  btRaycastVehicle::btVehicleTuning tuning;
+  // The terrain (engine/core/terrain.py): a static plane, friction 0.9. A dropped chassis
+  // lands on it when the suspension alone cannot stop the fall.
+  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
+  std::unique_ptr<btRigidBody> ground;
+
+  struct Car {
+    std::unique_ptr<btRigidBody> body;
+    std::unique_ptr<btRaycastVehicle> vehicle;
+    double steer = 0;
+    bool in_world = false;
+  };
+  std::vector<Car> cars;
+
+  explicit Impl(const RaycastVehicleParams& params)
+      : p(params), box(btVector3(params.half_width, params.half_length, params.half_height)) {
+    world = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher, &broadphase, &solver,
+                                                      &collision_config);
+    world->setGravity(btVector3(0, 0, -9.81f));
+    // Panda3D's BulletWorld: 10 solver iterations, split impulse off.
+    world->getSolverInfo().m_numIterations = 10;
+    world->getSolverInfo().m_splitImpulse = false;
+    // Panda3D wraps a shape added with an offset in a compound: the box sits on the body
+    // origin, which is the bottom centre of the chassis and its centre of mass.
+    btTransform offset;
+    offset.setIdentity();
+    offset.setOrigin(btVector3(0, 0, params.half_height));
+    chassis_shape.addChildShape(offset, &box);
+    chassis_shape.calculateLocalInertia(params.mass, inertia);
+    ground = std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape));
+    ground->setFriction(0.9f);
+    world->addRigidBody(ground.get(), kGroundGroup, kChassisGroup);
+  }
+  ~Impl() {
+    for (Car& c : cars) Detach(c);
+    world->removeRigidBody(ground.get());
+  }
+
+  void Detach(Car& c) {
+    if (!c.in_world) return;
+    world->removeAction(c.vehicle.get());
+    world->removeRigidBody(c.body.get());
+    c.in_world = false;
+  }
+
+  double PlanarSpeed(const Car& c) const {
+    const btVector3 v = c.body->getLinearVelocity();
+    return std::hypot(v.x(), v.y());
+  }
+};
+
+RaycastFleet::RaycastFleet(int slots, const RaycastVehicleParams& params)
+    : impl_(std::make_unique<Impl>(params)) {
+  impl_->cars.resize(slots);
+  for (auto& c : impl_->cars) {
+    btRigidBody::btRigidBodyConstructionInfo info(params.mass, nullptr, &impl_->chassis_shape,
+                                                  impl_->inertia);
+    c.body = std::make_unique<btRigidBody>(info);
+    c.body->setActivationState(DISABLE_DEACTIVATION);
+  }
+}
+
+RaycastFleet::~RaycastFleet() = default;
+
+void RaycastFleet::Spawn(int slot, Vec2 pos, double heading, double speed, bool drop) {
+  Impl& m = *impl_;
+  const RaycastVehicleParams& p = m.p;
+  Impl::Car& c = m.cars[slot];
+  m.Detach(c);
+  // The chassis faces its +y axis (Panda3D models): yaw by heading - 90 deg about z.
+  const double rest_height = p.rest_length + p.wheel_radius - (p.wheel_radius - p.wheel_to_axis) -
+                             9.81 / (4 * p.stiffness);
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(pos.x, pos.y, drop ? p.spawn_height : rest_height));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), heading - M_PI / 2));
+  c.body->setWorldTransform(t);
+  c.body->setInterpolationWorldTransform(t);
+  c.body->setLinearVelocity(btVector3(std::cos(heading), std::sin(heading), 0) * speed);
+  c.body->setAngularVelocity(btVector3(0, 0, 0));
+  c.body->clearForces();
+
+  c.vehicle = std::make_unique<btRaycastVehicle>(m.tuning, c.body.get(), &m.raycaster);
+  c.vehicle->setCoordinateSystem(0, 2, 1);  // right x, up z, forward y
+  const double z = p.wheel_radius - p.wheel_to_axis;
+  const btVector3 points[4] = {{static_cast<btScalar>(p.wheel_x), static_cast<btScalar>(p.front_y),
+                                static_cast<btScalar>(z)},
+                               {static_cast<btScalar>(-p.wheel_x), static_cast<btScalar>(p.front_y),
+                                static_cast<btScalar>(z)},
+                               {static_cast<btScalar>(p.wheel_x), static_cast<btScalar>(-p.rear_y),
+                                static_cast<btScalar>(z)},
+                               {static_cast<btScalar>(-p.wheel_x), static_cast<btScalar>(-p.rear_y),
+                                static_cast<btScalar>(z)}};
+  for (int i = 0; i < 4; ++i) {
+    btWheelInfo& w = c.vehicle->addWheel(points[i], btVector3(0, 0, -1), btVector3(1, 0, 0),
+                                         p.rest_length, p.wheel_radius, m.tuning, i < 2);
+    w.m_maxSuspensionTravelCm = p.max_travel_cm;
+    w.m_suspensionStiffness = p.stiffness;
+    w.m_wheelsDampingRelaxation = p.damping_relaxation;
+    w.m_wheelsDampingCompression = p.damping_compression;
+    w.m_frictionSlip = p.friction_slip;
+    w.m_rollInfluence = p.roll_influence;
+    w.m_maxSuspensionForce = p.max_suspension_force;
+  }
+  c.vehicle->resetSuspension();
+  for (int i = 0; i < 4; ++i) c.vehicle->updateWheelTransform(i, true);
+  c.steer = 0;
+  m.world->addRigidBody(c.body.get(), kChassisGroup, kGroundGroup);  // not with other cars
+  m.world->addAction(c.vehicle.get());
+  c.in_world = true;
+}
+
+void RaycastFleet::Remove(int slot) { impl_->Detach(impl_->cars[slot]); }
+
+void RaycastFleet::RemoveAll() {
+  for (auto& c : impl_->cars) impl_->Detach(c);
+}
+
+bool RaycastFleet::active(int slot) const { return impl_->cars[slot].in_world; }
+
+void RaycastFleet::SetControls(int slot, double steer, double throttle, bool allow_reverse) {
+  const RaycastVehicleParams& p = impl_->p;
+  Impl::Car& c = impl_->cars[slot];
+  if (!c.in_world) return;
+  steer = std::clamp(steer, -1.0, 1.0);
+  throttle = std::clamp(throttle, -1.0, 1.0);
+  c.steer = steer;
+  const btScalar angle = static_cast<btScalar>(steer * p.max_steering_deg * M_PI / 180);
+  c.vehicle->setSteeringValue(angle, 0);
+  c.vehicle->setSteeringValue(angle, 1);
+  const bool over_speed = impl_->PlanarSpeed(c) * 3.6 > p.max_speed_kmh;
+  for (int i = 0; i < 4; ++i) {
+    if (throttle >= 0) {
+      c.vehicle->setBrake(static_cast<btScalar>(p.coast_brake), i);
+      c.vehicle->applyEngineForce(
+          over_speed ? 0 : static_cast<btScalar>(p.max_engine_force * throttle), i);
+    } else if (allow_reverse) {
+      c.vehicle->applyEngineForce(static_cast<btScalar>(p.max_engine_force * throttle), i);
+      c.vehicle->setBrake(0, i);
+    } else {
+      c.vehicle->applyEngineForce(0, i);
+      c.vehicle->setBrake(static_cast<btScalar>(-throttle * p.max_brake), i);
+    }
+  }
+}
+
+void RaycastFleet::Step(double dt) {
+  impl_->world->stepSimulation(static_cast<btScalar>(dt), 1, static_cast<btScalar>(dt));
+}
+
+VehicleState RaycastFleet::State(int slot) const {
+  const Impl::Car& c = impl_->cars[slot];
+  const btTransform& t = c.body->getWorldTransform();
+  const btVector3 forward = t.getBasis() * btVector3(0, 1, 0);
+  const btVector3 v = c.body->getLinearVelocity();
+  VehicleState s;
+  s.pos = {t.getOrigin().x(), t.getOrigin().y()};
+  s.heading = std::atan2(forward.y(), forward.x());
+  const double planar = std::hypot(v.x(), v.y());
+  s.speed = v.x() * forward.x() + v.y() * forward.y() < 0 ? -planar : planar;
+  s.steer = c.steer;
+  return s;
+}
+
+double RaycastFleet::Height(int slot) const {
+  return impl_->cars[slot].body->getWorldTransform().getOrigin().z();
+}
+
+double RaycastFleet::YawRate(int slot) const {
+  return impl_->cars[slot].body->getAngularVelocity().z();
+}
+
+int RaycastFleet::WheelsOnGround(int slot) const {
+  const Impl::Car& c = impl_->cars[slot];
+  if (!c.vehicle) return 0;
+  int n = 0;
+  for (int i = 0; i < c.vehicle->getNumWheels(); ++i)
+    n += c.vehicle->getWheelInfo(i).m_raycastInfo.m_isInContact ? 1 : 0;
+  return n;
+}
+
+}  // namespace copo::sim

@@ -1,0 +1,84 @@
+// MetaDrive 0.2.5's vehicle dynamics: Bullet's own btRaycastVehicle with the parameters of
+// its StaticDefaultVehicle (component/vehicle/base_vehicle.py, vehicle_type.py,
+// utils/space.py STATIC_BASE_VEHICLE), set up as Panda3D's BulletVehicle does.
+//
+// Every vehicle is a rigid chassis in one Bullet dynamics world per environment, stepped at
+// the 0.02 s physics substep. The chassis do not collide with anything in this world:
+// crashes and lines are found by CollisionWorld, as before. The road is the flat plane
+// z = 0, so the wheel rays meet it analytically (GroundRaycaster) instead of through a
+// broadphase query. The world frame is this simulator's (MetaDrive's Panda3D world:
+// x, y with y to the left of x, z up).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "sim/geometry.h"
+#include "sim/vehicle.h"
+
+namespace copo::sim {
+
+// The numbers of MetaDrive 0.2.5's StaticDefaultVehicle and of Bullet's defaults that
+// Panda3D leaves in place (rest length, max suspension force).
+struct RaycastVehicleParams {
+  double half_width = 0.926, half_length = 2.255, half_height = 0.595;  // chassis box, m
+  double mass = 1100;                                                   // kg
+  double wheel_x = 0.815;                                               // LATERAL_TIRE_TO_CENTER
+  double front_y = 1.05234;                                             // FRONT_WHEELBASE
+  double rear_y = 1.4166;                                               // REAR_WHEELBASE
+  double wheel_radius = 0.313;                                          // TIRE_RADIUS
+  double wheel_to_axis = 0.2;       // CHASSIS_TO_WHEEL_AXIS: connection height = r - 0.2
+  double rest_length = 0.4;         // Panda3D BulletVehicle::create_wheel
+  double max_travel_cm = 15;        // SUSPENSION_LENGTH
+  double stiffness = 40;            // SUSPENSION_STIFFNESS (Bullet scales it by mass)
+  double damping_relaxation = 4.8;  // wheels damping relaxation
+  double damping_compression = 1.2;
+  double friction_slip = 0.9;  // wheel_friction
+  double roll_influence = 0.5;
+  double max_suspension_force = 6000;  // btVehicleTuning default, N
+  double max_engine_force = 800;       // per wheel, all four driven
+  double max_brake = 150;              // per wheel: an impulse per physics step in Bullet
+  double coast_brake = 2.0;            // set whenever throttle >= 0 (_apply_throttle_brake)
+  double max_steering_deg = 40;        // front wheels
+  double max_speed_kmh = 80;           // no engine force above
+  double spawn_height = 0.595 + 1.0;   // BaseVehicle.reset: HEIGHT / 2 + 1 above the road
+};
+
+// The vehicles of one environment, by collision slot.
+class RaycastFleet {
+ public:
+  RaycastFleet(int slots, const RaycastVehicleParams& params = {});
+  ~RaycastFleet();
+  RaycastFleet(const RaycastFleet&) = delete;
+  RaycastFleet& operator=(const RaycastFleet&) = delete;
+
+  // Puts the vehicle of `slot` at (pos, heading). A spawned vehicle (drop = true) starts
+  // at rest spawn_height above the road and falls onto its wheels, as MetaDrive's do; a
+  // placed one (drop = false) starts at its settled height moving at `speed` m/s.
+  void Spawn(int slot, Vec2 pos, double heading, double speed, bool drop);
+  // Takes the vehicle out of the world (it keeps its last state, frozen).
+  void Remove(int slot);
+  void RemoveAll();
+  bool active(int slot) const;
+
+  // MetaDrive's BaseVehicle._set_action for one env step: front wheels at steer x 40 deg;
+  // throttle >= 0 drives all four wheels with 800 x throttle N (none above 80 km/h, judged
+  // now) against the coasting brake 2; throttle < 0 brakes with 150 x |throttle|, or,
+  // where reversing is allowed, drives backwards with 800 x throttle.
+  void SetControls(int slot, double steer, double throttle, bool allow_reverse);
+  // One physics substep for every vehicle in the world.
+  void Step(double dt);
+
+  // The vehicle's state in the plane: chassis origin, heading of its forward axis, speed
+  // as the planar norm of the velocity signed by its direction, steering command.
+  VehicleState State(int slot) const;
+  double Height(int slot) const;   // chassis origin above the road, m
+  double YawRate(int slot) const;  // rad/s, positive counter-clockwise
+  int WheelsOnGround(int slot) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace copo::sim
