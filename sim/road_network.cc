@@ -119,7 +119,8 @@ bool RoadNetwork::OnSurface(Vec2 p) const {
     const Lane& l = lanes_[id];
     double s, d;
     l.shape.LocalCoordinates(p, &s, &d);
-    if (s >= 0 && s <= l.shape.length() && std::fabs(d) <= l.width / 2) return true;
+    if (s >= -0.05 && s <= l.shape.length() + 0.05 && std::fabs(d) <= l.width / 2 + kSurfaceMargin)
+      return true;
   }
   return false;
 }

@@ -21,9 +21,14 @@ inline bool IsContinuous(LineType t) {
   return t == LineType::kContinuousWhite || t == LineType::kContinuousYellow;
 }
 
-constexpr double kLaneWidth = 3.5;   // SPEC 1.3
-constexpr double kCurbOffset = 0.2;  // sidewalk starts this far outside the edge line
-constexpr double kCurbWidth = 0.3;
+constexpr double kLaneWidth = 3.5;  // SPEC 1.3
+// MetaDrive 0.2.5's sidewalk beside a road edge (component/lane/metadrive_lane.py
+// construct_sidewalk): 3 m wide, from 0.6 m outside the edge line.
+constexpr double kCurbOffset = 0.6;
+constexpr double kCurbWidth = 3.0;
+// Its drivable lane surfaces (on_lane, localisation) reach this far beyond a lane's sides
+// (SIDEWALK_LINE_DIST in construct_lane_in_block).
+constexpr double kSurfaceMargin = 0.6;
 
 struct LaneSpec {
   LaneShape shape;
@@ -85,6 +90,8 @@ class RoadNetwork {
 
   // Every lane whose surface contains p (|d| <= width/2, 0 <= s <= length).
   void LanesAt(Vec2 p, std::vector<LanePoint>* out) const;
+  // MetaDrive's on_lane: p lies on some lane's drivable surface, which is wider than the
+  // lane by kSurfaceMargin on each side.
   bool OnSurface(Vec2 p) const;
   // The lane of `road` nearest to p laterally, with p's coordinates on it.
   LanePoint NearestLaneOfRoad(int road, Vec2 p) const;

@@ -1,13 +1,18 @@
-// Intersection (SPEC 1.4): an unsignalised 4-way junction of 60 m arms with 2 lanes per
-// direction, centred at the origin.
+// Intersection (SPEC 1.4): MetaDrive 0.2.5's MultiAgentIntersectionEnv map
+// (envs/marl_envs/marl_intersection.py MAIntersectionMap: a FirstPGBlock of 2 lanes and an
+// InterSection block of radius 10 with 60 m exits, U-turns on), in this simulator's frame:
+// MetaDrive's 2D frame mirrored (x, -y), so its numbers read the same with y negated.
 //
-// The junction box has half size h = 15.25 so that a right turn, centred at the box corner
-// on its right, has radius h - 1.75 = 13.5 in lane 0 and 10 in lane 1, and a left turn,
-// centred at the box corner on its left where it enters, has h + 1.75 = 17 in lane 0 and
-// 20.5 in lane 1. A U-turn leads from inbound lane 0 (1.75 m off the axis) to outbound
-// lane 1 (5.25 m off on the other side): a semicircle of radius 3.5, entered after a short
-// straight so that the car is inside the box before it turns (its own minimum turning
-// radius is about 3.3 m).
+// The junction box is 30.5 m square (the straight lanes are 2 r + 3 w long) centred at
+// C = (75.25, 1.75). A right turn is centred at the box corner on its right: radius 13.5 in
+// lane 0 and 10 in lane 1 (whose edge carries the corner's sidewalk); a left turn at the
+// corner on its left: 17 and 20.5. A U-turn is one 2-lane road of semicircles centred on
+// the centre line at the box mouth: radius 1.75 (lane 0 -> outbound lane 0) and 5.25.
+//
+// Arm k points from C along k x 90 deg. Arm 2 (west) is MetaDrive's first block: its road
+// into the junction is 50 m long (x = 10 .. 60) after a 10 m entrance road, so its spawn
+// slots lie 10 m nearer the junction than on the other arms, and its outbound road ends
+// (the destination) at x = 10, with the 10 m road to x = 0 beyond it.
 #include <cmath>
 
 #include "sim/scenario.h"
@@ -20,48 +25,62 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
   map->default_agents = 30;
   RoadNetwork& net = map->net;
 
-  constexpr double kArmLength = 60.0;
-  constexpr double kHalfBox = 15.25;
-  constexpr double kUturnLead = 9.0;  // straight into the box before the U-turn
-  constexpr double kUturnRadius = kLaneWidth;
+  const Vec2 kCenter{75.25, 1.75};
+  constexpr double kArmLength = 60.0;    // InterSection.EXIT_PART_LENGTH
+  constexpr double kEntrance = 10.0;     // FirstPGBlock.ENTRANCE_LENGTH
+  constexpr int kFirstArm = 2;           // the arm of the first block (west)
+  constexpr double kHalfBox = 15.25;     // (2 x 10 + 3 x 3.5) / 2
   const double right_radius0 = kHalfBox - kLaneWidth / 2;  // 13.5
   const double left_radius0 = kHalfBox + kLaneWidth / 2;   // 17
+  const double uturn_radius0 = kLaneWidth / 2;             // 1.75
   const LineType kNone = LineType::kNone;
   const LineType kYellow = LineType::kContinuousYellow;
   const LineType kBroken = LineType::kBrokenWhite;
   const LineType kEdge = LineType::kContinuousWhite;
 
   struct ArmNodes {
-    int outer_in, box_in, box_out, outer_out, uturn_a, uturn_b;
+    int outer_in, box_in, box_out, outer_out, entrance, exit_end;
   };
   ArmNodes nodes[4];
   for (ArmNodes& n : nodes) {
     n = {net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode()};
   }
 
-  // Arm k points along angle k * 90 deg; its inbound lanes lie to the left of the arm axis
-  // seen from the centre, the outbound ones to the right.
+  // Arm k in its own frame: it points along +x from C; its inbound lanes lie at y > 0
+  // (right of the inbound direction), the outbound ones at y < 0.
   int outbound[4];
   for (int k = 0; k < 4; ++k) {
     const double theta = k * M_PI / 2;
-    auto rot = [theta](Vec2 p) { return p.Rotated(theta); };
+    auto rot = [&](Vec2 p) { return kCenter + p.Rotated(theta); };
     const std::string arm = "arm" + std::to_string(k);
+    const double length = k == kFirstArm ? kArmLength - kEntrance : kArmLength;
     const int in = net.AddRoad(nodes[k].outer_in, nodes[k].box_in, arm + "_in",
-                               ParallelStraight(rot({kHalfBox + kArmLength, 0}), rot({kHalfBox, 0}),
-                                                2, kYellow, kBroken, true));
+                               ParallelStraight(rot({kHalfBox + length, 0}), rot({kHalfBox, 0}), 2,
+                                                kYellow, kBroken, true));
     outbound[k] = net.AddRoad(nodes[k].box_out, nodes[k].outer_out, arm + "_out",
-                              ParallelStraight(rot({kHalfBox, 0}), rot({kHalfBox + kArmLength, 0}),
-                                               2, kYellow, kBroken, true));
+                              ParallelStraight(rot({kHalfBox, 0}), rot({kHalfBox + length, 0}), 2,
+                                               kYellow, kBroken, true));
+    if (k == kFirstArm) {
+      // The first block's entrance (x = 0 .. 10) and its continuation outbound: road
+      // surface and lines, on no route.
+      const double far = kHalfBox + kArmLength;
+      net.AddRoad(nodes[k].entrance, nodes[k].outer_in, arm + "_entrance",
+                  ParallelStraight(rot({far, 0}), rot({kHalfBox + length, 0}), 2, kYellow, kBroken,
+                                   true));
+      net.AddRoad(nodes[k].outer_out, nodes[k].exit_end, arm + "_beyond",
+                  ParallelStraight(rot({kHalfBox + length, 0}), rot({far, 0}), 2, kYellow, kBroken,
+                                   true));
+    }
     SpawnRoad spawn;
     spawn.road = in;
-    spawn.slots_per_lane = 6;
+    spawn.slots_per_lane = 6;  // floor((exit_length 60 - 10) / 8)
     map->spawn_roads.push_back(spawn);
   }
 
-  // Connectors from arm k; no lines cross the box except the sidewalk corner of right turns.
+  // Connectors from arm k; no lines in the box except the sidewalk corner of right turns.
   for (int k = 0; k < 4; ++k) {
     const double theta = k * M_PI / 2;
-    auto rot = [theta](Vec2 p) { return p.Rotated(theta); };
+    auto rot = [&](Vec2 p) { return kCenter + p.Rotated(theta); };
     const std::string from = "arm" + std::to_string(k);
     const int box_in = nodes[k].box_in;
 
@@ -73,19 +92,9 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
     net.AddRoad(box_in, nodes[(k + 3) % 4].box_out, from + "_left",
                 ConcentricArcs(rot({kHalfBox, -kHalfBox}), left_radius0, theta + M_PI / 2, M_PI / 2,
                                2, kNone, kNone, kNone, false));
-
-    // U-turn: lead in on lane 0's line, semicircle, lead out on outbound lane 1's line.
-    const double in_y = kLaneWidth / 2;
-    const double out_y = in_y - 2 * kUturnRadius;
-    const double turn_x = kHalfBox - kUturnLead;
-    LaneSpec lead_in, half_circle, lead_out;
-    lead_in.shape = LaneShape::Straight(rot({kHalfBox, in_y}), rot({turn_x, in_y}));
-    half_circle.shape =
-        LaneShape::Arc(rot({turn_x, in_y - kUturnRadius}), kUturnRadius, theta + M_PI / 2, M_PI);
-    lead_out.shape = LaneShape::Straight(rot({turn_x, out_y}), rot({kHalfBox, out_y}));
-    net.AddRoad(box_in, nodes[k].uturn_a, from + "_uturn_in", {lead_in});
-    net.AddRoad(nodes[k].uturn_a, nodes[k].uturn_b, from + "_uturn", {half_circle});
-    net.AddRoad(nodes[k].uturn_b, nodes[k].box_out, from + "_uturn_out", {lead_out});
+    net.AddRoad(box_in, nodes[k].box_out, from + "_uturn",
+                ConcentricArcs(rot({kHalfBox, 0}), uturn_radius0, theta + M_PI / 2, M_PI, 2, kNone,
+                               kNone, kNone, false));
   }
   net.Finalize();
 

@@ -1,15 +1,39 @@
-// Roundabout (SPEC 1.4): four 60 m arms with 2 lanes per direction into a 2-lane ring
-// (outer lane centre 38 m from the centre), joined by entry and exit bends of radius 10 m.
+// Roundabout (SPEC 1.4): MetaDrive 0.2.5's MultiAgentRoundaboutEnv map
+// (envs/marl_envs/marl_inout_roundabout.py MARoundaboutMap: a FirstPGBlock of 2 lanes and a
+// Roundabout block with exit radius 10, inner radius 30, angle 70 and 60 m exits), in this
+// simulator's frame (MetaDrive's mirrored: x, -y).
 //
-// Each bend is tangent to its ring lane: a right bend of radius r around C touches the
-// ring circle of radius R from outside when |C| = R + r. With the outer lanes (r = 10,
-// R = 38) that puts C at distance 48 and, for the arm lane 5.25 m off the arm axis, at
-// angle alpha = asin((5.25 + 10) / 48); the inner lanes (r = 13.5, R = 34.5) share C.
+// MetaDrive builds the ring from the first block's end as a chain of tangent arcs, and so
+// do we (component/pgblock/roundabout.py _create_circular_part), following the outer lane:
+//   entry bend   right turn, radius 10, 70 deg        (lane 0: 13.5)
+//   ring         left turn, radius 40.5, 50 deg        (lane 0: 37)    merge -> diverge
+//   exit bend    right turn, radius 10, 70 deg, onto the next arm's outbound road
+//   ring         left turn, radius 15.25 / cos 70 - 10 = 34.588, 40 deg (lane 0: 31.088)
+//                                                                      diverge -> next merge
+// so the ring is eight arcs, not a circle. The four parts are the first one turned by
+// 90 deg steps about the centre C = (105.4325, 1.75). Arm k points from C along k x 90 deg;
+// arm 2 (west) is the first block: 50 m into the ring after a 10 m entrance road, and its
+// outbound road ends at x = 10 (as in the Intersection).
 #include <cmath>
 
 #include "sim/scenario.h"
 
 namespace copo::sim {
+namespace {
+
+// An arc that starts at `start` with `heading` and turns by `sweep` (positive: left) on
+// `radius`: its centre and start angle.
+struct ArcStart {
+  Vec2 center;
+  double start_angle;
+};
+ArcStart TangentArc(Vec2 start, double heading, double radius, double sweep) {
+  const double side = sweep > 0 ? M_PI / 2 : -M_PI / 2;  // the centre lies on the turn's side
+  const Vec2 center = start + Heading(heading + side) * radius;
+  return {center, heading + side + M_PI};
+}
+
+}  // namespace
 
 std::unique_ptr<ScenarioMap> BuildRoundabout() {
   auto map = std::make_unique<ScenarioMap>();
@@ -17,65 +41,92 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
   map->default_agents = 40;
   RoadNetwork& net = map->net;
 
-  constexpr double kArmLength = 60.0;
-  constexpr double kBendRadius = 10.0;
-  constexpr double kRingOuter = 38.0;                     // centre of ring lane 1
-  constexpr double kRingInner = kRingOuter - kLaneWidth;  // centre of ring lane 0
-  const double c_dist = kRingOuter + kBendRadius;         // |C|
-  const double c_off = 1.5 * kLaneWidth + kBendRadius;    // C's offset from the arm axis
-  const double alpha = std::asin(c_off / c_dist);
-  const double c_x = c_dist * std::cos(alpha);  // where arms meet the bends
-  const double bend_sweep = M_PI / 2 - alpha;
-
-  struct ArmNodes {
-    int outer_in, bend_in, exit, merge, arm_out, outer_out;
-  };
-  ArmNodes nodes[4];
-  for (auto& n : nodes) {
-    n = {net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode()};
-  }
+  constexpr double kArmLength = 60.0;  // Roundabout.EXIT_PART_LENGTH
+  constexpr double kEntrance = 10.0;   // FirstPGBlock.ENTRANCE_LENGTH
+  constexpr int kFirstArm = 2;
+  constexpr double kBendRadius = 10.0;   // exit_radius, outer lane
+  const double kBendAngle = Deg(70);  // angle
+  const double ring_radius = 30.0 + 3 * kLaneWidth;  // inner_radius + (2n - 1) w, outer lane
+  const double ring_merge_sweep = 2 * kBendAngle - M_PI / 2;   // 50 deg
+  const double ring_link_sweep = M_PI - 2 * kBendAngle;        // 40 deg
+  const double link_radius = (1.5 * kLaneWidth + kBendRadius) / std::cos(kBendAngle) - kBendRadius;
+  const LineType kNone = LineType::kNone;
   const LineType kYellow = LineType::kContinuousYellow;
   const LineType kBroken = LineType::kBrokenWhite;
   const LineType kEdge = LineType::kContinuousWhite;
 
+  // Part of the first arm, chained along the outer lane from the first block's end
+  // (outer lane at (60, -3.5), heading east).
+  const Vec2 first_end_outer{60.0, -kLaneWidth};
+  const ArcStart entry = TangentArc(first_end_outer, 0, kBendRadius, -kBendAngle);
+  const Vec2 merge = entry.center + Heading(entry.start_angle - kBendAngle) * kBendRadius;
+  const double merge_heading = -kBendAngle;
+  const ArcStart ring = TangentArc(merge, merge_heading, ring_radius, ring_merge_sweep);
+  const Vec2 diverge = ring.center + Heading(ring.start_angle + ring_merge_sweep) * ring_radius;
+  const double diverge_heading = merge_heading + ring_merge_sweep;
+  const ArcStart exit = TangentArc(diverge, diverge_heading, kBendRadius, -kBendAngle);
+  const Vec2 exit_end = exit.center + Heading(exit.start_angle - kBendAngle) * kBendRadius;
+  const ArcStart link = TangentArc(diverge, diverge_heading, link_radius, ring_link_sweep);
+  // The exit road's outer lane runs south from exit_end; the centre line is 1.5 w east of it.
+  const Vec2 center{exit_end.x + 1.5 * kLaneWidth, kLaneWidth / 2};
+  const double mouth = center.x - 60.0;  // arm mouths lie this far from C
+
+  struct Nodes {
+    int outer_in, mouth_in, merge, diverge, mouth_out, outer_out, entrance, beyond;
+  };
+  Nodes nodes[4];
+  for (auto& n : nodes)
+    n = {net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode(),
+         net.AddNode(), net.AddNode(), net.AddNode(), net.AddNode()};
+
   for (int k = 0; k < 4; ++k) {
-    const double theta = k * M_PI / 2;
-    auto rot = [theta](Vec2 p) { return p.Rotated(theta); };
-    const ArmNodes& n = nodes[k];
+    // The first arm's part turned onto arm k about C.
+    const double turn = (k - kFirstArm) * M_PI / 2;
+    auto place = [&](Vec2 p) { return center + (p - center).Rotated(turn); };
+    const Nodes& n = nodes[k];
     const std::string arm = "arm" + std::to_string(k);
-
-    // Inbound arm towards the centre; its lanes lie left of the arm axis seen from outside.
+    const double length = k == kFirstArm ? kArmLength - kEntrance : kArmLength;
+    // Arm k in the first arm's frame: from the west towards C along y = 0 (lane 0).
+    const Vec2 axis_mouth{center.x - mouth, center.y};
+    auto arm_point = [&](double from_mouth) {
+      return place({axis_mouth.x - from_mouth, axis_mouth.y});
+    };
     const int in = net.AddRoad(
-        n.outer_in, n.bend_in, arm + "_in",
-        ParallelStraight(rot({c_x + kArmLength, 0}), rot({c_x, 0}), 2, kYellow, kBroken, true));
-    // Entry bend: a right turn onto the ring, centre on the inbound side.
-    auto entry = ConcentricArcs(rot({c_x, c_off}), kBendRadius + kLaneWidth, theta - M_PI / 2,
-                                -bend_sweep, 2, LineType::kNone, kBroken, kEdge, true);
-    net.AddRoad(n.bend_in, n.merge, arm + "_entry", entry);
-    // Exit bend: a right turn off the ring, mirror image on the outbound side.
-    auto exit = ConcentricArcs(rot({c_x, -c_off}), kBendRadius + kLaneWidth, theta + M_PI - alpha,
-                               -bend_sweep, 2, LineType::kNone, kBroken, kEdge, true);
-    net.AddRoad(n.exit, n.arm_out, arm + "_exit", exit);
-    const int out = net.AddRoad(
-        n.arm_out, n.outer_out, arm + "_out",
-        ParallelStraight(rot({c_x, 0}), rot({c_x + kArmLength, 0}), 2, kYellow, kBroken, true));
+        n.outer_in, n.mouth_in, arm + "_in",
+        ParallelStraight(arm_point(length), arm_point(0), 2, kYellow, kBroken, true));
+    net.AddRoad(n.mouth_out, n.outer_out, arm + "_out",
+                ParallelStraight(arm_point(0), arm_point(length), 2, kYellow, kBroken, true));
+    if (k == kFirstArm) {
+      net.AddRoad(n.entrance, n.outer_in, arm + "_entrance",
+                  ParallelStraight(arm_point(kArmLength), arm_point(length), 2, kYellow, kBroken,
+                                   true));
+      net.AddRoad(n.outer_out, n.beyond, arm + "_beyond",
+                  ParallelStraight(arm_point(length), arm_point(kArmLength), 2, kYellow, kBroken,
+                                   true));
+    }
 
-    // Ring pieces, counter-clockwise: the stretch passing this arm (bends attach on its
-    // outside, so no outer edge there) and the stretch to the next arm.
-    auto pass = ConcentricArcs({0, 0}, kRingInner, theta - alpha, 2 * alpha, 2, kEdge, kBroken,
-                               LineType::kNone, false);
-    pass[0].curb_left = true;
-    net.AddRoad(n.exit, n.merge, arm + "_ring_pass", pass);
-    auto between = ConcentricArcs({0, 0}, kRingInner, theta + alpha, M_PI / 2 - 2 * alpha, 2, kEdge,
-                                  kBroken, kEdge, true);
-    between[0].curb_left = true;
-    net.AddRoad(n.merge, nodes[(k + 1) % 4].exit, arm + "_ring", between);
+    // The bends and ring pieces, lane 0 inside the outer lane by one lane width.
+    net.AddRoad(n.mouth_in, n.merge, arm + "_entry",
+                ConcentricArcs(place(entry.center), kBendRadius + kLaneWidth,
+                               entry.start_angle + turn, -kBendAngle, 2, kNone, kNone, kEdge,
+                               true));
+    net.AddRoad(n.merge, n.diverge, arm + "_ring",
+                ConcentricArcs(place(ring.center), ring_radius - kLaneWidth,
+                               ring.start_angle + turn, ring_merge_sweep, 2, kYellow, kBroken,
+                               kEdge, true));
+    const Nodes& next = nodes[(k + 1) % 4];
+    net.AddRoad(n.diverge, next.mouth_out, arm + "_exit",
+                ConcentricArcs(place(exit.center), kBendRadius + kLaneWidth,
+                               exit.start_angle + turn, -kBendAngle, 2, kNone, kNone, kEdge, true));
+    net.AddRoad(n.diverge, next.merge, arm + "_ring_link",
+                ConcentricArcs(place(link.center), link_radius - kLaneWidth,
+                               link.start_angle + turn, ring_link_sweep, 2, kYellow, kBroken,
+                               kBroken, false));
 
     SpawnRoad spawn;
     spawn.road = in;
-    spawn.slots_per_lane = 6;
+    spawn.slots_per_lane = 6;  // floor((exit_length 60 - 10) / 8)
     map->spawn_roads.push_back(spawn);
-    (void)out;
   }
   net.Finalize();
   // Destinations: any outbound arm, the entry arm included (a full loop).
