@@ -535,11 +535,14 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
         case BodyKind::kBooth:
           va->hit_booth = true;
           break;
+        // Lines and sidewalks are tested once per env step, after its physics
+        // (BaseVehicle._state_check in after_step); vehicles and booths at every substep
+        // (Bullet's contact-added callback).
         case BodyKind::kLine:
-          va->hit_line = true;
+          if (sub == kSubsteps - 1) va->hit_line = true;
           break;
         case BodyKind::kCurb:
-          va->hit_curb = true;
+          if (sub == kSubsteps - 1) va->hit_curb = true;
           break;
       }
     }

@@ -13,13 +13,21 @@ constexpr double kPathLength = 40.0;                 // m of route ahead that th
 constexpr double kPlanStep = 2.0;                    // m between the points of a shared plan
 constexpr double kEngineAccel = 4 * 800.0 / 1100.0;  // SPEC 1.2, m/s^2 at full throttle
 
+// Below this radius a lane is not followed when its road offers another (see above).
+constexpr double kMinTurnRadius = 4.5;
+
 }  // namespace
 
 HeuristicDriver::HeuristicDriver(const MultiAgentEnv& env, HeuristicParams params)
     : p_(params), net_(&env.map().net) {
-  // A lane is blocked when a booth stands on its centre line.
+  // A lane is blocked when a booth stands on its centre line, or when it bends tighter
+  // than the car can turn (MetaDrive's U-turn lane 0, radius 1.75 m; the raycast vehicle
+  // needs about 3.7 m) while its road has a wider lane.
   lane_blocked_.assign(net_->num_lanes(), 0);
   for (const Lane& lane : net_->lanes()) {
+    const bool alone = net_->road(lane.road).lanes.size() == 1;
+    if (!alone && lane.shape.is_arc() && lane.shape.radius() < kMinTurnRadius)
+      lane_blocked_[lane.id] = 1;
     for (const StaticBox& b : env.map().booths) {
       const Box2 box{b.center, b.heading, b.length / 2, b.width / 2};
       for (double s = 0; s <= lane.shape.length(); s += 1.0) {
@@ -247,7 +255,10 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
   const PathPoint& ahead =
       path_[std::min(path_.size() - 1, static_cast<size_t>(0.5 + speed * 0.15))];
   const Vec2 offset = (here.pos - v.state.pos).Rotated(-here.heading);
-  const double lateral = std::clamp(offset.y, -1.5, 1.5);  // path left of us: positive
+  // In bends tighter than 8 m (MetaDrive's U-turn lanes) the car keeps 0.4 m inside the
+  // lane: its body sweeps wider than its centre, and the lanes end by the edge line.
+  const double inside = std::fabs(here.curvature) > 1.0 / 8 ? (here.curvature > 0 ? 0.4 : -0.4) : 0;
+  const double lateral = std::clamp(offset.y + inside, -1.5, 1.5);  // path left of us: positive
   const double wheelbase = vp.front_axle + vp.rear_axle;
   // The centre moves along heading + slip angle, not along the heading.
   const double beta = std::atan(vp.rear_axle / wheelbase * std::tan(v.state.steer * vp.max_steer));

@@ -10,6 +10,8 @@ add_executable(sim_test
   sim/conformance_test.cc
   sim/scenario_test.cc
   sim/driver_unit_test.cc
+  sim/observation_test.cc
+  sim/vehicle_dynamics_test.cc
 )
 target_link_libraries(sim_test PRIVATE copo_sim GTest::gtest_main)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)

@@ -145,6 +145,9 @@ TEST(Metrics, RecordedEpisodeAgreesWithLiveCounts) {
   config.set_scenario("bottleneck");
   config.set_num_agents(8);
   config.set_max_episode_steps(300);
+  // The kinematic car: random actions drive it about (the raycast car mostly shivers in
+  // place), so the episode has failures to count.
+  config.set_dynamics(proto::EnvConfig::KINEMATIC);
   auto env = sim::MultiAgentEnv::Create(config);
   ASSERT_TRUE(env.ok());
   auto policy = worker::MakeBuiltinPolicy("random", *env.value());

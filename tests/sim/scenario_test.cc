@@ -26,32 +26,45 @@ double RouteLength(const RoadNetwork& net, const std::vector<int>& route) {
   return total;
 }
 
+// Lane 0's start and end, in MetaDrive's frame (x, -y here), as MetaDrive 0.2.5 builds the
+// map (its block code run on the MARL configs).
+void ExpectLane0(const ScenarioMap& map, const std::string& road, Vec2 md_start, Vec2 md_end) {
+  const LaneShape& l = map.net.lane(map.net.road(RoadByName(map, road)).lanes[0]).shape;
+  EXPECT_NEAR(l.start().x, md_start.x, 2e-3) << road;
+  EXPECT_NEAR(-l.start().y, md_start.y, 2e-3) << road;
+  EXPECT_NEAR(l.end().x, md_end.x, 2e-3) << road;
+  EXPECT_NEAR(-l.end().y, md_end.y, 2e-3) << road;
+}
+
 TEST(Dimensions, Roundabout) {
   auto map = BuildRoundabout();
   const RoadNetwork& net = map->net;
-  int ring_roads = 0;
-  for (const Road& r : net.roads()) {
-    if (r.name.find("_ring") == std::string::npos) continue;
-    ++ring_roads;
-    ASSERT_EQ(r.lanes.size(), 2u);
-    const LaneShape& outer = net.lane(r.lanes[1]).shape;
-    ASSERT_TRUE(outer.is_arc());
-    EXPECT_NEAR(outer.center().Norm(), 0, 1e-9);
-    EXPECT_NEAR(outer.radius(), 38.0, 1e-9);  // outer lane centre about 38 m out
-    EXPECT_GT(outer.sweep(), 0);              // counter-clockwise (right-hand traffic)
-  }
-  EXPECT_EQ(ring_roads, 8);  // per arm: the stretch it touches and the one to the next arm
+  auto radius = [&](const std::string& road, int lane) {
+    return net.lane(net.road(RoadByName(*map, road)).lanes[lane]).shape.radius();
+  };
   for (int k = 0; k < 4; ++k) {
     const std::string arm = "arm" + std::to_string(k);
-    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), 60.0, 1e-9);
-    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_out")), 60.0, 1e-9);
-    // Entry and exit bends: the outer lane on radius 10 m.
-    for (const char* bend : {"_entry", "_exit"}) {
-      const LaneShape& l = net.lane(net.road(RoadByName(*map, arm + bend)).lanes[1]).shape;
-      EXPECT_NEAR(l.radius(), 10.0, 1e-9) << arm << bend;
-    }
+    // Arm 2 is MetaDrive's first block: 50 m after a 10 m entrance road.
+    const double length = k == 2 ? 50.0 : 60.0;
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), length, 1e-9);
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_out")), length, 1e-9);
+    // Bends: outer lane on the exit radius 10 m; the ring of eight arcs: 40.5 / 37 m over
+    // 50 deg where an arm's bends join it, 34.588 / 31.088 m over 40 deg between.
+    EXPECT_NEAR(radius(arm + "_entry", 1), 10.0, 1e-9);
+    EXPECT_NEAR(radius(arm + "_exit", 1), 10.0, 1e-9);
+    EXPECT_NEAR(radius(arm + "_ring", 0), 37.0, 1e-9);
+    EXPECT_NEAR(radius(arm + "_ring", 1), 40.5, 1e-9);
+    EXPECT_NEAR(radius(arm + "_ring_link", 0), 31.088, 1e-3);
+    const auto& ring = net.lane(net.road(RoadByName(*map, arm + "_ring")).lanes[1]).shape;
+    EXPECT_NEAR(ring.sweep(), Deg(50), 1e-9);  // counter-clockwise (right-hand traffic)
   }
-  (void)map;
+  // MetaDrive's nodes 1O0_0_ (merge) and 1O0_1_ (diverge) of the first part, and its exit.
+  ExpectLane0(*map, "arm2_entry", {60.0, 0.0}, {72.686, 8.883});
+  ExpectLane0(*map, "arm2_ring", {72.686, 8.883}, {94.800, 30.997});
+  ExpectLane0(*map, "arm2_ring_link", {94.800, 30.997}, {116.065, 30.997});
+  ExpectLane0(*map, "arm3_out", {103.682, 43.682}, {103.682, 103.682});
+  // MetaDrive builds its parts from the first block on: part 2 (1O2_0_ -> 1O2_1_) is arm 0.
+  ExpectLane0(*map, "arm0_ring", {138.179, -12.383}, {116.065, -34.497});
 }
 
 TEST(Dimensions, Intersection) {
@@ -62,17 +75,28 @@ TEST(Dimensions, Intersection) {
   };
   for (int k = 0; k < 4; ++k) {
     const std::string arm = "arm" + std::to_string(k);
-    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), 60.0, 1e-9);
+    EXPECT_NEAR(net.RoadLength(RoadByName(*map, arm + "_in")), k == 2 ? 50.0 : 60.0, 1e-9);
     EXPECT_EQ(net.road(RoadByName(*map, arm + "_in")).lanes.size(), 2u);
+    EXPECT_NEAR(radius(arm + "_right", 0), 13.5, 1e-9);
     EXPECT_NEAR(radius(arm + "_right", 1), 10.0, 1e-9);
     EXPECT_NEAR(radius(arm + "_left", 0), 17.0, 1e-9);
     EXPECT_NEAR(radius(arm + "_left", 1), 20.5, 1e-9);
-    // Every outbound arm is reachable, U-turn included.
+    // The U-turn: one 2-lane road of semicircles at the box mouth, lane k to lane k.
+    EXPECT_NEAR(radius(arm + "_uturn", 0), 1.75, 1e-9);
+    EXPECT_NEAR(radius(arm + "_uturn", 1), 5.25, 1e-9);
+    // Every outbound arm is reachable, U-turn included, in three roads as in MetaDrive.
     for (int j = 0; j < 4; ++j)
-      EXPECT_FALSE(net.ShortestRoute(RoadByName(*map, arm + "_in"),
-                                     RoadByName(*map, "arm" + std::to_string(j) + "_out"))
-                       .empty());
+      EXPECT_EQ(net.ShortestRoute(RoadByName(*map, arm + "_in"),
+                                  RoadByName(*map, "arm" + std::to_string(j) + "_out"))
+                    .size(),
+                3u);
   }
+  ExpectLane0(*map, "arm2_in", {10.0, 0.0}, {60.0, 0.0});
+  ExpectLane0(*map, "arm2_right", {60.0, 0.0}, {73.5, 13.5});
+  ExpectLane0(*map, "arm2_left", {60.0, 0.0}, {77.0, -17.0});
+  ExpectLane0(*map, "arm2_uturn", {60.0, 0.0}, {60.0, -3.5});
+  ExpectLane0(*map, "arm3_out", {73.5, 13.5}, {73.5, 73.5});
+  ExpectLane0(*map, "arm0_in", {150.5, -3.5}, {90.5, -3.5});
 }
 
 TEST(Dimensions, TollgateLanesBoothsAndLength) {
@@ -235,7 +259,7 @@ TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
   // From the ring's outer lane where the bends attach (no edge line there) straight out
   // into the island between the entry and exit bends.
   auto env = MakeEnv("roundabout", 1, /*respawn=*/false);
-  const int pass = testing::RoadByName(*env, "arm0_ring_pass");
+  const int pass = testing::RoadByName(*env, "arm0_ring_link");
   const int outer = env->map().net.road(pass).lanes[1];
   const double half = env->map().net.lane(outer).shape.length() / 2;  // on the arm's axis
   PlacedVehicle p{outer, half, 0, 6, -M_PI / 2, testing::RoadByName(*env, "arm2_out")};

@@ -10,12 +10,17 @@
 
 namespace copo::sim::testing {
 
-inline std::unique_ptr<MultiAgentEnv> MakeEnv(const std::string& scenario, int agents = 0,
-                                              bool respawn = true) {
+// Rule tests place vehicles at exact speeds and hold them (HoldSpeedThrottle), so they run
+// the kinematic model by default; the raycast vehicle, MetaDrive's and the default, has
+// its own tests (vehicle_dynamics_test.cc) and the golden trajectories.
+inline std::unique_ptr<MultiAgentEnv> MakeEnv(
+    const std::string& scenario, int agents = 0, bool respawn = true,
+    proto::EnvConfig::Dynamics dynamics = proto::EnvConfig::KINEMATIC) {
   proto::EnvConfig c;
   c.set_scenario(scenario);
   c.set_num_agents(agents);
   c.set_respawn(respawn);
+  c.set_dynamics(dynamics);
   auto env = MultiAgentEnv::Create(c);
   EXPECT_TRUE(env.ok()) << env.status().message();
   return env.ok() ? std::move(env.value()) : nullptr;
