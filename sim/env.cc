@@ -17,7 +17,9 @@ constexpr double kSubstepDt = 0.02;  // s
 constexpr double kStepDt = kSubsteps * kSubstepDt;
 constexpr double kSlotSpacing = 8.0;  // SPEC 1.5
 constexpr double kFirstSlot = 4.0;
-constexpr double kLineWidth = 0.075;  // MetaDrive's lane-line ghost boxes
+constexpr double kLineWidth = 0.075;    // MetaDrive's lane-line ghost boxes
+constexpr double kLineSegment = 4.0;    // DrivableAreaProperty.LANE_SEGMENT_LENGTH
+constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
 constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
 constexpr int kNavFeatures = 10;
 constexpr int kEgoFeatures = 9;
@@ -111,7 +113,11 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   env->num_agents_ = agents;
   env->lidar_range_ = range;
   env->dead_steps_ = static_cast<int>(std::lround(config.dead_vehicle_time_s() / kStepDt));
-  env->obs_dim_ = kEgoFeatures + kNavFeatures + config.lidar_beams() + env->map_->extra_obs;
+  const ScenarioMap::ObservationLayout& layout = env->map_->observation;
+  env->lidar_offset_ = (layout.side_detector_beams > 0 ? layout.side_detector_beams : 2) + 6 +
+                       (layout.lane_line_beams > 0 ? layout.lane_line_beams : 1) +
+                       (layout.navigation ? kNavFeatures : 0);
+  env->obs_dim_ = env->lidar_offset_ + config.lidar_beams() + env->map_->extra_obs;
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
   if (config.dynamics() == proto::EnvConfig::RAYCAST)
@@ -169,6 +175,31 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   return env;
 }
 
+void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type) {
+  // What MetaDrive's side and lane-line detectors hit (component/lane/abs_lane.py):
+  // continuous lines as pieces of 4 m (chords on arcs), broken lines as 1.5 m dashes every
+  // 3 m from the lane's start, the last one ending 1.5 m before its end; all 0.075 m wide.
+  if (type == LineType::kNone) return;
+  const LaneShape& sh = lane.shape;
+  auto add = [&](double s0, double s1, bool continuous) {
+    const Vec2 a = sh.Position(s0, d), b = sh.Position(s1, d);
+    const Vec2 ab = b - a;
+    const Box2 box{(a + b) * 0.5, std::atan2(ab.y, ab.x), ab.Norm() / 2, kLineWidth / 2};
+    all_lines_.push_back(box);
+    if (continuous) continuous_lines_.push_back(box);
+  };
+  if (IsContinuous(type)) {
+    const int pieces = std::max(1, static_cast<int>(sh.length() / kLineSegment));
+    for (int i = 0; i < pieces; ++i)
+      add(i * kLineSegment, i + 1 == pieces ? sh.length() : (i + 1) * kLineSegment, true);
+  } else {
+    const int dashes = static_cast<int>(sh.length() / (2 * kStripe));
+    for (int i = 0; i < dashes; ++i)
+      add(2 * kStripe * i, i + 1 == dashes ? sh.length() - kStripe : 2 * kStripe * i + kStripe,
+          false);
+  }
+}
+
 void MultiAgentEnv::BuildStatics() {
   const RoadNetwork& net = map_->net;
   // A boundary at lateral offset d of a lane becomes a chain of thin boxes.
@@ -185,12 +216,16 @@ void MultiAgentEnv::BuildStatics() {
     }
   };
   const double curb_d = kLaneWidth / 2 + kCurbOffset + kCurbWidth / 2;
+  const ScenarioRules& rules = map_->rules;
+  auto is_limit = [&](LineType t) {
+    return (t == LineType::kContinuousYellow && rules.yellow_lines_are_limits) ||
+           (t == LineType::kContinuousWhite && rules.white_lines_are_limits);
+  };
   for (const Lane& lane : net.lanes()) {
-    if (map_->rules.continuous_lines_are_limits) {
-      if (IsContinuous(lane.left))
-        add_chain(lane, lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
-      if (IsContinuous(lane.right))
-        add_chain(lane, -lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+    for (double side : {1.0, -1.0}) {
+      const LineType t = side > 0 ? lane.left : lane.right;
+      if (is_limit(t)) add_chain(lane, side * lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
+      AddLineBoxes(lane, side * lane.width / 2, t);
     }
     if (lane.curb_left) add_chain(lane, curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
     if (lane.curb_right) add_chain(lane, -curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
@@ -288,6 +323,7 @@ void MultiAgentEnv::ClearEpisode(uint64_t seed) {
   next_id_ = 0;
   step_ = 0;
   done_ = false;
+  shared_toll_obs_count_ = 0;
   timing_ = {};
   batch_.Clear();
 }
@@ -300,7 +336,7 @@ void MultiAgentEnv::FinishReset() {
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
     active_ids_.push_back(vehicles_[i].id);
     active_index_.push_back(i);
-    ComputeObservation(i, &active_obs_[i * obs_dim_]);
+    Observe(i, &active_obs_[i * obs_dim_]);
   }
 }
 
@@ -362,6 +398,7 @@ Status MultiAgentEnv::ResetWith(uint64_t seed, std::span<const PlacedVehicle> pl
     v.ref_lane = p.lane;
     v.ref_s = p.s;
     v.ref_d = p.d;
+    v.placed = true;
     if (space_of_road_[p.destination] >= 0) {
       v.space = space_of_road_[p.destination];
       space_owner_[v.space] = v.id;
@@ -404,65 +441,107 @@ double MultiAgentEnv::UpdateReference(Vehicle* v) {
   return lp.s - prev_s;
 }
 
+void MultiAgentEnv::Observe(int vi, float* out) {
+  // TollGateObservation.observe counts the calls made while in the toll block. MetaDrive
+  // 0.2.5's agent manager gives every respawned agent agent0's observation object and
+  // resets it then (propose_new_vehicle), so agent0 and all respawned agents share one
+  // counter that restarts at each respawn; agents 1 .. n-1 of the reset keep their own.
+  Vehicle& v = vehicles_[vi];
+  if (map_->extra_obs >= 2 && is_toll_road_[v.route[v.route_index]])
+    ++(SharesTollCounter(v) ? shared_toll_obs_count_ : v.toll_obs_count);
+  ComputeObservation(vi, out);
+}
+
+bool MultiAgentEnv::SharesTollCounter(const Vehicle& v) const {
+  return config_.toll_flag_shared_counter() && !v.placed && (v.id == 0 || v.id >= num_agents_);
+}
+
 void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const Vehicle& v = vehicles_[vi];
   const RoadNetwork& net = map_->net;
+  const ScenarioMap::ObservationLayout& layout = map_->observation;
   const Lane& lane = net.lane(v.ref_lane);
   const Road& road = net.road(lane.road);
   const VehicleState& st = v.state;
+  float* o = out;
 
   // Ego state, exactly MetaDrive 0.2.5's (obs/state_obs.py StateObservation.vehicle_state).
   // MetaDrive's 2D frame is this one mirrored (y to the right of x, as its Panda3D world
   // has y to the left), so its "lateral" and "right-hand side" are -d and -y here.
-  const Lane& left_lane = net.lane(road.lanes.front());
-  const Lane& right_lane = net.lane(road.lanes.back());
-  double s0, d0, sn, dn;
-  left_lane.shape.LocalCoordinates(st.pos, &s0, &d0);
-  right_lane.shape.LocalCoordinates(st.pos, &sn, &dn);
+  if (layout.side_detector_beams > 0) {
+    // SideDetector: rays on continuous lines and road edges, beam 0 to the right, clockwise.
+    CastLidar(st.pos, st.heading - M_PI / 2, layout.side_detector_range, continuous_lines_,
+              std::span<float>(o, layout.side_detector_beams));
+    o += layout.side_detector_beams;
+  } else {
+    // The distances to the route road's left and right edges (lane 0's left side).
+    const Lane& left_lane = net.lane(road.lanes.front());
+    const Lane& right_lane = net.lane(road.lanes.back());
+    double s0, d0, sn, dn;
+    left_lane.shape.LocalCoordinates(st.pos, &s0, &d0);
+    right_lane.shape.LocalCoordinates(st.pos, &sn, &dn);
+    *o++ = Unit((left_lane.width / 2 - d0) / kSideNorm);
+    *o++ = Unit((right_lane.width / 2 + dn) / kSideNorm);
+  }
   // BaseVehicle.heading_diff: cos(heading, the lane's lateral) / 2 + 0.5, the lateral
   // pointing right of the lane, at the vehicle's own projection on it.
   const double heading_error = WrapAngle(st.heading - lane.shape.HeadingAt(v.ref_s));
-  out[0] = Unit((left_lane.width / 2 - d0) / kSideNorm);
-  out[1] = Unit((right_lane.width / 2 + dn) / kSideNorm);
-  out[2] = Unit(0.5 - 0.5 * std::sin(heading_error));
-  out[3] = Unit((std::fabs(st.speed) * 3.6 + 1) / (params_.max_speed * 3.6 + 1));
+  *o++ = Unit(0.5 - 0.5 * std::sin(heading_error));
+  *o++ = Unit((std::fabs(st.speed) * 3.6 + 1) / (params_.max_speed * 3.6 + 1));
   // vehicle.steering holds the action in [-1, 1], divided by the class constant
   // MAX_STEERING = 60 (not the 40 deg wheel limit): MetaDrive's value stays near 0.5.
-  out[4] = Unit((st.steer / kMetaDriveMaxSteering + 1) / 2);
-  out[5] = Unit((v.prev_action[0] + 1) / 2);
-  out[6] = Unit((v.prev_action[1] + 1) / 2);
-  out[7] = Unit(v.yaw_rate);
-  out[8] = Unit((-v.ref_d * 2 / kMaxLaneWidth + 1) / 2);
+  *o++ = Unit((st.steer / kMetaDriveMaxSteering + 1) / 2);
+  *o++ = Unit((v.prev_action[0] + 1) / 2);
+  *o++ = Unit((v.prev_action[1] + 1) / 2);
+  *o++ = Unit(v.yaw_rate);
+  if (layout.lane_line_beams > 0) {
+    // LaneLineDetector: the same on every line, broken ones included.
+    CastLidar(st.pos, st.heading - M_PI / 2, layout.lane_line_range, all_lines_,
+              std::span<float>(o, layout.lane_line_beams));
+    o += layout.lane_line_beams;
+  } else {
+    *o++ = Unit((-v.ref_d * 2 / kMaxLaneWidth + 1) / 2);
+  }
 
   // Navigation (vehicle_navigation_module/base_navigation.py _get_info_for_checkpoint):
   // the ends of the current and the next route road, forward and right of the heading.
-  const int last = static_cast<int>(v.route.size()) - 1;
-  for (int c = 0; c < 2; ++c) {
-    const RoadNav& nav = road_nav_[v.route[std::min(v.route_index + c, last)]];
-    Vec2 rel = (nav.end_middle - st.pos).Rotated(-st.heading);
-    const double norm = rel.Norm();
-    if (norm > kNaviPointDist) rel = rel * (kNaviPointDist / norm);
-    float* o = out + kEgoFeatures + 5 * c;
-    o[0] = Unit((rel.x / kNaviPointDist + 1) / 2);
-    o[1] = Unit((-rel.y / kNaviPointDist + 1) / 2);
-    // The radius is normalised by the current road's lanes, whichever road it belongs to.
-    o[2] = nav.radius == 0 ? 0.0f
-                           : Unit(nav.radius / (kCurveRadiusMax + road.lanes.size() * lane.width));
-    o[3] = nav.direction;
-    o[4] = nav.angle;
+  // Both checkpoints sit on lane 0's end shifted right by half the *current* road's
+  // width less half a lane, and both radii are normalised by the current road's lanes.
+  if (layout.navigation) {
+    const int last = static_cast<int>(v.route.size()) - 1;
+    const double middle = (road.lanes.size() / 2.0 - 0.5) * lane.width;
+    for (int c = 0; c < 2; ++c) {
+      const int r = v.route[std::min(v.route_index + c, last)];
+      const RoadNav& nav = road_nav_[r];
+      const LaneShape& lane0 = net.lane(net.road(r).lanes[0]).shape;
+      Vec2 rel = (lane0.Position(lane0.length(), -middle) - st.pos).Rotated(-st.heading);
+      const double norm = rel.Norm();
+      if (norm > kNaviPointDist) rel = rel * (kNaviPointDist / norm);
+      o[0] = Unit((rel.x / kNaviPointDist + 1) / 2);
+      o[1] = Unit((-rel.y / kNaviPointDist + 1) / 2);
+      o[2] = nav.radius == 0
+                 ? 0.0f
+                 : Unit(nav.radius / (kCurveRadiusMax + road.lanes.size() * lane.width));
+      o[3] = nav.direction;
+      o[4] = nav.angle;
+      o += 5;
+    }
   }
 
   // Lidar; the ego's own box is skipped.
   const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
-  float* lidar = out + kEgoFeatures + kNavFeatures;
-  CastLidar(st.pos, st.heading, lidar_range_, boxes_,
-            std::span<float>(lidar, config_.lidar_beams()), vi);
+  CastLidar(st.pos, st.heading, lidar_range_, boxes_, std::span<float>(o, config_.lidar_beams()),
+            vi);
+  o += config_.lidar_beams();
   if (timing_enabled_) timing_.lidar_s += Seconds(t0, Clock::now());
 
   if (map_->extra_obs >= 2) {
-    float* extra = lidar + config_.lidar_beams();
-    extra[0] = is_toll_road_[lane.road] ? 1.0f : 0.0f;
-    extra[1] = v.toll_steps >= map_->rules.toll_min_steps ? 1.0f : 0.0f;
+    // TollGateObservation: in the toll block, and more than min_pass_steps spent there;
+    // both 0 outside it.
+    const bool in_toll = is_toll_road_[v.route[v.route_index]];
+    const int count = SharesTollCounter(v) ? shared_toll_obs_count_ : v.toll_obs_count;
+    o[0] = in_toll ? 1.0f : 0.0f;
+    o[1] = in_toll && count > map_->rules.toll_min_steps ? 1.0f : 0.0f;
   }
 }
 
@@ -583,9 +662,12 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
     const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&
                          std::fabs(v.ref_d) <= lane.width / 2;
-    const bool out_of_road =
-        v.hit_line || v.hit_curb || v.toll_left_early || !net.OnSurface(v.state.pos);
+    const bool off_surface = rules.off_surface_is_limit && !net.OnSurface(v.state.pos);
+    const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
+    // The toll stay-time rule ends the agent as out of road with its ordinary reward.
+    const bool out_of_road_penalised =
+        v.hit_line || v.hit_curb || off_surface || rules.toll_left_early_penalised;
     Event e = Event::kNone;
     if (v.hit_vehicle)
       e = Event::kCrashVehicle;
@@ -601,7 +683,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     double r;
     if (e == Event::kSuccess) {
       r = 10.0;
-    } else if (IsFailure(e)) {
+    } else if (IsFailure(e) && (out_of_road_penalised || e != Event::kOutOfRoad)) {
       r = -10.0;
     } else {
       double drive = progress;
@@ -620,7 +702,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   // Final observations of the agents that acted, with every vehicle still in place.
   RebuildBoxes();
   batch_.obs.resize(n * obs_dim_);
-  for (size_t a = 0; a < n; ++a) ComputeObservation(active_index_[a], &batch_.obs[a * obs_dim_]);
+  for (size_t a = 0; a < n; ++a) Observe(active_index_[a], &batch_.obs[a * obs_dim_]);
   const auto t_obs = Clock::now();
 
   // Ended agents: successes leave at once, the others stay as obstacles.
@@ -667,6 +749,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
       if (SlotFree(slots_[order[i]]) &&
           SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
         spawned = 1;
+        shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation
         break;
       }
     }
@@ -692,7 +775,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
         spawned = 0;
       }
       next_obs.resize(next_obs.size() + obs_dim_);
-      ComputeObservation(i, &next_obs[next_obs.size() - obs_dim_]);
+      Observe(i, &next_obs[next_obs.size() - obs_dim_]);
     }
   }
   active_ids_ = std::move(next_ids);

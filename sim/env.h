@@ -74,7 +74,9 @@ struct Vehicle {
   float last_action[2] = {0, 0};  // (steer, throttle) of the step just taken, clipped
   float prev_action[2] = {0, 0};  // the one before: what MetaDrive's observation reports
   double yaw_rate = 0;            // |heading change| / 0.1 s over the last step (unsigned)
-  int toll_steps = 0;             // env steps inside the toll block
+  int toll_steps = 0;             // env steps inside the toll block (the stay-time rule)
+  int toll_obs_count = 0;         // observations made there (its observation flag)
+  bool placed = false;            // put by ResetWith (tests), not spawned
   bool toll_left_early = false;
   int spawn_road = -1;   // index into ScenarioMap::spawn_roads (-1: placed by hand)
   int space = -1;        // Parking Lot: reserved destination space
@@ -117,6 +119,9 @@ class MultiAgentEnv {
   int episode_step() const { return step_; }
 
   int obs_dim() const { return obs_dim_; }
+  // Where the 72 lidar beams start in an observation (19; 24 in the Bottleneck, 82 in the
+  // Tollgate).
+  int lidar_offset() const { return lidar_offset_; }
   int num_agents() const { return num_agents_; }
   double lidar_range() const { return lidar_range_; }
   const proto::EnvConfig& config() const { return config_; }
@@ -143,6 +148,7 @@ class MultiAgentEnv {
     int k;  // slot number along the lane
   };
   void BuildStatics();
+  void AddLineBoxes(const Lane& lane, double d, LineType type);
   bool SpawnAt(const Slot& slot, bool jitter, bool assign_destination);
   bool PickDestination(int spawn_road_index, int* dest);
   void SetDestination(Vehicle* v, int spawn_road_index, int dest);
@@ -151,6 +157,9 @@ class MultiAgentEnv {
   // route since the start of the step, metres (SPEC 1.7).
   double UpdateReference(Vehicle* v);
   void ComputeObservation(int vehicle_index, float* out) const;
+  // ComputeObservation after the Tollgate's per-observation count (MetaDrive counts calls).
+  void Observe(int vehicle_index, float* out);
+  bool SharesTollCounter(const Vehicle& v) const;
   void RebuildBoxes();
   void ReleaseVehicle(int vehicle_index);
   void ClearEpisode(uint64_t seed);
@@ -167,6 +176,7 @@ class MultiAgentEnv {
   int num_agents_ = 0;
   double lidar_range_ = 40;
   int obs_dim_ = 0;
+  int lidar_offset_ = 0;
   int dead_steps_ = 20;
 
   std::vector<Slot> slots_;               // every spawn slot
@@ -186,6 +196,7 @@ class MultiAgentEnv {
   std::vector<int> free_slots_;       // collision slots not in use
   std::vector<AgentId> space_owner_;  // Parking Lot reservations, -1 free
   AgentId next_id_ = 0;
+  int shared_toll_obs_count_ = 0;  // see Observe
   int step_ = 0;
   bool done_ = false;
 
@@ -193,8 +204,9 @@ class MultiAgentEnv {
   std::vector<int> active_index_;  // vehicles_ index of each active id
   std::vector<float> active_obs_;
   StepBatch batch_;
-  std::vector<Box2> boxes_;     // lidar-visible boxes, rebuilt per step
-  std::vector<int> box_owner_;  // vehicle index per box, -1 for booths
+  std::vector<Box2> boxes_;                         // lidar-visible boxes, rebuilt per step
+  std::vector<Box2> continuous_lines_, all_lines_;  // what the line detectors see
+  std::vector<int> box_owner_;                      // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
   mutable Timing timing_;             // ComputeObservation (const) adds its lidar time

@@ -22,6 +22,11 @@ LaneShape LaneShape::Arc(Vec2 center, double radius, double start_angle, double 
   return l;
 }
 
+LaneShape LaneShape::ArcFrom(Vec2 start, double heading, double radius, double sweep) {
+  const double side = sweep > 0 ? M_PI / 2 : -M_PI / 2;  // the centre lies on the turn's side
+  return Arc(start + Heading(heading + side) * radius, radius, heading + side + M_PI, sweep);
+}
+
 Vec2 LaneShape::Position(double s, double d) const {
   if (!is_arc_) return start_ + dir_ * s + Vec2{-dir_.y, dir_.x} * d;
   const double sign = sweep_ > 0 ? 1.0 : -1.0;

@@ -39,6 +39,9 @@ class LaneShape {
   // Arc around `center`, starting at angle `start_angle` (of the radius vector), sweeping
   // `sweep` radians: positive counter-clockwise (a left bend), negative clockwise.
   static LaneShape Arc(Vec2 center, double radius, double start_angle, double sweep);
+  // The arc that leaves `start` along `heading` and turns by `sweep` (positive: left) on
+  // `radius`, as MetaDrive chains its lanes.
+  static LaneShape ArcFrom(Vec2 start, double heading, double radius, double sweep);
 
   bool is_arc() const { return is_arc_; }
   double length() const { return length_; }

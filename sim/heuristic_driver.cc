@@ -338,14 +338,15 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
   const auto ids = env.agent_ids();
   for (size_t i = 0; i < ids.size(); ++i) {
     if (ids[i] != v.id) continue;
-    const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
+    const float* lidar = ids_obs.data() + i * env.obs_dim() + env.lidar_offset();
     const int beams = env.config().lidar_beams();
     const double reach = vp.length / 2 + p_.emergency_distance + 0.4 * speed;
     for (int k = 0; k < beams && !decision_.emergency; ++k) {
       if (lidar[k] >= 1.0f) continue;
       const double r = lidar[k] * env.lidar_range();
       if (r > reach + vp.width) continue;
-      const Vec2 hit = v.state.pos + Heading(v.state.heading - 2 * M_PI * k / beams) * r;  // beams run clockwise
+      const Vec2 hit =
+          v.state.pos + Heading(v.state.heading - 2 * M_PI * k / beams) * r;  // beams run clockwise
       for (const PathPoint& p : path_) {
         if (p.s > reach) break;
         if ((hit - p.pos).Norm() < vp.width / 2 + 0.3 &&
@@ -374,7 +375,7 @@ void HeuristicDriver::ActOne(const MultiAgentEnv& env, const Vehicle& v, float* 
     double rear = kInf;
     for (size_t i = 0; i < ids.size(); ++i) {
       if (ids[i] != v.id) continue;
-      const float* lidar = ids_obs.data() + i * env.obs_dim() + 19;
+      const float* lidar = ids_obs.data() + i * env.obs_dim() + env.lidar_offset();
       const int beams = env.config().lidar_beams();
       for (int k = beams * 5 / 12; k <= beams * 7 / 12; ++k)
         rear = std::min(rear, lidar[k] * env.lidar_range());

@@ -41,13 +41,20 @@ struct ParkingSpace {
 struct ScenarioRules {
   // Negative throttle drives backwards (Parking Lot only, SPEC 1.2).
   bool allow_reverse = false;
-  // Touching a continuous line is out of road (not in the Parking Lot).
-  bool continuous_lines_are_limits = true;
+  // What is out of road besides the sidewalk (MetaDrive's _is_out_of_road of each env):
+  // touching a continuous yellow line (every scenario), a continuous white line (not in the
+  // Tollgate or the Parking Lot), leaving every lane's surface (not in the Tollgate).
+  bool yellow_lines_are_limits = true;
+  bool white_lines_are_limits = true;
+  bool off_surface_is_limit = true;
   // Weight of the speed reward 0.1 * v_kmh / 80 (0 in Tollgate, SPEC 1.7).
   double speed_reward = 0.1;
   // Tollgate: roads forming the toll block, the stop time and speed rule (SPEC 1.4).
   std::vector<int> toll_roads;
   int toll_min_steps = 30;
+  // Leaving the toll block early ends the agent as out of road; MetaDrive gives it the
+  // ordinary step reward, not the -10 penalty.
+  bool toll_left_early_penalised = false;
   double toll_speed_kmh = 3.0;
   double toll_speed_penalty = 0.5;
 };
@@ -61,8 +68,20 @@ struct ScenarioMap {
   std::vector<StaticBox> booths;
   std::vector<ParkingSpace> spaces;
   ScenarioRules rules;
-  // Extra observation entries beyond the 91 of SPEC 1.6 (Tollgate: 2 flags).
+  // Extra observation entries after the lidar (Tollgate: 2 flags).
   int extra_obs = 0;
+  // The observation's layout (MetaDrive's vehicle_config of the scenario's MARL env).
+  struct ObservationLayout {
+    // 0: the two distances to the road edges; else a side detector (beams on continuous
+    // lines and road edges, clockwise from the right).
+    int side_detector_beams = 0;
+    double side_detector_range = 50;
+    // 0: the lateral offset on the lane; else a lane-line detector (every line).
+    int lane_line_beams = 0;
+    double lane_line_range = 20;
+    bool navigation = true;  // the 10 route numbers (the Tollgate has none)
+  };
+  ObservationLayout observation;
 
   // Number of spawn slots over all spawn roads (the cap on num_agents).
   int SpawnCapacity() const;

@@ -11,13 +11,13 @@ struct VehicleParams {
   double length = 4.51, width = 1.852, height = 1.19;  // metres
   double mass = 1100;                                  // kg
   double front_axle = 1.05234, rear_axle = 1.4166;     // from the centre, metres
-  double max_steer = Deg(40);                           // front wheel angle at steer = 1
-  double engine_force_per_wheel = 800;                  // N, 4 driven wheels
-  double max_speed = 80 / 3.6;                          // no engine force above, m/s
-  double max_brake_decel = 8.0;                         // m/s^2 at throttle = -1
-  double max_reverse_speed = 10 / 3.6;                  // m/s, Parking Lot only
-  double rolling_resistance = 0.15;                     // m/s^2
-  double drag = 0.0004;                                 // 1/m (decel = drag * v^2)
+  double max_steer = Deg(40);                          // front wheel angle at steer = 1
+  double engine_force_per_wheel = 800;                 // N, 4 driven wheels
+  double max_speed = 80 / 3.6;                         // no engine force above, m/s
+  double max_brake_decel = 8.0;                        // m/s^2 at throttle = -1
+  double max_reverse_speed = 10 / 3.6;                 // m/s, Parking Lot only
+  double rolling_resistance = 0.15;                    // m/s^2
+  double drag = 0.0004;                                // 1/m (decel = drag * v^2)
 };
 
 struct VehicleState {

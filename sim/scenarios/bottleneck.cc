@@ -1,7 +1,18 @@
-// Bottleneck (SPEC 1.4): 60 m of 4 lanes per direction, a 20 m taper down to a 1-lane neck
-// 20 m long, a 20 m taper back to 4 lanes and 60 m of 4 lanes (180 m), traffic both ways.
-// The centre line is broken through the tapers and the neck, where overtaking into the
-// opposite half is allowed, and continuous elsewhere.
+// Bottleneck (SPEC 1.4): MetaDrive 0.2.5's MultiAgentBottleneckEnv map
+// (envs/marl_envs/marl_bottleneck.py MABottleneckMap: a FirstPGBlock of 4 lanes and 60 m,
+// a Merge to 1 lane and a Split back to 4, each with 20 m tapers and a 20 m neck), traffic
+// both ways (sim/scenarios/corridor.h for the frame):
+//
+//   x    0 .. 10    entrance, 4 lanes           (on no route)
+//   x   10 .. 60    entry, 4 lanes              spawn road
+//   x   60 .. 80    merge: lane 0 straight on, lanes 1 - 3 wave into it (two arcs each)
+//   x   80 .. 100   neck, 1 lane, sidewalk on its edge
+//   x  100 .. 120   split: lane 0 straight on, waves fan out to lanes 1 - 3
+//   x  120 .. 180   exit, 4 lanes               destination
+//
+// The centre line is continuous yellow everywhere, tapers and neck included, and crossing
+// it ends the agent (cross_yellow_line_done). The westbound half is the eastbound one
+// mirrored about the centre line; its destination ends at x = 10.
 #include "sim/scenario.h"
 #include "sim/scenarios/corridor.h"
 
@@ -11,31 +22,46 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "bottleneck";
   map->default_agents = 20;
+  // marl_bottleneck.py: a side detector (4 beams, 50 m) instead of the edge distances and a
+  // lane-line detector (4 beams, 20 m) instead of the lane offset: 96 numbers.
+  map->observation.side_detector_beams = 4;
+  map->observation.side_detector_range = 50;
+  map->observation.lane_line_beams = 4;
+  map->observation.lane_line_range = 20;
   RoadNetwork& net = map->net;
+  TwoWayCorridor road(&net);
 
-  constexpr int kRoadLanes = 4;
-  constexpr int kNeckLanes = 1;
-  const LineType kSolid = LineType::kContinuousYellow;
-  const LineType kOpen = LineType::kBrokenYellow;
-  const LineType kBroken = LineType::kBrokenWhite;
-  const Corridor corridor =
-      BuildCorridor(&net, {
-                              {"entry", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
-                              {"narrow", 20.0, kRoadLanes, kNeckLanes, kOpen, kBroken},
-                              {"neck", 20.0, kNeckLanes, kNeckLanes, kOpen, kBroken},
-                              {"widen", 20.0, kNeckLanes, kRoadLanes, kOpen, kBroken},
-                              {"exit", 60.0, kRoadLanes, kRoadLanes, kSolid, kBroken},
-                          });
-
-  // Each direction spawns on its 60 m entry road and drives to the far end.
-  for (const std::vector<int>* roads : {&corridor.eastbound, &corridor.westbound}) {
-    SpawnRoad spawn;
-    spawn.road = roads->front();
-    spawn.slots_per_lane = 6;
-    spawn.destinations = {roads->back()};
-    map->spawn_roads.push_back(spawn);
+  const std::vector<LaneLines> four = {{"Cy", "B"}, {"B", "B"}, {"B", "B"}, {"B", "S"}};
+  road.Add("start", "first", "entrance", StraightLanes(0, 10, four));
+  const auto [entry_eb, entry_wb] =
+      road.Add("first", "merge", "entry", StraightLanes(10, 60, four));
+  road.Add("merge", "neck", "merge", StraightLanes(60, 80, {{"Cy", "-"}}));
+  road.Add("neck", "split", "neck", StraightLanes(80, 100, {{"Cy", "S"}}));
+  road.Add("split", "widened", "split", StraightLanes(100, 120, {{"Cy", "-"}}));
+  const auto [exit_eb, exit_wb] = road.Add("widened", "end", "exit", StraightLanes(120, 180, four));
+  // Lanes 1 - 3 wave into lane 0 over the merge and out of it over the split; the outer
+  // wave carries the road edge.
+  for (int k = 1; k <= 3; ++k) {
+    const LaneLines lines = k == 3 ? LaneLines{"-", "S"} : LaneLines{"-", "-"};
+    const std::string n = std::to_string(k);
+    const auto [m1, m2] = WaveLane(60, 80, -k * kLaneWidth, -k * kLaneWidth, lines);
+    road.Add("merge", "merge_wave" + n, "merge_wave" + n + "a", {m1});
+    road.Add("merge_wave" + n, "neck", "merge_wave" + n + "b", {m2});
+    const auto [s1, s2] = WaveLane(100, 120, 0, k * kLaneWidth, lines);
+    road.Add("split", "split_wave" + n, "split_wave" + n + "a", {s1});
+    road.Add("split_wave" + n, "widened", "split_wave" + n + "b", {s2});
   }
   net.Finalize();
+
+  // Each direction spawns on its entry road (floor((60 - 10) / 8) = 6 slots a lane) and
+  // drives to the far end: eastbound the exit road, westbound the first block's road.
+  SpawnRoad east, west;
+  east.road = entry_eb;
+  east.destinations = {exit_eb};
+  west.road = exit_wb;
+  west.destinations = {entry_wb};
+  east.slots_per_lane = west.slots_per_lane = 6;
+  map->spawn_roads = {east, west};
   return map;
 }
 

@@ -1,71 +1,92 @@
 #include "sim/scenarios/corridor.h"
 
-#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace copo::sim {
 namespace {
 
-// Distance from the centre line to the centre of `lane` at an end with `lanes` lanes.
-double CenterOffset(int lane, int lanes) { return kLaneWidth * (0.5 + std::min(lane, lanes - 1)); }
+constexpr double kCentreLineY = kLaneWidth / 2;  // between eastbound and westbound lane 0
 
-// Lanes of one section for a car driving along +x from u0 to u1, in a frame where the
-// centre line is y = 0 and the lanes lie at y < 0 (right-hand traffic).
-std::vector<LaneSpec> SectionLanes(const CorridorSection& section, double u0, double u1) {
-  const int n = std::max(section.lanes_in, section.lanes_out);
+LineType LineOf(const char* code) {
+  if (std::strcmp(code, "B") == 0) return LineType::kBrokenWhite;
+  if (std::strcmp(code, "C") == 0 || std::strcmp(code, "S") == 0) return LineType::kContinuousWhite;
+  if (std::strcmp(code, "Cy") == 0) return LineType::kContinuousYellow;
+  return LineType::kNone;
+}
+
+void SetLines(LaneSpec* spec, LaneLines lines) {
+  spec->left = LineOf(lines.first);
+  spec->right = LineOf(lines.second);
+  spec->curb_left = std::strcmp(lines.first, "S") == 0;
+  spec->curb_right = std::strcmp(lines.second, "S") == 0;
+}
+
+// MetaDrive's negative lane: mirrored about the centre line and reversed. Mirroring swaps
+// left and right and reversing swaps them back, so the lines keep their sides.
+LaneSpec Negative(const LaneSpec& east) {
+  auto mirror = [](Vec2 p) { return Vec2{p.x, 2 * kCentreLineY - p.y}; };
+  LaneSpec west = east;
+  const LaneShape& sh = east.shape;
+  if (sh.is_arc()) {
+    const Vec2 c = mirror(sh.center());
+    west.shape = LaneShape::Arc(c, sh.radius(), -(sh.start_angle() + sh.sweep()), sh.sweep());
+  } else {
+    west.shape = LaneShape::Straight(mirror(sh.end()), mirror(sh.start()));
+  }
+  return west;
+}
+
+}  // namespace
+
+int TwoWayCorridor::EastNode(const std::string& name) {
+  auto [it, fresh] = east_nodes_.try_emplace(name, -1);
+  if (fresh) it->second = net_->AddNode();
+  return it->second;
+}
+
+int TwoWayCorridor::WestNode(const std::string& name) {
+  auto [it, fresh] = west_nodes_.try_emplace(name, -1);
+  if (fresh) it->second = net_->AddNode();
+  return it->second;
+}
+
+std::pair<int, int> TwoWayCorridor::Add(const std::string& from, const std::string& to,
+                                        const std::string& name,
+                                        const std::vector<LaneSpec>& eastbound_lanes) {
+  std::vector<LaneSpec> west;
+  for (const LaneSpec& l : eastbound_lanes) west.push_back(Negative(l));
+  const int e = net_->AddRoad(EastNode(from), EastNode(to), name + "_eb", eastbound_lanes);
+  const int w = net_->AddRoad(WestNode(to), WestNode(from), name + "_wb", west);
+  return {e, w};
+}
+
+std::vector<LaneSpec> StraightLanes(double x0, double x1, const std::vector<LaneLines>& lines) {
   std::vector<LaneSpec> lanes;
-  for (int i = 0; i < n; ++i) {
-    Vec2 start = {u0, -CenterOffset(i, section.lanes_in)};
-    Vec2 end = {u1, -CenterOffset(i, section.lanes_out)};
-    // A slanted lane's square end leaves a wedge uncovered against the wide end's cross
-    // section (a car's centre there would read as off the road); running the lane on by
-    // half its width times the slope closes it. Lane successors tolerate the overlap.
-    const Vec2 dir = (end - start) * (1.0 / (end - start).Norm());
-    const double overrun = kLaneWidth / 2 * std::fabs(dir.y / dir.x);
-    if (section.lanes_out > section.lanes_in) {
-      end = end + dir * overrun;
-    } else {
-      start = start - dir * overrun;
-    }
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const double y = -static_cast<double>(k) * kLaneWidth;
     LaneSpec spec;
-    spec.shape = LaneShape::Straight(start, end);
-    const bool outer = i == n - 1;
-    spec.left = i == 0 ? section.center : section.separator;
-    spec.right = outer ? LineType::kContinuousWhite : section.separator;
-    spec.curb_right = outer;
+    spec.shape = LaneShape::Straight({x0, y}, {x1, y});
+    SetLines(&spec, lines[k]);
     lanes.push_back(spec);
   }
   return lanes;
 }
 
-// `lanes` turned by 180 degrees about (length / 2, 0).
-std::vector<LaneSpec> TurnedAround(std::vector<LaneSpec> lanes, double length) {
-  auto turn = [length](Vec2 p) { return Vec2{length - p.x, -p.y}; };
-  for (LaneSpec& spec : lanes)
-    spec.shape = LaneShape::Straight(turn(spec.shape.start()), turn(spec.shape.end()));
-  return lanes;
-}
-
-}  // namespace
-
-Corridor BuildCorridor(RoadNetwork* net, const std::vector<CorridorSection>& sections) {
-  double length = 0;
-  for (const CorridorSection& s : sections) length += s.length;
-  // Separate nodes per direction, so that no route turns around.
-  int east_node = net->AddNode(), west_node = net->AddNode();
-  Corridor corridor;
-  double u = 0;
-  for (const CorridorSection& s : sections) {
-    const std::vector<LaneSpec> lanes = SectionLanes(s, u, u + s.length);
-    const int east_next = net->AddNode(), west_next = net->AddNode();
-    corridor.eastbound.push_back(net->AddRoad(east_node, east_next, s.name + "_eb", lanes));
-    corridor.westbound.push_back(
-        net->AddRoad(west_node, west_next, s.name + "_wb", TurnedAround(lanes, length)));
-    east_node = east_next;
-    west_node = west_next;
-    u += s.length;
-  }
-  return corridor;
+std::pair<LaneSpec, LaneSpec> WaveLane(double x0, double x1, double y0, double shift,
+                                       LaneLines lines) {
+  // Each arc covers half the length and half the shift: r sin a = L / 2, r (1 - cos a) =
+  // |shift| / 2, so tan(a / 2) = |shift| / L.
+  const double half = (x1 - x0) / 2;
+  const double angle = 2 * std::atan(std::fabs(shift) / (x1 - x0));
+  const double radius = half / std::sin(angle);
+  const double turn = shift > 0 ? -angle : angle;  // to the right: clockwise
+  LaneSpec first, second;
+  first.shape = LaneShape::ArcFrom({x0, y0}, 0, radius, turn);
+  second.shape = LaneShape::ArcFrom(first.shape.end(), turn, radius, -turn);
+  SetLines(&first, lines);
+  SetLines(&second, lines);
+  return {first, second};
 }
 
 }  // namespace copo::sim

@@ -1,38 +1,51 @@
-// A straight two-way road along +x made of sections whose lane count may change along
-// them (tapers). Shared by the Tollgate and the Bottleneck (SPEC 1.4).
+// MetaDrive 0.2.5's straight two-way blocks, shared by the Tollgate and the Bottleneck:
+// the FirstPGBlock, Merge and Split (component/pgblock/bottleneck.py) and TollGate, in this
+// simulator's frame (MetaDrive's mirrored: x, -y).
+//
+// Eastbound roads run along +x with lane 0 at y = 0 and lane k at y = -k w (lanes grow to
+// the right). The westbound roads are MetaDrive's negative roads: every eastbound road
+// mirrored about the centre line y = w / 2 and reversed, so both directions meet the toll
+// block at the same x and lane 0 of either direction is next to the centre line.
 #pragma once
 
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/road_network.h"
 
 namespace copo::sim {
 
-// One stretch of road, in driving order.
-struct CorridorSection {
-  std::string name;
-  double length = 0;
-  // Lanes per direction where a car enters the section and where it leaves it; they differ
-  // for a taper.
-  int lanes_in = 1;
-  int lanes_out = 1;
-  LineType center = LineType::kContinuousYellow;
-  LineType separator = LineType::kBrokenWhite;
+// MetaDrive's line types of one lane, [left, right]: "-" none, "B" broken white, "C"
+// continuous white, "S" continuous white with a sidewalk (MetaDrive's SIDE), "Cy"
+// continuous yellow. E.g. {"Cy", "B"}.
+using LaneLines = std::pair<const char*, const char*>;
+
+class TwoWayCorridor {
+ public:
+  explicit TwoWayCorridor(RoadNetwork* net) : net_(net) {}
+
+  // Adds the eastbound road `from` -> `to` (node names; nodes are made on first use) and
+  // its westbound negative. Returns {eastbound id, westbound id}.
+  std::pair<int, int> Add(const std::string& from, const std::string& to, const std::string& name,
+                          const std::vector<LaneSpec>& eastbound_lanes);
+
+ private:
+  int EastNode(const std::string& name);
+  int WestNode(const std::string& name);
+  RoadNetwork* net_;
+  std::map<std::string, int> east_nodes_, west_nodes_;
 };
 
-// Road ids in driving order: eastbound[i] and westbound[i] both cover sections[i].
-struct Corridor {
-  std::vector<int> eastbound, westbound;
-};
+// n parallel straight eastbound lanes from x0 to x1 (lane k at y = -k w) with the given
+// lines per lane.
+std::vector<LaneSpec> StraightLanes(double x0, double x1, const std::vector<LaneLines>& lines);
 
-// Lays `sections` one after another for each direction, so that both meet them in the same
-// order: eastbound from x = 0 on y < 0, westbound from the far end on y > 0 (the eastbound
-// half turned by 180 degrees about the corridor's middle). Outer edges are continuous white
-// with a curb. A taper lane i is a straight lane between the centres of lane min(i, n - 1)
-// at each end (n: that end's lane count), so the extra lanes of the wide end fan out from
-// the narrow end's outer lane; a slanted lane runs on past the wide end by half its width
-// times its slope, so that the lanes cover the taper up to the wide end without gaps.
-Corridor BuildCorridor(RoadNetwork* net, const std::vector<CorridorSection>& sections);
+// MetaDrive's wave lane (create_pg_block_utils.py create_wave_lanes): one lane that moves
+// `shift` metres sideways (positive: to the right, -y) between x0 and x1 as two opposite
+// tangent arcs, starting at y = y0 heading east. Returns the two arcs, each one lane.
+std::pair<LaneSpec, LaneSpec> WaveLane(double x0, double x1, double y0, double shift,
+                                       LaneLines lines);
 
 }  // namespace copo::sim

@@ -26,10 +26,10 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
   RoadNetwork& net = map->net;
 
   const Vec2 kCenter{75.25, 1.75};
-  constexpr double kArmLength = 60.0;    // InterSection.EXIT_PART_LENGTH
-  constexpr double kEntrance = 10.0;     // FirstPGBlock.ENTRANCE_LENGTH
-  constexpr int kFirstArm = 2;           // the arm of the first block (west)
-  constexpr double kHalfBox = 15.25;     // (2 x 10 + 3 x 3.5) / 2
+  constexpr double kArmLength = 60.0;                      // InterSection.EXIT_PART_LENGTH
+  constexpr double kEntrance = 10.0;                       // FirstPGBlock.ENTRANCE_LENGTH
+  constexpr int kFirstArm = 2;                             // the arm of the first block (west)
+  constexpr double kHalfBox = 15.25;                       // (2 x 10 + 3 x 3.5) / 2
   const double right_radius0 = kHalfBox - kLaneWidth / 2;  // 13.5
   const double left_radius0 = kHalfBox + kLaneWidth / 2;   // 17
   const double uturn_radius0 = kLaneWidth / 2;             // 1.75
@@ -64,12 +64,12 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
       // The first block's entrance (x = 0 .. 10) and its continuation outbound: road
       // surface and lines, on no route.
       const double far = kHalfBox + kArmLength;
-      net.AddRoad(nodes[k].entrance, nodes[k].outer_in, arm + "_entrance",
-                  ParallelStraight(rot({far, 0}), rot({kHalfBox + length, 0}), 2, kYellow, kBroken,
-                                   true));
-      net.AddRoad(nodes[k].outer_out, nodes[k].exit_end, arm + "_beyond",
-                  ParallelStraight(rot({kHalfBox + length, 0}), rot({far, 0}), 2, kYellow, kBroken,
-                                   true));
+      net.AddRoad(
+          nodes[k].entrance, nodes[k].outer_in, arm + "_entrance",
+          ParallelStraight(rot({far, 0}), rot({kHalfBox + length, 0}), 2, kYellow, kBroken, true));
+      net.AddRoad(
+          nodes[k].outer_out, nodes[k].exit_end, arm + "_beyond",
+          ParallelStraight(rot({kHalfBox + length, 0}), rot({far, 0}), 2, kYellow, kBroken, true));
     }
     SpawnRoad spawn;
     spawn.road = in;

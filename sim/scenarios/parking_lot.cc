@@ -22,7 +22,7 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
   map->name = "parkinglot";
   map->default_agents = 10;
   map->rules.allow_reverse = true;
-  map->rules.continuous_lines_are_limits = false;
+  map->rules.white_lines_are_limits = false;
   RoadNetwork& net = map->net;
 
   constexpr double kEntryLength = 20.0;

@@ -44,11 +44,11 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
   constexpr double kArmLength = 60.0;  // Roundabout.EXIT_PART_LENGTH
   constexpr double kEntrance = 10.0;   // FirstPGBlock.ENTRANCE_LENGTH
   constexpr int kFirstArm = 2;
-  constexpr double kBendRadius = 10.0;   // exit_radius, outer lane
-  const double kBendAngle = Deg(70);  // angle
+  constexpr double kBendRadius = 10.0;               // exit_radius, outer lane
+  const double kBendAngle = Deg(70);                 // angle
   const double ring_radius = 30.0 + 3 * kLaneWidth;  // inner_radius + (2n - 1) w, outer lane
-  const double ring_merge_sweep = 2 * kBendAngle - M_PI / 2;   // 50 deg
-  const double ring_link_sweep = M_PI - 2 * kBendAngle;        // 40 deg
+  const double ring_merge_sweep = 2 * kBendAngle - M_PI / 2;  // 50 deg
+  const double ring_link_sweep = M_PI - 2 * kBendAngle;       // 40 deg
   const double link_radius = (1.5 * kLaneWidth + kBendRadius) / std::cos(kBendAngle) - kBendRadius;
   const LineType kNone = LineType::kNone;
   const LineType kYellow = LineType::kContinuousYellow;
@@ -91,37 +91,37 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
     auto arm_point = [&](double from_mouth) {
       return place({axis_mouth.x - from_mouth, axis_mouth.y});
     };
-    const int in = net.AddRoad(
-        n.outer_in, n.mouth_in, arm + "_in",
-        ParallelStraight(arm_point(length), arm_point(0), 2, kYellow, kBroken, true));
+    const int in =
+        net.AddRoad(n.outer_in, n.mouth_in, arm + "_in",
+                    ParallelStraight(arm_point(length), arm_point(0), 2, kYellow, kBroken, true));
     net.AddRoad(n.mouth_out, n.outer_out, arm + "_out",
                 ParallelStraight(arm_point(0), arm_point(length), 2, kYellow, kBroken, true));
     if (k == kFirstArm) {
-      net.AddRoad(n.entrance, n.outer_in, arm + "_entrance",
-                  ParallelStraight(arm_point(kArmLength), arm_point(length), 2, kYellow, kBroken,
-                                   true));
-      net.AddRoad(n.outer_out, n.beyond, arm + "_beyond",
-                  ParallelStraight(arm_point(length), arm_point(kArmLength), 2, kYellow, kBroken,
-                                   true));
+      net.AddRoad(
+          n.entrance, n.outer_in, arm + "_entrance",
+          ParallelStraight(arm_point(kArmLength), arm_point(length), 2, kYellow, kBroken, true));
+      net.AddRoad(
+          n.outer_out, n.beyond, arm + "_beyond",
+          ParallelStraight(arm_point(length), arm_point(kArmLength), 2, kYellow, kBroken, true));
     }
 
     // The bends and ring pieces, lane 0 inside the outer lane by one lane width.
-    net.AddRoad(n.mouth_in, n.merge, arm + "_entry",
-                ConcentricArcs(place(entry.center), kBendRadius + kLaneWidth,
-                               entry.start_angle + turn, -kBendAngle, 2, kNone, kNone, kEdge,
-                               true));
-    net.AddRoad(n.merge, n.diverge, arm + "_ring",
-                ConcentricArcs(place(ring.center), ring_radius - kLaneWidth,
-                               ring.start_angle + turn, ring_merge_sweep, 2, kYellow, kBroken,
-                               kEdge, true));
+    net.AddRoad(
+        n.mouth_in, n.merge, arm + "_entry",
+        ConcentricArcs(place(entry.center), kBendRadius + kLaneWidth, entry.start_angle + turn,
+                       -kBendAngle, 2, kNone, kNone, kEdge, true));
+    net.AddRoad(
+        n.merge, n.diverge, arm + "_ring",
+        ConcentricArcs(place(ring.center), ring_radius - kLaneWidth, ring.start_angle + turn,
+                       ring_merge_sweep, 2, kYellow, kBroken, kEdge, true));
     const Nodes& next = nodes[(k + 1) % 4];
     net.AddRoad(n.diverge, next.mouth_out, arm + "_exit",
                 ConcentricArcs(place(exit.center), kBendRadius + kLaneWidth,
                                exit.start_angle + turn, -kBendAngle, 2, kNone, kNone, kEdge, true));
-    net.AddRoad(n.diverge, next.merge, arm + "_ring_link",
-                ConcentricArcs(place(link.center), link_radius - kLaneWidth,
-                               link.start_angle + turn, ring_link_sweep, 2, kYellow, kBroken,
-                               kBroken, false));
+    net.AddRoad(
+        n.diverge, next.merge, arm + "_ring_link",
+        ConcentricArcs(place(link.center), link_radius - kLaneWidth, link.start_angle + turn,
+                       ring_link_sweep, 2, kYellow, kBroken, kBroken, false));
 
     SpawnRoad spawn;
     spawn.road = in;

@@ -43,12 +43,9 @@ done
   && bad "a checkpoint ran in another scenario unasked" \
   || { grep -q "copo: error: $work/a: its population was trained on 'bottleneck', not 'intersection'" "$work/x.log" \
        && ok "eval refuses a checkpoint of another scenario" || bad "msg: $(cat "$work/x.log")"; }
-"$copo" eval --checkpoint "$work/a" --env intersection --cross-scenario --agents 5 --episodes 1 > /dev/null 2>&1 \
-  && ok "--cross-scenario tests a population in another scenario of its observation size" \
-  || bad "--cross-scenario"
 "$copo" eval --checkpoint "$work/a" --env tollgate --cross-scenario --episodes 1 > "$work/x.log" 2>&1 \
   && bad "a checkpoint ran in a scenario of another observation size" \
-  || { grep -q "observation size 91, the env 'tollgate' has 93" "$work/x.log" \
+  || { grep -q "observation size 96, the env 'tollgate' has 156" "$work/x.log" \
        && ok "eval refuses a checkpoint of another observation size" || bad "msg: $(cat "$work/x.log")"; }
 
 # 2. Folders are not silently reused.
@@ -119,7 +116,7 @@ sed 's/^obs_dim: .*/obs_dim: 93/' "$work/a/params.txtpb" > "$work/wrong.txtpb"
 "$bin/copo-worker" --trial "$work/wrong.txtpb" --fragments tcp://127.0.0.1:1 \
   --weights tcp://127.0.0.1:2 > "$work/w.log" 2>&1
 rc=$?
-[ $rc -eq 3 ] && grep -q "observation size 91, the learner expects 93" "$work/w.log" \
+[ $rc -eq 3 ] && grep -q "observation size 96, the learner expects 93" "$work/w.log" \
   && ok "a worker with another observation size is refused" || bad "refusal rc=$rc: $(cat "$work/w.log")"
 
 # 8. A trial file with an unknown key names the key and the file.

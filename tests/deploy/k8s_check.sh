@@ -167,7 +167,7 @@ pod_trial() {  # pod_trial TOTAL_STEPS
     'env { scenario: "bottleneck" num_agents: 5 max_episode_steps: 100 respawn_until_step: 100 }' \
     'algorithm { name: "ipo" seed: 1 threads: 1 }' "total_env_steps: $1" \
     'train_batch_env_steps: 256' 'workers: 1' 'checkpoint_every: 1' \
-    "out_dir: \"$pod/results\"" "learner_port: $port" 'obs_dim: 91' > "$pod/etc/trial.txtpb"
+    "out_dir: \"$pod/results\"" "learner_port: $port" 'obs_dim: 96' > "$pod/etc/trial.txtpb"
 }
 running() { [ -r "/proc/$1/stat" ] && ! awk '{exit $3 != "Z"}' "/proc/$1/stat" 2> /dev/null; }
 until_log() {  # until_log FILE TEXT SECONDS

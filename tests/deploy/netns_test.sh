@@ -146,7 +146,7 @@ checkpoint_every: 1
 out_dir: "$1"
 learner_address: "tcp://10.77.0.1"
 learner_port: 5555
-obs_dim: 91
+obs_dim: 96
 EOF
 }
 endpoints=(--fragments tcp://10.77.0.1:5555 --weights tcp://10.77.0.1:5556)

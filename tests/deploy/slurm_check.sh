@@ -81,7 +81,7 @@ template() {  # template TOTAL_STEPS: a trial as a user would hand it over
     'env { scenario: "bottleneck" num_agents: 5 max_episode_steps: 100 respawn_until_step: 100 }' \
     'algorithm { name: "ipo" seed: 1 threads: 1 }' "total_env_steps: $1" \
     'train_batch_env_steps: 256' 'checkpoint_every: 1' 'workers: 9' 'out_dir: "/elsewhere"' \
-    'obs_dim: 91' > "$work/trial.txtpb"
+    'obs_dim: 96' > "$work/trial.txtpb"
 }
 submit() {  # submit NODES NTASKS LOG: the batch script in the background; its pid in $job
   SLURM_STUB_NODES="$1" SLURM_JOB_NODELIST=stub SLURM_JOB_NUM_NODES=$(echo "$1" | wc -w) \

@@ -232,7 +232,7 @@ TEST(Config, ScenarioDefaultsFromSpec) {
     int obs;
   };
   for (const Expect& e : {Expect{"roundabout", 40, 40, 91}, Expect{"intersection", 30, 40, 91},
-                          Expect{"tollgate", 40, 20, 93}, Expect{"bottleneck", 20, 40, 91},
+                          Expect{"tollgate", 40, 20, 156}, Expect{"bottleneck", 20, 40, 96},
                           Expect{"parkinglot", 10, 40, 91}}) {
     auto env = MakeEnv(e.name);
     ASSERT_NE(env, nullptr);

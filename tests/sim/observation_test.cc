@@ -40,26 +40,58 @@ TEST(Observation, NavigationEqualsMetaDrive) {
   // 1O0_0_->1O0_1_ (arm2_ring) and 1O0_1_->1O1_0_ (arm2_ring_link); destinations 1X0_1_
   // (arm3_out, a right turn), 1X2_1_ (arm1_out, left), ->> (arm2_out, U-turn), 1O1_3_.
   const NavCase cases[] = {
-      {"intersection", "arm2_in", 0, 4, "arm3_out",
+      {"intersection",
+       "arm2_in",
+       0,
+       4,
+       "arm3_out",
        {0.96000, 0.51750, 0, 0.5, 0.5, 0.98687, 0.61381, 0.20149, 1.0, 0.83333}},
-      {"intersection", "arm2_in", 1, 4, "arm1_out",
+      {"intersection",
+       "arm2_in",
+       1,
+       4,
+       "arm1_out",
        {0.96000, 0.48250, 0, 0.5, 0.5, 0.97668, 0.34908, 0.25373, 0.0, 0.83333}},
-      {"intersection", "arm2_in", 0, 4, "arm2_out",
+      {"intersection",
+       "arm2_in",
+       0,
+       4,
+       "arm2_out",
        {0.96000, 0.51750, 0, 0.5, 0.5, 0.96000, 0.44750, 0.02612, 0.0, 1.0}},
-      {"intersection", "arm2_in", 0, 4, "arm0_out",
+      {"intersection",
+       "arm2_in",
+       0,
+       4,
+       "arm0_out",
        {0.96000, 0.51750, 0, 0.5, 0.5, 0.99987, 0.51143, 0, 0.5, 0.5}},
-      {"intersection", "arm0_in", 0, 4, "arm1_out",
+      {"intersection",
+       "arm0_in",
+       0,
+       4,
+       "arm1_out",
        {0.99976, 0.51562, 0, 0.5, 0.5, 0.99036, 0.59771, 0.20149, 1.0, 0.83333}},
-      {"roundabout", "arm2_in", 0, 4, "arm0_out",
+      {"roundabout",
+       "arm2_in",
+       0,
+       4,
+       "arm0_out",
        {0.96000, 0.51750, 0, 0.5, 0.5, 0.99323, 0.58198, 0.20149, 1.0, 0.75926}},
-      {"roundabout", "arm2_ring", 0, 10, "arm0_out",
+      {"roundabout",
+       "arm2_ring",
+       0,
+       10,
+       "arm0_out",
        {0.71956, 0.44929, 0.55224, 0.0, 0.68519, 0.84996, 0.26639, 0.46400, 0.0, 0.64815}},
-      {"roundabout", "arm2_ring_link", 1, 10, "arm0_out",
+      {"roundabout",
+       "arm2_ring_link",
+       1,
+       10,
+       "arm0_out",
        {0.63060, 0.45541, 0.46400, 0.0, 0.64815, 0.84790, 0.21036, 0.55224, 0.0, 0.68519}},
   };
   for (const NavCase& c : cases) {
     auto env = MakeEnv(c.scenario, 1, false);
-    const PlacedVehicle p{LaneOf(*env, c.road, c.lane), c.s, 0, 0, 0,
+    const PlacedVehicle p{LaneOf(*env, c.road, c.lane),   c.s, 0, 0, 0,
                           RoadByName(*env, c.destination)};
     const auto o = ObservationOf(*env, p);
     for (int i = 0; i < 10; ++i)
@@ -72,7 +104,7 @@ TEST(Observation, NavigationEqualsMetaDrive) {
 TEST(Observation, EgoStateOnAStraightLane) {
   auto env = MakeEnv("intersection", 1, false);
   // Lane 1 of the first block's arm, 0.5 m right of its centre, turned 10 deg to the right.
-  const PlacedVehicle p{LaneOf(*env, "arm2_in", 1), 20, -0.5, 0, Deg(-10),
+  const PlacedVehicle p{LaneOf(*env, "arm2_in", 1),  20, -0.5, 0, Deg(-10),
                         RoadByName(*env, "arm0_out")};
   const auto o = ObservationOf(*env, p);
   // Distances to the road's left edge (3.5 + 1.75 + 0.5) and right edge (1.75 - 0.5), / 18.

@@ -112,12 +112,23 @@ TEST(Dimensions, TollgateLanesBoothsAndLength) {
     EXPECT_EQ(b.length, 10.0);
     EXPECT_EQ(b.width, 3.5);
   }
+  // MetaDrive's booths (tollgate.py) at x = 112 on lanes 1, 3, 5, 7 of each direction.
+  EXPECT_NEAR(map->booths[0].center.x, 112.0, 1e-9);
+  EXPECT_NEAR(map->booths[0].center.y, -3.5, 1e-9);
+  EXPECT_NEAR(map->booths[4].center.x, 112.0, 1e-9);
+  EXPECT_NEAR(map->booths[4].center.y, 7.0, 1e-9);
   for (const SpawnRoad& s : map->spawn_roads) {
     EXPECT_EQ(net.road(s.road).lanes.size(), 3u);
-    EXPECT_NEAR(net.RoadLength(s.road), 70.0, 1e-9);
+    // The first block's 60 m after its entrance, or the 70 m exit road, to the far end.
     const auto route = net.ShortestRoute(s.road, s.destinations.at(0));
-    EXPECT_NEAR(RouteLength(net, route), 222.0, 1e-6);
+    EXPECT_NEAR(RouteLength(net, route), 212.0, 1e-6);
+    EXPECT_EQ(route.size(), 6u);  // entry, widen, apron, toll, narrow, exit
   }
+  // The taper lanes: MetaDrive's wave of the outermost toll lane, two arcs of r = 21.875.
+  const LaneShape& wave = net.lane(net.road(RoadByName(*map, "widen_wave5a_eb")).lanes[0]).shape;
+  EXPECT_NEAR(wave.radius(), 21.875, 1e-3);
+  EXPECT_NEAR(wave.end().x, 87.5, 1e-6);
+  EXPECT_NEAR(wave.end().y, -15.75, 1e-6);
   EXPECT_EQ(map->rules.speed_reward, 0.0);
 }
 
@@ -127,19 +138,24 @@ TEST(Dimensions, BottleneckNeck) {
   for (const SpawnRoad& s : map->spawn_roads) {
     EXPECT_EQ(net.road(s.road).lanes.size(), 4u);
     const auto route = net.ShortestRoute(s.road, s.destinations.at(0));
-    EXPECT_NEAR(RouteLength(net, route), 180.0, 1e-6);
-    int necks = 0;
+    EXPECT_NEAR(RouteLength(net, route), 170.0, 1e-6);  // from x = 10 (or 180) to 180 (10)
+    int one_lane = 0;
     for (int r : route) {
-      if (net.road(r).lanes.size() != 1 || net.lane(net.road(r).lanes[0]).shape.is_arc()) continue;
-      const Lane& neck = net.lane(net.road(r).lanes[0]);
-      // A 20 m neck whose one lane is 3.5 m wide, next to a broken centre line.
-      EXPECT_NEAR(neck.shape.length(), 20.0, 1e-9);
-      EXPECT_EQ(neck.width, 3.5);
-      EXPECT_EQ(neck.left, LineType::kBrokenYellow);
-      ++necks;
+      if (net.road(r).lanes.size() != 1) continue;
+      // The merge's straight lane, the neck and the split's: 20 m each, with a continuous
+      // yellow centre line (MetaDrive 0.2.5).
+      const Lane& lane = net.lane(net.road(r).lanes[0]);
+      EXPECT_NEAR(lane.shape.length(), 20.0, 1e-9);
+      EXPECT_EQ(lane.left, LineType::kContinuousYellow);
+      ++one_lane;
     }
-    EXPECT_EQ(necks, 1);
+    EXPECT_EQ(one_lane, 3);
   }
+  // Lane 3's wave into the neck: two arcs of r = 12.149 (MetaDrive's Merge block).
+  const LaneShape& wave = net.lane(net.road(RoadByName(*map, "merge_wave3a_eb")).lanes[0]).shape;
+  EXPECT_NEAR(wave.radius(), 12.149, 1e-3);
+  EXPECT_NEAR(wave.end().x, 70.0, 1e-6);
+  EXPECT_NEAR(wave.end().y, -5.25, 1e-6);
 }
 
 TEST(Dimensions, ParkingLotSpaces) {
@@ -156,7 +172,8 @@ TEST(Dimensions, ParkingLotSpaces) {
   }
   EXPECT_EQ(roads.size(), 8u);
   EXPECT_TRUE(map->rules.allow_reverse);
-  EXPECT_FALSE(map->rules.continuous_lines_are_limits);
+  EXPECT_FALSE(map->rules.white_lines_are_limits);
+  EXPECT_TRUE(map->rules.yellow_lines_are_limits);
 }
 
 // Tollgate: a car on the toll block's lane 0 at a constant speed.
@@ -206,7 +223,7 @@ TEST(Tollgate, LeavingBeforeThreeSecondsIsAFailure) {
 }
 
 TEST(Tollgate, ThreeSecondsInsidePasses) {
-  const TollRun run = DriveThroughToll(2.9);  // 9.5 m in about 3.3 s
+  const TollRun run = DriveThroughToll(2.7);  // 9.5 m in about 3.5 s
   EXPECT_EQ(run.event, Event::kNone);
   EXPECT_GE(run.steps_in_toll, 30);
   EXPECT_TRUE(run.flag_satisfied_inside);
@@ -226,28 +243,28 @@ Event DriftLeft(const std::string& scenario, int lane, int destination, double s
   return Event::kNone;
 }
 
-TEST(OutOfRoad, BottleneckCentreLineSolidOnTheRoadBrokenInTheNeck) {
+TEST(OutOfRoad, BottleneckCentreLineIsSolidThroughTheNeck) {
+  // MetaDrive 0.2.5 (cross_yellow_line_done): crossing the centre line ends the agent on
+  // the 4-lane road and in the neck alike.
   auto env = MakeEnv("bottleneck");
   const RoadNetwork& net = env->map().net;
   const SpawnRoad& sr = env->map().spawn_roads[0];
-  const auto route = net.ShortestRoute(sr.road, sr.destinations[0]);
-  int neck = -1;
-  for (int r : route)
-    if (net.road(r).lanes.size() == 1) neck = r;
-  ASSERT_GE(neck, 0);
+  const int neck = RoadByName(env->map(), "neck_eb");
   EXPECT_EQ(DriftLeft("bottleneck", net.road(sr.road).lanes[0], sr.destinations[0], 20, 20),
             Event::kOutOfRoad);
   EXPECT_EQ(DriftLeft("bottleneck", net.road(neck).lanes[0], sr.destinations[0], 2, 12),
-            Event::kNone);
+            Event::kOutOfRoad);
 }
 
-TEST(OutOfRoad, ParkingLotLinesMayBeCrossed) {
+TEST(OutOfRoad, ParkingLotYellowLinesAreLimits) {
+  // MetaDrive's Parking Lot lets cars cross white lines, not yellow ones: drifting left
+  // over the entry road's centre line ends the agent, as it does on the Roundabout.
   auto env = MakeEnv("parkinglot");
   const RoadNetwork& net = env->map().net;
   const int entry = testing::RoadByName(*env, "entry_in");
   const int dest = env->map().spaces[0].road;
-  EXPECT_EQ(DriftLeft("parkinglot", net.road(entry).lanes[0], dest, 3, 12), Event::kNone);
-  // The same drift on the Roundabout's arm crosses a continuous line: out of road.
+  EXPECT_EQ(net.lane(net.road(entry).lanes[0]).left, LineType::kContinuousYellow);
+  EXPECT_EQ(DriftLeft("parkinglot", net.road(entry).lanes[0], dest, 3, 12), Event::kOutOfRoad);
   auto ra = MakeEnv("roundabout");
   EXPECT_EQ(
       DriftLeft("roundabout", ra->map().net.road(testing::RoadByName(*ra, "arm0_in")).lanes[0],
