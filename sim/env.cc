@@ -20,6 +20,7 @@ constexpr double kFirstSlot = 4.0;
 constexpr double kLineWidth = 0.075;    // MetaDrive's lane-line ghost boxes
 constexpr double kLineSegment = 4.0;    // DrivableAreaProperty.LANE_SEGMENT_LENGTH
 constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
+constexpr double kLidarHeight = 1.2;     // Lidar.DEFAULT_HEIGHT
 constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
 constexpr int kNavFeatures = 10;
 constexpr int kEgoFeatures = 9;
@@ -416,7 +417,12 @@ void MultiAgentEnv::RebuildBoxes() {
   box_owner_.clear();
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
     const Vehicle& v = vehicles_[i];
-    boxes_.push_back({v.state.pos, v.state.heading, params_.length / 2, params_.width / 2});
+    // MetaDrive's lidar rays run 1.2 m above the road: a vehicle still falling onto its
+    // wheels after its spawn (chassis bottom above them) is not seen. It keeps its slot.
+    if (fleet_ && !v.dead && fleet_->active(v.slot) && fleet_->Height(v.slot) > kLidarHeight)
+      boxes_.push_back({{1e9, 1e9}, 0, 0, 0});
+    else
+      boxes_.push_back({v.state.pos, v.state.heading, params_.length / 2, params_.width / 2});
     box_owner_.push_back(i);
   }
   for (const StaticBox& b : map_->booths) {
