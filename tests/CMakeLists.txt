@@ -20,6 +20,8 @@ add_executable(driver_test sim/heuristic_driver_test.cc)
 target_link_libraries(driver_test PRIVATE copo_worker GTest::gtest_main)
 gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
 
+add_test(NAME cli_policy_npz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_npz_test.sh
+         $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data/published)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh
          $<TARGET_FILE:copo>)
 
@@ -35,7 +37,9 @@ add_executable(nn_test common/nn_test.cc)
 target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
 
-add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc)
+add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
+  learner/npz_policy_test.cc)
+target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
 

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Policies between copo and the CoPO authors' code: their published .npz drives here, a
+# trained population exports to a file numpy reads in their layout and imports back with
+# the same actions, the transplant table is written, and bad files or options are refused
+# with one line naming the problem.
+set -u
+copo="$1"
+data="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passes=0
+failures=0
+ok() { echo "ok: $1"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $1"; failures=$((failures + 1)); }
+
+# 1. A published population drives the Intersection, its LCF fixed at the given mean.
+"$copo" eval --env intersection --policy-npz "$data/copo_inter.npz" --lcf-mean 0.3682 \
+  --agents 5 --episodes 1 --json > "$work/e.json" 2>&1 \
+  && grep -q '"summary":true' "$work/e.json" && ok "a CoPO-repo population drives here" \
+  || bad "eval --policy-npz: $(tail -2 "$work/e.json")"
+
+# 2. Export a trained population; numpy reads the TensorFlow names of the CoPO files, and
+#    the import drives exactly as the checkpoint does (same seed, same trajectory hash).
+"$copo" train --env intersection --algo copo --agents 4 --batch-steps 256 --episode-steps 60 \
+  --steps 512 --workers 1 --out "$work/t" --no-picture > "$work/t.log" 2>&1 \
+  || bad "training: $(tail -3 "$work/t.log")"
+"$copo" export --checkpoint "$work/t" --npz "$work/p.npz" > "$work/x.log" 2>&1 \
+  && ok "export writes $(basename "$work/p.npz")" || bad "export: $(cat "$work/x.log")"
+/usr/bin/python3 - "$work/p.npz" > "$work/py.log" 2>&1 <<'PY' && ok "numpy reads the export" || bad "numpy: $(cat "$work/py.log")"
+import sys, numpy
+d = numpy.load(sys.argv[1])
+assert d["default/fc_1_1/kernel"].shape == (92, 256), d["default/fc_1_1/kernel"].shape
+assert d["default/fc_out_1/kernel"].shape == (256, 4)
+assert d["default/fc_2_1/kernel"].dtype == numpy.float32
+assert -1 < float(d["copo/lcf_mean"]) < 1 and float(d["copo/lcf_std"]) > 0
+PY
+lcf=$(/usr/bin/python3 -c "import numpy,sys; print(float(numpy.load(sys.argv[1])['copo/lcf_mean']))" "$work/p.npz")
+h1=$("$copo" eval --checkpoint "$work/t" --lcf "$(/usr/bin/python3 -c "print($lcf*90)")" --agents 4 \
+  --episodes 1 --seed 3 --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
+h2=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --episodes 1 --seed 3 \
+  --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
+[ -n "$h1" ] && [ "$h1" = "$h2" ] && ok "the imported export drives exactly as its checkpoint ($h1)" \
+  || bad "round trip: checkpoint $h1, npz $h2"
+
+# 3. The transplant table over a folder of populations.
+mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \
+  && mv "$work/pop/p.npz" "$work/pop/copo_inter_ours.npz"
+"$copo" transplant "$work/pop" --episodes 1 --out "$work/table.md" > "$work/tr.log" 2>&1 \
+  && grep -q "| ippo_inter.npz | intersection | 1 |" "$work/table.md" \
+  && grep -q "| copo_inter_ours.npz | intersection |" "$work/table.md" \
+  && ok "copo transplant writes the table" || bad "transplant: $(cat "$work/tr.log")"
+
+# 4. Bad input: one line, non-zero exit.
+expect_error() {  # expect_error PATTERN ARGS...
+  local pattern="$1"; shift
+  local err rc
+  err=$("$copo" "$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -ne 0 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && printf '%s' "$err" | grep -q -- "$pattern"; then
+    ok "copo $* -> $err"
+  else
+    bad "copo $* (rc $rc): $err"
+  fi
+}
+expect_error "ippo_inter.npz: the policy takes 91 inputs; this scenario's observation needs 96" \
+  eval --env bottleneck --policy-npz "$data/ippo_inter.npz" --episodes 1
+expect_error "apply to CoPO populations only" \
+  eval --env intersection --policy-npz "$data/ippo_inter.npz" --lcf-mean 0.3 --episodes 1
+expect_error "not a .npz (zip) file" \
+  eval --env intersection --policy-npz "$data/LICENSE-CoPO.txt" --episodes 1
+expect_error "give one of --policy, --checkpoint and --policy-npz" \
+  eval --env intersection --policy random --policy-npz "$data/ippo_inter.npz"
+expect_error "no .npz files in" transplant "$work/t"
+echo "$passes passed, $failures failed"
+[ $failures -eq 0 ]
