@@ -20,7 +20,7 @@ constexpr double kFirstSlot = 4.0;
 constexpr double kLineWidth = 0.075;    // MetaDrive's lane-line ghost boxes
 constexpr double kLineSegment = 4.0;    // DrivableAreaProperty.LANE_SEGMENT_LENGTH
 constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
-constexpr double kLidarHeight = 1.2;     // Lidar.DEFAULT_HEIGHT
+constexpr double kLidarHeight = 1.2;    // Lidar.DEFAULT_HEIGHT
 constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
 constexpr int kNavFeatures = 10;
 constexpr int kEgoFeatures = 9;
@@ -559,14 +559,34 @@ void MultiAgentEnv::ReleaseVehicle(int vi) {
 }
 
 const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
-  const auto t_start = Clock::now();
-  const ScenarioRules& rules = map_->rules;
-  const size_t n = active_ids_.size();
   batch_.Clear();
   if (done_) return batch_;
+  // The phases of MetaDrive's MultiAgentMetaDrive.step, in its order: the action and
+  // physics (before_step, 5 substeps), scoring (done_function, reward_function), the final
+  // observations, the ended agents (_after_vehicle_done), respawn, the next agent list.
+  const auto t_start = Clock::now();
+  TakeActions(actions);
+  RunPhysics();
+  const auto t_physics = Clock::now();
+  ++step_;
+  ScoreAgents();
+  const auto t_events = Clock::now();
+  ObserveActed();
+  const auto t_obs = Clock::now();
+  RemoveEnded();
+  const bool spawned = Respawn();
+  NextAgents(spawned);
+  if (timing_enabled_) {
+    const auto t_end = Clock::now();
+    timing_.physics_s += Seconds(t_start, t_physics);
+    timing_.observation_s += Seconds(t_events, t_obs);
+    timing_.other_s += Seconds(t_physics, t_events) + Seconds(t_obs, t_end);
+  }
+  return batch_;
+}
 
-  // Physics: hold the action for 5 substeps; contacts are checked after each (SPEC 1.1).
-  for (size_t a = 0; a < n; ++a) {
+void MultiAgentEnv::TakeActions(std::span<const float> actions) {
+  for (size_t a = 0; a < active_ids_.size(); ++a) {
     Vehicle& v = vehicles_[active_index_[a]];
     v.prev_pos = v.state.pos;
     v.prev_heading = v.state.heading;
@@ -576,6 +596,15 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     v.last_action[1] = std::clamp(actions[2 * a + 1], -1.0f, 1.0f);
     v.hit_vehicle = v.hit_booth = v.hit_line = v.hit_curb = false;
   }
+  // The raycast vehicles take the action once per env step (BaseVehicle._set_action).
+  if (fleet_)
+    for (size_t a = 0; a < active_ids_.size(); ++a) {
+      const Vehicle& v = vehicles_[active_index_[a]];
+      fleet_->SetControls(v.slot, v.last_action[0], v.last_action[1], map_->rules.allow_reverse);
+    }
+}
+
+void MultiAgentEnv::RunPhysics() {
   auto touched = [](const Vehicle& v) {
     return v.hit_vehicle || v.hit_booth || v.hit_line || v.hit_curb;
   };
@@ -583,12 +612,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   vehicle_of_slot_.assign(num_agents_, -1);
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i)
     vehicle_of_slot_[vehicles_[i].slot] = i;
-  // The raycast vehicles take the action once per env step (BaseVehicle._set_action).
-  if (fleet_)
-    for (size_t a = 0; a < n; ++a) {
-      const Vehicle& v = vehicles_[active_index_[a]];
-      fleet_->SetControls(v.slot, v.last_action[0], v.last_action[1], rules.allow_reverse);
-    }
+  const size_t n = active_ids_.size();
   for (int sub = 0; sub < kSubsteps; ++sub) {
     if (fleet_) fleet_->Step(kSubstepDt);
     for (size_t a = 0; a < n; ++a) {
@@ -597,8 +621,8 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
       if (fleet_)
         v.state = fleet_->State(v.slot);
       else
-        StepVehicle(params_, rules.allow_reverse, v.last_action[0], v.last_action[1], kSubstepDt,
-                    &v.state);
+        StepVehicle(params_, map_->rules.allow_reverse, v.last_action[0], v.last_action[1],
+                    kSubstepDt, &v.state);
       collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
     }
     collision_->Detect(&contacts_);
@@ -638,10 +662,13 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     v.state.speed = 0;
     if (fleet_) fleet_->Remove(v.slot);  // frozen where it touched
   }
-  const auto t_physics = Clock::now();
+}
 
-  // Per-agent events and rewards (SPEC 1.4, 1.7).
-  ++step_;
+void MultiAgentEnv::ScoreAgents() {
+  // Per-agent events and rewards (SPEC 1.4, 1.7; metadrive_env.py done_function and
+  // reward_function, with the MARL envs' overrides).
+  const ScenarioRules& rules = map_->rules;
+  const size_t n = active_ids_.size();
   const bool hard_cap = step_ >= config_.max_episode_steps();
   batch_.ids.resize(n);
   batch_.reward.resize(n);
@@ -671,9 +698,6 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     const bool off_surface = rules.off_surface_is_limit && !net.OnSurface(v.state.pos);
     const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
-    // The toll stay-time rule ends the agent as out of road with its ordinary reward.
-    const bool out_of_road_penalised =
-        v.hit_line || v.hit_curb || off_surface || rules.toll_left_early_penalised;
     Event e = Event::kNone;
     if (v.hit_vehicle)
       e = Event::kCrashVehicle;
@@ -686,10 +710,16 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     else if (v.steps >= config_.horizon() || hard_cap)
       e = Event::kHorizon;
 
+    // The -10 replaces the step reward for crashes with vehicles and for lines, sidewalks
+    // and the surface; MetaDrive gives none for a toll booth (crash_building) or for
+    // leaving the toll block too early, which keep the ordinary reward.
+    const bool penalised = e == Event::kCrashVehicle ||
+                           (e == Event::kOutOfRoad && (v.hit_line || v.hit_curb || off_surface ||
+                                                       rules.toll_left_early_penalised));
     double r;
     if (e == Event::kSuccess) {
       r = 10.0;
-    } else if (IsFailure(e) && (out_of_road_penalised || e != Event::kOutOfRoad)) {
+    } else if (penalised) {
       r = -10.0;
     } else {
       double drive = progress;
@@ -703,19 +733,22 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     batch_.truncated[a] = e == Event::kHorizon;
     batch_.info[a] = {v.state.pos, v.state.heading, v.state.speed, e, v.steps};
   }
-  const auto t_events = Clock::now();
+}
 
+void MultiAgentEnv::ObserveActed() {
   // Final observations of the agents that acted, with every vehicle still in place.
   RebuildBoxes();
+  const size_t n = active_ids_.size();
   batch_.obs.resize(n * obs_dim_);
   for (size_t a = 0; a < n; ++a) Observe(active_index_[a], &batch_.obs[a * obs_dim_]);
-  const auto t_obs = Clock::now();
+}
 
+void MultiAgentEnv::RemoveEnded() {
   // Ended agents: successes leave at once, the others stay as obstacles.
   for (Vehicle& v : vehicles_) {
     if (v.dead && --v.dead_steps_left < 0) v.dead_steps_left = 0;
   }
-  for (size_t a = 0; a < n; ++a) {
+  for (size_t a = 0; a < active_ids_.size(); ++a) {
     Vehicle& v = vehicles_[active_index_[a]];
     if (v.event == Event::kNone) continue;
     for (int* sp : {&v.space, &v.spawn_space})
@@ -738,30 +771,36 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     else
       keep.push_back(i);
   }
-  // Next agent list: the live vehicles that remain, in their order.
+  // The vehicles that remain, in their order.
   std::vector<Vehicle> remaining;
   remaining.reserve(keep.size());
   for (int i : keep) remaining.push_back(std::move(vehicles_[i]));
   vehicles_ = std::move(remaining);
+}
 
-  // Respawn: at most one per step, at a free first slot (SPEC 1.5).
-  int spawned = 0;
-  if (config_.respawn() && step_ < config_.respawn_until_step() && !hard_cap &&
-      static_cast<int>(vehicles_.size()) < num_agents_) {
-    std::vector<int> order = first_slots_;
-    for (size_t i = 0; i < order.size(); ++i) {
-      const size_t j = i + rng_.Below(order.size() - i);
-      std::swap(order[i], order[j]);
-      if (SlotFree(slots_[order[i]]) &&
-          SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
-        spawned = 1;
-        shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation
-        break;
-      }
+bool MultiAgentEnv::Respawn() {
+  // At most one per step, at a free first slot (SPEC 1.5; get_available_respawn_places
+  // marks every free place used for the step).
+  const bool hard_cap = step_ >= config_.max_episode_steps();
+  if (!config_.respawn() || step_ >= config_.respawn_until_step() || hard_cap ||
+      static_cast<int>(vehicles_.size()) >= num_agents_)
+    return false;
+  std::vector<int> order = first_slots_;
+  for (size_t i = 0; i < order.size(); ++i) {
+    const size_t j = i + rng_.Below(order.size() - i);
+    std::swap(order[i], order[j]);
+    if (SlotFree(slots_[order[i]]) &&
+        SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
+      shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation
+      return true;
     }
   }
+  return false;
+}
 
+void MultiAgentEnv::NextAgents(bool spawned) {
   // The agent list for the next step; continuing agents reuse their final observation.
+  const size_t n = batch_.ids.size();
   std::vector<float> next_obs;
   std::vector<AgentId> next_ids;
   std::vector<int> next_index;
@@ -778,7 +817,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
     } else {
       if (spawned) {
         RebuildBoxes();
-        spawned = 0;
+        spawned = false;
       }
       next_obs.resize(next_obs.size() + obs_dim_);
       Observe(i, &next_obs[next_obs.size() - obs_dim_]);
@@ -787,16 +826,10 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   active_ids_ = std::move(next_ids);
   active_index_ = std::move(next_index);
   active_obs_ = std::move(next_obs);
+  // With respawning on, an empty road before the respawn deadline waits for new agents.
+  const bool hard_cap = step_ >= config_.max_episode_steps();
   done_ = hard_cap ||
           (active_ids_.empty() && (step_ >= config_.respawn_until_step() || !config_.respawn()));
-  // With respawning on, an empty road before the respawn deadline waits for new agents.
-  if (timing_enabled_) {
-    const auto t_end = Clock::now();
-    timing_.physics_s += Seconds(t_start, t_physics);
-    timing_.observation_s += Seconds(t_events, t_obs);
-    timing_.other_s += Seconds(t_physics, t_events) + Seconds(t_obs, t_end);
-  }
-  return batch_;
 }
 
 const Vehicle* MultiAgentEnv::FindVehicle(AgentId id) const {

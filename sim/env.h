@@ -156,6 +156,14 @@ class MultiAgentEnv {
   // Moves the vehicle's reference lane along its route; returns the progress along the
   // route since the start of the step, metres (SPEC 1.7).
   double UpdateReference(Vehicle* v);
+  // The phases of Step, in order.
+  void TakeActions(std::span<const float> actions);
+  void RunPhysics();
+  void ScoreAgents();
+  void ObserveActed();
+  void RemoveEnded();
+  bool Respawn();
+  void NextAgents(bool spawned);
   void ComputeObservation(int vehicle_index, float* out) const;
   // ComputeObservation after the Tollgate's per-observation count (MetaDrive counts calls).
   void Observe(int vehicle_index, float* out);

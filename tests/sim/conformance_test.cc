@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <vector>
 
@@ -77,6 +78,30 @@ TEST_P(EveryScenario, SameSeedSameTrajectoryOtherSeedAnother) {
   const uint64_t c = RunRandom(GetParam(), 4, 200);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+// A behaviour change of the simulator shows here as a deliberate update of these values
+// (print them with --gtest_also_run_disabled_tests: PrintGoldenHashes).
+struct Golden {
+  const char* scenario;
+  uint64_t hash;
+};
+constexpr Golden kGolden[] = {
+    {"bottleneck", 0x5fc15feaf467b479ULL}, {"intersection", 0x715f2a80f492a4eeULL},
+    {"parkinglot", 0x2759a1d46bf081e6ULL}, {"roundabout", 0x72a898b7822a67f6ULL},
+    {"tollgate", 0xb5535a1a2d24817dULL},
+};
+
+TEST(Golden, TrajectoryHashPerScenario) {
+  for (const Golden& g : kGolden)
+    EXPECT_EQ(RunRandom(g.scenario, 5, 300), g.hash)
+        << g.scenario << ": the trajectory changed; if on purpose, update kGolden";
+}
+
+TEST(Golden, DISABLED_PrintGoldenHashes) {
+  for (const Golden& g : kGolden)
+    std::printf("    {\"%s\", 0x%016llxULL},\n", g.scenario,
+                static_cast<unsigned long long>(RunRandom(g.scenario, 5, 300)));
 }
 
 INSTANTIATE_TEST_SUITE_P(Sim, EveryScenario, ::testing::ValuesIn(ScenarioNames()),
