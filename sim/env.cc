@@ -73,7 +73,7 @@ void StepBatch::Clear() {
 MultiAgentEnv::~MultiAgentEnv() = default;
 
 StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvConfig& config) {
-  std::unique_ptr<ScenarioMap> map = BuildScenario(config.scenario());
+  std::shared_ptr<const ScenarioMap> map = SharedScenario(config.scenario());
   if (!map)
     return Status::Invalid("unknown scenario '" + config.scenario() +
                            "'; valid: " + JoinNames(ScenarioNames()));

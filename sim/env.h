@@ -175,7 +175,7 @@ class MultiAgentEnv {
   int RouteId(int spawn_road_index, int destination_road);
 
   proto::EnvConfig config_;
-  std::unique_ptr<ScenarioMap> map_;
+  std::shared_ptr<const ScenarioMap> map_;  // shared by every env of the process
   VehicleParams params_;
   std::unique_ptr<class CollisionWorld> collision_;
   std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model

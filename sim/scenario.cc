@@ -1,6 +1,7 @@
 #include "sim/scenario.h"
 
 #include <map>
+#include <mutex>
 
 namespace copo::sim {
 namespace {
@@ -31,6 +32,19 @@ std::vector<std::string> ScenarioNames() {
   std::vector<std::string> names;
   for (const auto& [name, builder] : Registry()) names.push_back(name);
   return names;
+}
+
+std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name) {
+  // Built once per process and never changed after: every env of a worker reads the
+  // same roads, lanes and grids.
+  static std::mutex mu;
+  static auto* cache = new std::map<std::string, std::shared_ptr<const ScenarioMap>>();
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache->find(name);
+  if (it != cache->end()) return it->second;
+  std::shared_ptr<const ScenarioMap> map = BuildScenario(name);
+  if (map) (*cache)[name] = map;
+  return map;
 }
 
 std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name) {

@@ -94,6 +94,9 @@ void RegisterScenario(const std::string& name, ScenarioBuilder builder);
 std::vector<std::string> ScenarioNames();
 // Builds the named scenario; nullptr for an unknown name.
 std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name);
+// The named scenario's map, built once per process and shared, immutable, by every env;
+// nullptr for an unknown name.
+std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name);
 
 // Builders of the paper's five scenarios (SPEC 1.4).
 std::unique_ptr<ScenarioMap> BuildRoundabout();

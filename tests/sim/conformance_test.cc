@@ -72,6 +72,14 @@ TEST_P(EveryScenario, RandomActionsKeepTheContract) {
   RunRandom(GetParam(), 11, 400, /*horizon=*/60, /*check=*/true);
 }
 
+TEST_P(EveryScenario, EnvsOfAProcessShareOneImmutableMap) {
+  proto::EnvConfig c;
+  c.set_scenario(GetParam());
+  auto a = MultiAgentEnv::Create(c), b = MultiAgentEnv::Create(c);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(&a.value()->map(), &b.value()->map());
+}
+
 TEST_P(EveryScenario, SameSeedSameTrajectoryOtherSeedAnother) {
   const uint64_t a = RunRandom(GetParam(), 3, 200);
   const uint64_t b = RunRandom(GetParam(), 3, 200);
