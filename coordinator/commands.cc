@@ -7,11 +7,11 @@
 
 #include "common/strings.h"
 #include "learner/server.h"
-#include "render/episode_log.h"
 #include "render/render.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
 #include "sim/env.h"
+#include "sim/episode_log.h"
 
 namespace copo::coordinator {
 namespace {
@@ -128,7 +128,7 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     is_heuristic = [f = opt.heuristic_fraction](sim::AgentId id) {
       return worker::MixedPolicy::IsHeuristic(id, f);
     };
-  render::EpisodeRecorder recorder;
+  sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
   hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
   hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };
@@ -168,12 +168,12 @@ Status RunRender(const RenderCommandOptions& opt) {
   auto setup = MakeSetup(opt.scenario, opt.agents, opt, opt.cross_scenario, opt.max_steps);
   if (!setup.ok()) return setup.status();
   sim::MultiAgentEnv& env = *setup->env;
-  render::EpisodeRecorder recorder;
+  sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
   hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
   hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };
   const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed, hooks);
-  render::EpisodeLog log = recorder.Take();
+  sim::EpisodeLog log = recorder.Take();
   render::RenderOptions ro;
   ro.seed = opt.seed;
   ro.note = opt.policy.empty() ? PopulationName(opt) : "policy " + opt.policy;

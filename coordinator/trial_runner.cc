@@ -15,11 +15,11 @@
 #include "coordinator/process.h"
 #include "learner/algorithm.h"
 #include "learner/server.h"
-#include "render/episode_log.h"
 #include "render/render.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
 #include "sim/env.h"
+#include "sim/episode_log.h"
 
 namespace copo::coordinator {
 namespace {
@@ -69,7 +69,7 @@ Status DrawFinalEpisode(const proto::TrialConfig& trial, const std::string& png)
   if (!env.ok()) return env.status();
   auto policy = worker::LearnedPolicy::FromCheckpoint(ckpt.value(), *env.value());
   if (!policy.ok()) return policy.status();
-  render::EpisodeRecorder recorder;
+  sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
   hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
   hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };

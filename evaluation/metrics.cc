@@ -36,9 +36,9 @@ std::string JsonString(const std::string& s) {
 
 }  // namespace
 
-EpisodeCounts CountLog(const render::EpisodeLog& log,
+EpisodeCounts CountLog(const sim::EpisodeLog& log,
                        const std::function<bool(sim::AgentId)>& is_heuristic) {
-  const render::EpisodeSummary sum = render::Summarize(log);
+  const sim::EpisodeSummary sum = sim::Summarize(log);
   EpisodeCounts c;
   c.length = log.num_steps;
   c.agents = sum.agents;
@@ -52,7 +52,7 @@ EpisodeCounts CountLog(const render::EpisodeLog& log,
   c.learned_successes = c.successes;
   if (is_heuristic) {
     c.learned_agents = c.learned_successes = 0;
-    for (const render::AgentTrack& t : render::BuildTracks(log)) {
+    for (const sim::AgentTrack& t : sim::BuildTracks(log)) {
       if (is_heuristic(t.id)) continue;
       ++c.learned_agents;
       c.learned_successes += t.end == sim::Event::kSuccess;

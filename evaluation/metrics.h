@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "common/status.h"
-#include "render/episode_log.h"
+#include "sim/episode_log.h"
 
 namespace copo::evaluation {
 
@@ -29,7 +29,7 @@ struct EpisodeCounts {
 
 // Counts every agent of a log by the event of its last row. `is_heuristic`, if given, names
 // the agents the heuristic driver drove; the others count as learned.
-EpisodeCounts CountLog(const render::EpisodeLog& log,
+EpisodeCounts CountLog(const sim::EpisodeLog& log,
                        const std::function<bool(sim::AgentId)>& is_heuristic = {});
 
 struct EpisodeScore {

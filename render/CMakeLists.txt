@@ -1,6 +1,5 @@
 # Top-down pictures and videos of recorded episodes (Cairo; videos through ffmpeg).
 add_library(copo_render STATIC
-  episode_log.cc
   render.cc
 )
 

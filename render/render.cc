@@ -415,7 +415,7 @@ std::string Format(const char* fmt, auto... args) {
   return buf;
 }
 
-std::string Counts(const EpisodeSummary& s) {
+std::string Counts(const sim::EpisodeSummary& s) {
   std::string out = Format("success %d · crash %d · out of road %d", s.success,
                            s.crash_vehicle + s.crash_object, s.out_of_road);
   if (s.crash_object > 0) out += Format(" (booth %d)", s.crash_object);
@@ -457,7 +457,7 @@ void Caption(cairo_t* cr, const View& view, const std::string& title, const std:
   }
 }
 
-std::string Title(const EpisodeLog& log, const sim::ScenarioMap& map, const RenderOptions& opt,
+std::string Title(const sim::EpisodeLog& log, const sim::ScenarioMap& map, const RenderOptions& opt,
                   const std::string& middle) {
   std::string t = (log.scenario.empty() ? map.name : log.scenario) +
                   Format(" · seed %llu", static_cast<unsigned long long>(opt.seed));
@@ -474,13 +474,13 @@ Status WritePng(cairo_surface_t* surface, const std::string& path) {
   return Status::Ok();
 }
 
-Status CheckLog(const EpisodeLog& log) {
+Status CheckLog(const sim::EpisodeLog& log) {
   if (log.rows.empty()) return Status::Invalid("the episode log is empty (was Begin called?)");
   return Status::Ok();
 }
 
 // The last row of `t` at or before `step`, or nullptr.
-const LogRow* RowAt(const EpisodeLog& log, const AgentTrack& t, int step) {
+const sim::LogRow* RowAt(const sim::EpisodeLog& log, const sim::AgentTrack& t, int step) {
   auto it = std::upper_bound(t.rows.begin(), t.rows.end(), step,
                              [&](int s, int row) { return s < log.rows[row].step; });
   return it == t.rows.begin() ? nullptr : &log.rows[*(it - 1)];
@@ -489,20 +489,20 @@ const LogRow* RowAt(const EpisodeLog& log, const AgentTrack& t, int step) {
 // Draws the vehicles present at the end of `step`, their tails, and recent success dots.
 class FrameDrawer {
  public:
-  FrameDrawer(const EpisodeLog& log, const sim::VehicleParams& params, const View& view,
+  FrameDrawer(const sim::EpisodeLog& log, const sim::VehicleParams& params, const View& view,
               const RenderOptions& opt)
-      : log_(log), params_(params), view_(view), opt_(opt), tracks_(BuildTracks(log)) {}
+      : log_(log), params_(params), view_(view), opt_(opt), tracks_(sim::BuildTracks(log)) {}
 
   void Draw(cairo_t* cr, int step) const {
     view_.Apply(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     // tails below every box
-    for (const AgentTrack& t : tracks_) {
+    for (const sim::AgentTrack& t : tracks_) {
       if (step < t.first_step || step > t.last_step || opt_.trail_steps <= 0) continue;
       cairo_new_path(cr);
       for (int r : t.rows) {
-        const LogRow& row = log_.rows[r];
+        const sim::LogRow& row = log_.rows[r];
         if (row.step < step - opt_.trail_steps || row.step > step) continue;
         cairo_line_to(cr, row.x, row.y);
       }
@@ -512,19 +512,19 @@ class FrameDrawer {
     }
     // dead vehicles first, so live ones pass over them
     for (int pass = 0; pass < 2; ++pass) {
-      for (const AgentTrack& t : tracks_) {
+      for (const sim::AgentTrack& t : tracks_) {
         bool dead = false;
-        const LogRow* row = Present(t, step, &dead);
+        const sim::LogRow* row = Present(t, step, &dead);
         if (row == nullptr || dead != (pass == 0)) continue;
         Car(cr, *row, dead ? kDead : AgentColour(t.id));
       }
     }
     cairo_identity_matrix(cr);
-    for (const AgentTrack& t : tracks_) {
+    for (const sim::AgentTrack& t : tracks_) {
       if (t.end != sim::Event::kSuccess || step < t.last_step ||
           step >= t.last_step + kSuccessMarkSteps)
         continue;
-      const LogRow& row = log_.rows[t.rows.back()];
+      const sim::LogRow& row = log_.rows[t.rows.back()];
       const double fade = 1.0 - static_cast<double>(step - t.last_step) / kSuccessMarkSteps;
       Dot(cr, view_.ToPixels({row.x, row.y}), kSuccess, fade);
     }
@@ -532,9 +532,9 @@ class FrameDrawer {
 
   // Vehicles on the road and counts of ended agents at the end of `step`.
   std::string Counts(int step) const {
-    EpisodeSummary s;
+    sim::EpisodeSummary s;
     int present = 0;
-    for (const AgentTrack& t : tracks_) {
+    for (const sim::AgentTrack& t : tracks_) {
       bool dead = false;
       if (Present(t, step, &dead) != nullptr) ++present;
       if (t.first_step > step) continue;
@@ -551,7 +551,7 @@ class FrameDrawer {
 
   // The row to draw for `t` at `step`: live while it drives (and at the step it ended),
   // dead for dead_steps after a failure; nullptr when it is not on the road.
-  const LogRow* Present(const AgentTrack& t, int step, bool* dead) const {
+  const sim::LogRow* Present(const sim::AgentTrack& t, int step, bool* dead) const {
     if (step < t.first_step) return nullptr;
     if (step <= t.last_step) {
       *dead = step == t.last_step && sim::IsFailure(t.end);
@@ -564,10 +564,10 @@ class FrameDrawer {
     return nullptr;
   }
 
-  const std::vector<AgentTrack>& tracks() const { return tracks_; }
+  const std::vector<sim::AgentTrack>& tracks() const { return tracks_; }
 
   // A car body with a darker windscreen, which shows the heading.
-  void Car(cairo_t* cr, const LogRow& row, Rgb colour, bool outline = true) const {
+  void Car(cairo_t* cr, const sim::LogRow& row, Rgb colour, bool outline = true) const {
     const double L = params_.length, W = params_.width;
     BoxPath(cr, {row.x, row.y}, row.heading, L, W);
     SetColour(cr, colour);
@@ -583,11 +583,11 @@ class FrameDrawer {
   }
 
  private:
-  const EpisodeLog& log_;
+  const sim::EpisodeLog& log_;
   const sim::VehicleParams& params_;
   const View& view_;
   const RenderOptions& opt_;
-  std::vector<AgentTrack> tracks_;
+  std::vector<sim::AgentTrack> tracks_;
 };
 
 // Finds an executable: a name with a slash is taken as is, otherwise looked up on PATH.
@@ -617,20 +617,20 @@ std::string ShellQuote(const std::string& s) {
 }  // namespace
 
 Status RenderTrajectories(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                          const EpisodeLog& log, const RenderOptions& opt,
+                          const sim::EpisodeLog& log, const RenderOptions& opt,
                           const std::string& png_path) {
   if (Status st = CheckLog(log); !st.ok()) return st;
   const View view = FitView(map, opt);
   SurfacePtr background = DrawBackground(map, view);
   Canvas canvas = StartCanvas(background.get(), view);
   cairo_t* cr = canvas.cr();
-  const std::vector<AgentTrack> tracks = BuildTracks(log);
+  const std::vector<sim::AgentTrack> tracks = sim::BuildTracks(log);
 
   view.Apply(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   cairo_set_line_width(cr, view.Metres(2.0));
-  for (const AgentTrack& t : tracks) {
+  for (const sim::AgentTrack& t : tracks) {
     cairo_new_path(cr);
     for (int r : t.rows) cairo_line_to(cr, log.rows[r].x, log.rows[r].y);
     SetColour(cr, AgentColour(t.id), 0.9);
@@ -638,16 +638,16 @@ Status RenderTrajectories(const sim::ScenarioMap& map, const sim::VehicleParams&
   }
   // markers above every path: spawns, then ends
   cairo_identity_matrix(cr);
-  for (const AgentTrack& t : tracks) {
-    const LogRow& first = log.rows[t.rows.front()];
+  for (const sim::AgentTrack& t : tracks) {
+    const sim::LogRow& first = log.rows[t.rows.front()];
     Ring(cr, view.ToPixels({first.x, first.y}), AgentColour(t.id));
   }
-  for (const AgentTrack& t : tracks) {
-    const LogRow& last = log.rows[t.rows.back()];
+  for (const sim::AgentTrack& t : tracks) {
+    const sim::LogRow& last = log.rows[t.rows.back()];
     EndMarker(cr, view.ToPixels({last.x, last.y}), t.end);
   }
 
-  const EpisodeSummary sum = Summarize(log);
+  const sim::EpisodeSummary sum = sim::Summarize(log);
   const std::string middle = Format("%d agents · %d steps · success rate %.1f %%", sum.agents,
                                     log.num_steps, 100.0 * sum.SuccessRate());
   Caption(cr, view, Title(log, map, opt, middle), Counts(sum), /*legend=*/true);
@@ -655,7 +655,7 @@ Status RenderTrajectories(const sim::ScenarioMap& map, const sim::VehicleParams&
 }
 
 // The log is usable and `step` lies inside it.
-static Status CheckStep(const EpisodeLog& log, int step) {
+static Status CheckStep(const sim::EpisodeLog& log, int step) {
   if (Status st = CheckLog(log); !st.ok()) return st;
   if (step < 0 || step > log.num_steps)
     return Status::Invalid(Format("step %d outside the episode's 0..%d", step, log.num_steps));
@@ -663,7 +663,7 @@ static Status CheckStep(const EpisodeLog& log, int step) {
 }
 
 Status RenderFrame(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                   const EpisodeLog& log, int step, const RenderOptions& opt,
+                   const sim::EpisodeLog& log, int step, const RenderOptions& opt,
                    const std::string& png_path) {
   if (Status st = CheckStep(log, step); !st.ok()) return st;
   const View view = FitView(map, opt);
@@ -672,13 +672,14 @@ Status RenderFrame(const sim::ScenarioMap& map, const sim::VehicleParams& params
   const FrameDrawer drawer(log, params, view, opt);
   drawer.Draw(canvas.cr(), step);
   Caption(canvas.cr(), view,
-          Title(log, map, opt, Format("step %d · %.1f s", step, step * kStepSeconds)),
+          Title(log, map, opt, Format("step %d · %.1f s", step, step * sim::kStepSeconds)),
           drawer.Counts(step), /*legend=*/false);
   return WritePng(canvas.surface.get(), png_path);
 }
 
 Status RenderVideo(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                   const EpisodeLog& log, const RenderOptions& opt, const std::string& mp4_path) {
+                   const sim::EpisodeLog& log, const RenderOptions& opt,
+                   const std::string& mp4_path) {
   if (Status st = CheckLog(log); !st.ok()) return st;
   if (opt.fps <= 0 || opt.video_stride <= 0)
     return Status::Invalid("RenderVideo needs fps > 0 and video_stride > 0");
@@ -722,7 +723,8 @@ Status RenderVideo(const sim::ScenarioMap& map, const sim::VehicleParams& params
     cairo_set_source_surface(cr, background.get(), 0, 0);
     cairo_paint(cr);
     drawer.Draw(cr, step);
-    Caption(cr, view, Title(log, map, opt, Format("step %d · %.1f s", step, step * kStepSeconds)),
+    Caption(cr, view,
+            Title(log, map, opt, Format("step %d · %.1f s", step, step * sim::kStepSeconds)),
             drawer.Counts(step), /*legend=*/false);
     cairo_surface_flush(canvas.surface.get());
     const unsigned char* data = cairo_image_surface_get_data(canvas.surface.get());
@@ -750,7 +752,7 @@ Status RenderVideo(const sim::ScenarioMap& map, const sim::VehicleParams& params
 }
 
 Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                      const EpisodeLog& log, int step, const RenderOptions& opt,
+                      const sim::EpisodeLog& log, int step, const RenderOptions& opt,
                       const std::string& png_path) {
   if (Status st = CheckStep(log, step); !st.ok()) return st;
   const View view = FitView(map, opt);
@@ -762,9 +764,9 @@ Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& par
 
   view.Apply(cr);
   // vehicles left as obstacles at `step`, under the moving ones
-  for (const AgentTrack& t : drawer.tracks()) {
+  for (const sim::AgentTrack& t : drawer.tracks()) {
     bool dead = false;
-    const LogRow* row = drawer.Present(t, step, &dead);
+    const sim::LogRow* row = drawer.Present(t, step, &dead);
     if (row != nullptr && dead) drawer.Car(cr, *row, kDead);
   }
   // time runs light to dark, every snapshot_stride-th step; later boxes cover earlier ones
@@ -772,7 +774,7 @@ Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& par
   for (int k = step - w; k <= step + w; k += stride) {
     if (k < 0 || k > log.num_steps || k == step) continue;
     const double f = static_cast<double>(k - (step - w)) / (2 * w);
-    for (const AgentTrack& t : drawer.tracks()) {
+    for (const sim::AgentTrack& t : drawer.tracks()) {
       if (k < t.first_step || k > t.last_step) continue;
       const Rgb c = AgentColour(t.id);
       const Rgb shade =
@@ -781,14 +783,14 @@ Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& par
     }
   }
   // the chosen step on top, in the agents' own colours
-  for (const AgentTrack& t : drawer.tracks()) {
+  for (const sim::AgentTrack& t : drawer.tracks()) {
     if (step < t.first_step || step > t.last_step) continue;
     drawer.Car(cr, *RowAt(log, t, step), AgentColour(t.id));
   }
   Caption(cr, view,
           Title(log, map, opt,
                 Format("step %d · %.1f s · ±%d steps every %d, light to dark", step,
-                       step * kStepSeconds, w, stride)),
+                       step * sim::kStepSeconds, w, stride)),
           drawer.Counts(step), /*legend=*/false);
   return WritePng(canvas.surface.get(), png_path);
 }

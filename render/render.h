@@ -1,6 +1,6 @@
 // Top-down pictures and videos of a recorded episode, drawn with Cairo: the scenario's roads
 // (surfaces, lane lines, curbs, toll booths, parking spaces) under the vehicles of an
-// EpisodeLog. Rendering depends on sim/ and never the reverse (STYLE: sim/ stays headless).
+// sim::EpisodeLog. Rendering depends on sim/ and never the reverse (STYLE: sim/ stays headless).
 //
 // Every picture fits the map into RenderOptions::long_side_px pixels on its longer side,
 // x to the right and y up, below a caption band naming the scenario, seed and outcome.
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/status.h"
-#include "render/episode_log.h"
+#include "sim/episode_log.h"
 #include "sim/scenario.h"
 #include "sim/vehicle.h"
 
@@ -33,27 +33,28 @@ struct RenderOptions {
 // a ring where it spawned, a green dot where it succeeded, a cross where it crashed (red)
 // or left the road (orange). Writes a PNG.
 Status RenderTrajectories(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                          const EpisodeLog& log, const RenderOptions& opt,
+                          const sim::EpisodeLog& log, const RenderOptions& opt,
                           const std::string& png_path);
 
 // The vehicles present at the end of env step `step` as oriented boxes in their agents'
 // colours (crashed ones grey, for as long as they stay on the road), with short tails.
 // REQUIRES: 0 <= step <= log.num_steps (else Status::Invalid).
 Status RenderFrame(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                   const EpisodeLog& log, int step, const RenderOptions& opt,
+                   const sim::EpisodeLog& log, int step, const RenderOptions& opt,
                    const std::string& png_path);
 
 // Every video_stride-th step as a frame, encoded to H.264 by piping raw frames into ffmpeg.
 // Fails with a clear message when ffmpeg is missing or exits with an error.
 Status RenderVideo(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                   const EpisodeLog& log, const RenderOptions& opt, const std::string& mp4_path);
+                   const sim::EpisodeLog& log, const RenderOptions& opt,
+                   const std::string& mp4_path);
 
 // The paper's snapshot view: every vehicle's positions over the snapshot_window steps
 // before and after `step`, light (past) to dark (future), with the vehicles at `step` drawn
 // on top in their own colours.
 // REQUIRES: 0 <= step <= log.num_steps (else Status::Invalid).
 Status RenderSnapshot(const sim::ScenarioMap& map, const sim::VehicleParams& params,
-                      const EpisodeLog& log, int step, const RenderOptions& opt,
+                      const sim::EpisodeLog& log, int step, const RenderOptions& opt,
                       const std::string& png_path);
 
 }  // namespace copo::render

@@ -9,6 +9,7 @@ add_library(copo_sim STATIC
   collision.cc
   lidar.cc
   env.cc
+  episode_log.cc
   heuristic_driver.cc
   ${COPO_SCENARIO_SRCS}
 )

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "render/episode_log.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
+#include "sim/episode_log.h"
 
 namespace copo::evaluation {
 namespace {
@@ -18,23 +18,22 @@ namespace {
 using sim::Event;
 
 // An agent that appears at `from` and drives until `to`, where it ends with `end`.
-void AddAgent(render::EpisodeLog* log, sim::AgentId id, int from, int to, Event end) {
+void AddAgent(sim::EpisodeLog* log, sim::AgentId id, int from, int to, Event end) {
   log->rows.push_back({from, id, 0, 0, 0, 0, Event::kNone, true});
   for (int s = from + 1; s <= to; ++s)
     log->rows.push_back({s, id, double(s), 0, 0, 5, s == to ? end : Event::kNone, false});
 }
 
 // Rows in step order, as the recorder writes them.
-void SortByStep(render::EpisodeLog* log) {
-  std::stable_sort(
-      log->rows.begin(), log->rows.end(),
-      [](const render::LogRow& a, const render::LogRow& b) { return a.step < b.step; });
+void SortByStep(sim::EpisodeLog* log) {
+  std::stable_sort(log->rows.begin(), log->rows.end(),
+                   [](const sim::LogRow& a, const sim::LogRow& b) { return a.step < b.step; });
 }
 
 // 6 agents over 100 steps: 1 success, 1 crash into a vehicle, 1 out of road, 1 crash into
 // an object (a respawned agent), 1 horizon and 1 still driving at the end.
-render::EpisodeLog HandBuiltLog() {
-  render::EpisodeLog log;
+sim::EpisodeLog HandBuiltLog() {
+  sim::EpisodeLog log;
   log.scenario = "intersection";
   log.num_steps = 100;
   AddAgent(&log, 0, 0, 50, Event::kSuccess);
@@ -78,7 +77,7 @@ TEST(Metrics, HeuristicAgentsAreLeftOutOfTheLearnedCounts) {
 }
 
 TEST(Metrics, AllSuccessfulAndEmptyEpisodes) {
-  render::EpisodeLog log;
+  sim::EpisodeLog log;
   log.num_steps = 200;
   for (int id = 0; id < 4; ++id) AddAgent(&log, id, 0, 50 + 10 * id, Event::kSuccess);
   SortByStep(&log);
@@ -86,7 +85,7 @@ TEST(Metrics, AllSuccessfulAndEmptyEpisodes) {
   EXPECT_DOUBLE_EQ(s.success_rate, 1.0);
   EXPECT_DOUBLE_EQ(s.efficiency, 4.0 / 200);
   EXPECT_DOUBLE_EQ(s.safety, 0.0);
-  const EpisodeScore empty = Score(CountLog(render::EpisodeLog{}));
+  const EpisodeScore empty = Score(CountLog(sim::EpisodeLog{}));
   EXPECT_EQ(empty.success_rate, 0.0);
   EXPECT_EQ(empty.efficiency, 0.0);
 }
@@ -151,7 +150,7 @@ TEST(Metrics, RecordedEpisodeAgreesWithLiveCounts) {
   auto env = sim::MultiAgentEnv::Create(config);
   ASSERT_TRUE(env.ok());
   auto policy = worker::MakeBuiltinPolicy("random", *env.value());
-  render::EpisodeRecorder recorder;
+  sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
   hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
   hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };

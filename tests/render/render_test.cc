@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <string>
 
-#include "render/episode_log.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
+#include "sim/episode_log.h"
 
 namespace copo::render {
 namespace {
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 struct Recorded {
   std::unique_ptr<sim::MultiAgentEnv> env;
-  EpisodeLog log;
+  sim::EpisodeLog log;
 };
 
 Recorded RecordEpisode(const std::string& scenario, int max_steps) {
@@ -35,7 +35,7 @@ Recorded RecordEpisode(const std::string& scenario, int max_steps) {
   Recorded r;
   r.env = std::move(env.value());
   worker::HeuristicPolicy policy(*r.env);
-  EpisodeRecorder recorder;
+  sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
   hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
   hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };

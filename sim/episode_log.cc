@@ -1,10 +1,10 @@
-#include "render/episode_log.h"
+#include "sim/episode_log.h"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-namespace copo::render {
+namespace copo::sim {
 
 double EpisodeSummary::SuccessRate() const {
   const int ended = agents - unfinished;
@@ -16,22 +16,22 @@ EpisodeSummary Summarize(const EpisodeLog& log) {
   for (const AgentTrack& t : BuildTracks(log)) {
     ++sum.agents;
     switch (t.end) {
-      case sim::Event::kSuccess:
+      case Event::kSuccess:
         ++sum.success;
         break;
-      case sim::Event::kCrashVehicle:
+      case Event::kCrashVehicle:
         ++sum.crash_vehicle;
         break;
-      case sim::Event::kCrashObject:
+      case Event::kCrashObject:
         ++sum.crash_object;
         break;
-      case sim::Event::kOutOfRoad:
+      case Event::kOutOfRoad:
         ++sum.out_of_road;
         break;
-      case sim::Event::kHorizon:
+      case Event::kHorizon:
         ++sum.horizon;
         break;
-      case sim::Event::kNone:
+      case Event::kNone:
         ++sum.unfinished;
         break;
     }
@@ -61,35 +61,35 @@ std::vector<AgentTrack> BuildTracks(const EpisodeLog& log) {
   return tracks;
 }
 
-void EpisodeRecorder::Begin(const sim::MultiAgentEnv& env) {
+void EpisodeRecorder::Begin(const MultiAgentEnv& env) {
   log_ = EpisodeLog();
   log_.scenario = env.map().name;
   log_.dead_steps =
       static_cast<int>(std::lround(env.config().dead_vehicle_time_s() / kStepSeconds));
   log_.num_steps = env.episode_step();
   max_id_ = -1;
-  for (const sim::Vehicle& v : env.vehicles()) {
-    const sim::VehicleState& s = v.state;
+  for (const Vehicle& v : env.vehicles()) {
+    const VehicleState& s = v.state;
     log_.rows.push_back(
         {env.episode_step(), v.id, s.pos.x, s.pos.y, s.heading, s.speed, v.event, true});
     max_id_ = std::max(max_id_, v.id);
   }
 }
 
-void EpisodeRecorder::Record(const sim::MultiAgentEnv& env) {
+void EpisodeRecorder::Record(const MultiAgentEnv& env) {
   Record(env.last_step(), env.episode_step());
-  for (const sim::Vehicle& v : env.vehicles()) {
+  for (const Vehicle& v : env.vehicles()) {
     if (v.id <= max_id_) continue;
-    const sim::VehicleState& s = v.state;
+    const VehicleState& s = v.state;
     log_.rows.push_back(
         {env.episode_step(), v.id, s.pos.x, s.pos.y, s.heading, s.speed, v.event, true});
     max_id_ = v.id;
   }
 }
 
-void EpisodeRecorder::Record(const sim::StepBatch& batch, int step) {
+void EpisodeRecorder::Record(const StepBatch& batch, int step) {
   for (size_t a = 0; a < batch.ids.size(); ++a) {
-    const sim::AgentInfo& info = batch.info[a];
+    const AgentInfo& info = batch.info[a];
     log_.rows.push_back(
         {step, batch.ids[a], info.pos.x, info.pos.y, info.heading, info.speed, info.event, false});
     max_id_ = std::max(max_id_, batch.ids[a]);
@@ -104,4 +104,4 @@ EpisodeLog EpisodeRecorder::Take() {
   return out;
 }
 
-}  // namespace copo::render
+}  // namespace copo::sim

@@ -1,6 +1,6 @@
-// A flat record of one environment episode for drawing it afterwards: one row per agent per
-// env step, plus a row where each agent appeared. The renderer reads only this log and the
-// scenario's map, so an episode can be drawn long after (or far from) the env that ran it.
+// A flat record of one environment episode, for scoring and drawing it afterwards: one row per
+// agent per env step, plus a row where each agent appeared. The renderer reads only this log and
+// the scenario's map, so an episode can be drawn long after (or far from) the env that ran it.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +9,7 @@
 
 #include "sim/env.h"
 
-namespace copo::render {
+namespace copo::sim {
 
 // Seconds per env step (SPEC 1.1): converts steps to time in captions and dead time to steps.
 constexpr double kStepSeconds = 0.1;
@@ -17,11 +17,11 @@ constexpr double kStepSeconds = 0.1;
 // An agent's state at the end of env step `step` (step 0 is the state after Reset).
 struct LogRow {
   int step = 0;
-  sim::AgentId id = -1;
+  AgentId id = -1;
   double x = 0, y = 0;  // metres
   double heading = 0;   // radians
   double speed = 0;     // m/s, signed
-  sim::Event event = sim::Event::kNone;
+  Event event = Event::kNone;
   // True for the row where the agent appeared (at Reset or by respawn), before it acted.
   bool spawn = false;
 };
@@ -47,10 +47,10 @@ EpisodeSummary Summarize(const EpisodeLog& log);
 
 // One agent's rows within a log, in step order.
 struct AgentTrack {
-  sim::AgentId id = -1;
+  AgentId id = -1;
   std::vector<int> rows;  // indices into EpisodeLog::rows
   int first_step = 0, last_step = 0;
-  sim::Event end = sim::Event::kNone;  // the event of its last row
+  Event end = Event::kNone;  // the event of its last row
 };
 // The tracks of every agent in the log, ordered by id.
 std::vector<AgentTrack> BuildTracks(const EpisodeLog& log);
@@ -62,18 +62,18 @@ std::vector<AgentTrack> BuildTracks(const EpisodeLog& log);
 class EpisodeRecorder {
  public:
   // Starts a new log with the vehicles present after Reset.
-  void Begin(const sim::MultiAgentEnv& env);
+  void Begin(const MultiAgentEnv& env);
   // Appends the last step's outcome and the vehicles that respawned in it.
-  void Record(const sim::MultiAgentEnv& env);
+  void Record(const MultiAgentEnv& env);
   // Appends one step's outcome only (for callers that have the batch but not the env;
   // respawned agents then first appear at their first action).
-  void Record(const sim::StepBatch& batch, int step);
+  void Record(const StepBatch& batch, int step);
   // Hands over the log and leaves the recorder empty.
   EpisodeLog Take();
 
  private:
   EpisodeLog log_;
-  sim::AgentId max_id_ = -1;  // ids only grow, so any larger id is a new agent
+  AgentId max_id_ = -1;  // ids only grow, so any larger id is a new agent
 };
 
-}  // namespace copo::render
+}  // namespace copo::sim
