@@ -30,6 +30,8 @@ Status RunBenchSim(const BenchSimOptions& opt) {
     total.lidar_s += t.lidar_s;
     total.observation_s += t.observation_s;
     total.other_s += t.other_s;
+    total.bullet_dynamics_s += t.bullet_dynamics_s;
+    total.bullet_contacts_s += t.bullet_contacts_s;
   };
   for (int i = 0; i < opt.steps; ++i) {
     if (env.done()) {
@@ -58,11 +60,12 @@ Status RunBenchSim(const BenchSimOptions& opt) {
         "\"env_steps_per_s\":%.1f,\"agent_steps_per_s\":%.1f,\"mean_live_agents\":%.2f,"
         "\"share_physics\":%.4f,\"share_lidar\":%.4f,\"share_observation\":%.4f,"
         "\"share_other\":%.4f,\"lidar_ns_per_agent_step\":%.1f,\"bullet_raytest_ns\":%.1f,"
-        "\"lidar_cost_in_raytests\":%.2f}\n",
+        "\"lidar_cost_in_raytests\":%.2f,\"share_bullet_dynamics\":%.4f,"
+        "\"share_bullet_contacts\":%.4f}\n",
         opt.scenario.c_str(), env.num_agents(), opt.steps, env_rate, agent_rate,
         double(agent_steps) / opt.steps, total.physics_s / sum, total.lidar_s / sum,
         obs_excl_lidar / sum, total.other_s / sum, lidar_ns_per_agent, ray_ns,
-        lidar_ns_per_agent / ray_ns);
+        lidar_ns_per_agent / ray_ns, total.bullet_dynamics_s / sum, total.bullet_contacts_s / sum);
   } else {
     std::printf("bench sim: %s, %d agents, %d env steps (heuristic driver, single thread)\n",
                 opt.scenario.c_str(), env.num_agents(), opt.steps);
@@ -71,6 +74,9 @@ Status RunBenchSim(const BenchSimOptions& opt) {
                 double(agent_steps) / opt.steps);
     std::printf("  time in physics    %9.1f %%  (vehicle model + Bullet contacts, 5 substeps)\n",
                 100 * total.physics_s / sum);
+    std::printf("    of which Bullet  %9.1f %%  (%.1f %% raycast vehicles, %.1f %% contacts)\n",
+                100 * (total.bullet_dynamics_s + total.bullet_contacts_s) / sum,
+                100 * total.bullet_dynamics_s / sum, 100 * total.bullet_contacts_s / sum);
     std::printf("  time in lidar      %9.1f %%\n", 100 * total.lidar_s / sum);
     std::printf("  time in observation%9.1f %%  (without lidar)\n", 100 * obs_excl_lidar / sum);
     std::printf("  time in the rest   %9.1f %%  (events, rewards, respawn)\n",

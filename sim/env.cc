@@ -614,7 +614,9 @@ void MultiAgentEnv::RunPhysics() {
     vehicle_of_slot_[vehicles_[i].slot] = i;
   const size_t n = active_ids_.size();
   for (int sub = 0; sub < kSubsteps; ++sub) {
+    const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
     if (fleet_) fleet_->Step(kSubstepDt);
+    const auto t1 = timing_enabled_ ? Clock::now() : Clock::time_point();
     for (size_t a = 0; a < n; ++a) {
       Vehicle& v = vehicles_[active_index_[a]];
       if (touched(v)) continue;  // a crashed vehicle stays where it crashed
@@ -625,7 +627,12 @@ void MultiAgentEnv::RunPhysics() {
                     kSubstepDt, &v.state);
       collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
     }
+    const auto t2 = timing_enabled_ ? Clock::now() : Clock::time_point();
     collision_->Detect(&contacts_);
+    if (timing_enabled_) {
+      timing_.bullet_dynamics_s += Seconds(t0, t1);
+      timing_.bullet_contacts_s += Seconds(t2, Clock::now());
+    }
     // Collision slots map back to vehicles.
     for (const Contact& c : contacts_) {
       auto find = [&](int slot) -> Vehicle* {

@@ -136,6 +136,9 @@ class MultiAgentEnv {
   // Per-step timing of the engine's parts, summed since Reset (benchmarks).
   struct Timing {
     double physics_s = 0, lidar_s = 0, observation_s = 0, other_s = 0;
+    // Inside physics_s: Bullet's dynamics world (the raycast vehicles) and its collision
+    // world (vehicle, line, sidewalk and booth contacts).
+    double bullet_dynamics_s = 0, bullet_contacts_s = 0;
   };
   const Timing& timing() const { return timing_; }
   void set_timing_enabled(bool on) { timing_enabled_ = on; }

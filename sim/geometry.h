@@ -13,7 +13,8 @@ struct Vec2 {
   Vec2 operator*(double k) const { return {x * k, y * k}; }
   double Dot(Vec2 o) const { return x * o.x + y * o.y; }
   double Cross(Vec2 o) const { return x * o.y - y * o.x; }
-  double Norm() const { return std::hypot(x, y); }
+  // sqrt, not std::hypot: coordinates here are far from overflow, and hypot costs ~10x.
+  double Norm() const { return std::sqrt(x * x + y * y); }
   Vec2 Rotated(double a) const {
     const double c = std::cos(a), s = std::sin(a);
     return {c * x - s * y, s * x + c * y};

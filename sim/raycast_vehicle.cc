@@ -89,7 +89,7 @@ struct RaycastFleet::Impl {
 
   double PlanarSpeed(const Car& c) const {
     const btVector3 v = c.body->getLinearVelocity();
-    return std::hypot(v.x(), v.y());
+    return std::sqrt(v.x() * v.x() + v.y() * v.y());
   }
 };
 
@@ -200,7 +200,7 @@ VehicleState RaycastFleet::State(int slot) const {
   VehicleState s;
   s.pos = {t.getOrigin().x(), t.getOrigin().y()};
   s.heading = std::atan2(forward.y(), forward.x());
-  const double planar = std::hypot(v.x(), v.y());
+  const double planar = std::sqrt(v.x() * v.x() + v.y() * v.y());
   s.speed = v.x() * forward.x() + v.y() * forward.y() < 0 ? -planar : planar;
   s.steer = c.steer;
   return s;

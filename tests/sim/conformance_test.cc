@@ -95,8 +95,8 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x5fc15feaf467b479ULL}, {"intersection", 0x715f2a80f492a4eeULL},
-    {"parkinglot", 0x2759a1d46bf081e6ULL}, {"roundabout", 0x72a898b7822a67f6ULL},
+    {"bottleneck", 0x86092dbf9fa189afULL}, {"intersection", 0x905fd7b987f0e093ULL},
+    {"parkinglot", 0x2cdf499542001190ULL}, {"roundabout", 0x16aead782110a262ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
 };
 
