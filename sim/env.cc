@@ -21,7 +21,7 @@ constexpr double kLineWidth = 0.075;    // MetaDrive's lane-line ghost boxes
 constexpr double kLineSegment = 4.0;    // DrivableAreaProperty.LANE_SEGMENT_LENGTH
 constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
 constexpr double kLidarHeight = 1.2;    // Lidar.DEFAULT_HEIGHT
-constexpr double kSegmentLength = 2.0;  // arc lines and curbs are chains of boxes this long
+constexpr double kSidewalkPiece = 3.0;  // DrivableAreaProperty.SIDEWALK_LENGTH
 constexpr int kNavFeatures = 10;
 constexpr int kEgoFeatures = 9;
 // MetaDrive 0.2.5's normalisers: (BaseMap.MAX_LANE_NUM 3 + 1) x MAX_LANE_WIDTH 4.5 for the
@@ -176,18 +176,23 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   return env;
 }
 
-void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type) {
-  // What MetaDrive's side and lane-line detectors hit (component/lane/abs_lane.py):
-  // continuous lines as pieces of 4 m (chords on arcs), broken lines as 1.5 m dashes every
-  // 3 m from the lane's start, the last one ending 1.5 m before its end; all 0.075 m wide.
+void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool limit) {
+  // MetaDrive's lane-line ghost boxes (component/lane/abs_lane.py): continuous lines as
+  // pieces of 4 m (chords on arcs, so a bend's line lies a little inside its arc), broken
+  // lines as 1.5 m dashes every 3 m from the lane's start, the last one ending 1.5 m before
+  // its end; all 0.075 m wide. The detectors see them all; a line that is a limit is also
+  // a body the vehicles touch.
   if (type == LineType::kNone) return;
   const LaneShape& sh = lane.shape;
   auto add = [&](double s0, double s1, bool continuous) {
     const Vec2 a = sh.Position(s0, d), b = sh.Position(s1, d);
     const Vec2 ab = b - a;
-    const Box2 box{(a + b) * 0.5, std::atan2(ab.y, ab.x), ab.Norm() / 2, kLineWidth / 2};
+    const double heading = std::atan2(ab.y, ab.x);
+    const Box2 box{(a + b) * 0.5, heading, ab.Norm() / 2, kLineWidth / 2};
     all_lines_.push_back(box);
     if (continuous) continuous_lines_.push_back(box);
+    if (limit)
+      collision_->AddStaticBox(BodyKind::kLine, box.center, heading, ab.Norm(), kLineWidth, 0.1);
   };
   if (IsContinuous(type)) {
     const int pieces = std::max(1, static_cast<int>(sh.length() / kLineSegment));
@@ -201,22 +206,32 @@ void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type) {
   }
 }
 
+void MultiAgentEnv::AddSidewalk(const Lane& lane, double d, double outward) {
+  // MetaDrive's sidewalk (metadrive_lane.py construct_sidewalk): 3 m wide boxes on 3 m
+  // chords of the edge line, pushed 2.1 m outwards, their length scaled on bends by
+  // (1 - 0.6 / r) on the inside of a bend and (1 + 3 / r)(1 + 0.6 / r) on the outside.
+  const LaneShape& sh = lane.shape;
+  const int pieces = static_cast<int>(sh.length() / kSidewalkPiece);
+  const bool inside = sh.is_arc() && (sh.sweep() > 0) == (outward > 0);
+  const double r = sh.radius();
+  const double factor = !sh.is_arc() ? 1.0
+                        : inside     ? 1 - kCurbOffset / r
+                                     : (1 + kCurbWidth / r) * (1 + kCurbOffset / r);
+  for (int i = 0; i < pieces; ++i) {
+    const Vec2 a = sh.Position(i * kSidewalkPiece, d);
+    const Vec2 b = sh.Position(i + 1 == pieces ? sh.length() : (i + 1) * kSidewalkPiece, d);
+    const Vec2 ab = b - a;
+    const double len = ab.Norm();
+    if (len < 0.1) continue;
+    const Vec2 normal = Vec2{-ab.y, ab.x} * (outward / len);  // left of the chord when outward > 0
+    const Vec2 middle = (a + b) * 0.5 + normal * (kCurbWidth / 2 + kCurbOffset);
+    collision_->AddStaticBox(BodyKind::kCurb, middle, std::atan2(ab.y, ab.x), len * factor,
+                             kCurbWidth, 0.2);
+  }
+}
+
 void MultiAgentEnv::BuildStatics() {
   const RoadNetwork& net = map_->net;
-  // A boundary at lateral offset d of a lane becomes a chain of thin boxes.
-  auto add_chain = [&](const Lane& lane, double d, BodyKind kind, double width, double height) {
-    const LaneShape& sh = lane.shape;
-    const int n =
-        sh.is_arc() ? std::max(1, static_cast<int>(std::ceil(sh.length() / kSegmentLength))) : 1;
-    for (int i = 0; i < n; ++i) {
-      const Vec2 a = sh.Position(sh.length() * i / n, d);
-      const Vec2 b = sh.Position(sh.length() * (i + 1) / n, d);
-      const Vec2 ab = b - a;
-      collision_->AddStaticBox(kind, (a + b) * 0.5, std::atan2(ab.y, ab.x), ab.Norm(), width,
-                               height);
-    }
-  };
-  const double curb_d = kLaneWidth / 2 + kCurbOffset + kCurbWidth / 2;
   const ScenarioRules& rules = map_->rules;
   auto is_limit = [&](LineType t) {
     return (t == LineType::kContinuousYellow && rules.yellow_lines_are_limits) ||
@@ -225,11 +240,10 @@ void MultiAgentEnv::BuildStatics() {
   for (const Lane& lane : net.lanes()) {
     for (double side : {1.0, -1.0}) {
       const LineType t = side > 0 ? lane.left : lane.right;
-      if (is_limit(t)) add_chain(lane, side * lane.width / 2, BodyKind::kLine, kLineWidth, 0.1);
-      AddLineBoxes(lane, side * lane.width / 2, t);
+      AddLineBoxes(lane, side * lane.width / 2, t, is_limit(t));
     }
-    if (lane.curb_left) add_chain(lane, curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
-    if (lane.curb_right) add_chain(lane, -curb_d, BodyKind::kCurb, kCurbWidth, 0.2);
+    if (lane.curb_left) AddSidewalk(lane, lane.width / 2, 1.0);
+    if (lane.curb_right) AddSidewalk(lane, -lane.width / 2, -1.0);
   }
   for (const StaticBox& b : map_->booths)
     collision_->AddStaticBox(BodyKind::kBooth, b.center, b.heading, b.length, b.width, 2.5);

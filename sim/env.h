@@ -151,7 +151,8 @@ class MultiAgentEnv {
     int k;  // slot number along the lane
   };
   void BuildStatics();
-  void AddLineBoxes(const Lane& lane, double d, LineType type);
+  void AddLineBoxes(const Lane& lane, double d, LineType type, bool limit);
+  void AddSidewalk(const Lane& lane, double d, double outward);
   bool SpawnAt(const Slot& slot, bool jitter, bool assign_destination);
   bool PickDestination(int spawn_road_index, int* dest);
   void SetDestination(Vehicle* v, int spawn_road_index, int dest);

@@ -95,8 +95,8 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x86092dbf9fa189afULL}, {"intersection", 0x905fd7b987f0e093ULL},
-    {"parkinglot", 0x2cdf499542001190ULL}, {"roundabout", 0x16aead782110a262ULL},
+    {"bottleneck", 0x667aafbab52b8430ULL}, {"intersection", 0x905fd7b987f0e093ULL},
+    {"parkinglot", 0x2cdf499542001190ULL}, {"roundabout", 0x79080f7b098e2d85ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
 };
 
