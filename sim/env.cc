@@ -247,6 +247,8 @@ void MultiAgentEnv::BuildStatics() {
   }
   for (const StaticBox& b : map_->booths)
     collision_->AddStaticBox(BodyKind::kBooth, b.center, b.heading, b.length, b.width, 2.5);
+  continuous_grid_.Build(continuous_lines_);
+  all_lines_grid_.Build(all_lines_);
 }
 
 int MultiAgentEnv::RouteId(int spawn_road_index, int destination_road) {
@@ -490,7 +492,8 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   // has y to the left), so its "lateral" and "right-hand side" are -d and -y here.
   if (layout.side_detector_beams > 0) {
     // SideDetector: rays on continuous lines and road edges, beam 0 to the right, clockwise.
-    CastLidar(st.pos, st.heading - M_PI / 2, layout.side_detector_range, continuous_lines_,
+    continuous_grid_.Near(st.pos, layout.side_detector_range, &near_lines_);
+    CastLidar(st.pos, st.heading - M_PI / 2, layout.side_detector_range, near_lines_,
               std::span<float>(o, layout.side_detector_beams));
     o += layout.side_detector_beams;
   } else {
@@ -516,7 +519,8 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   *o++ = Unit(v.yaw_rate);
   if (layout.lane_line_beams > 0) {
     // LaneLineDetector: the same on every line, broken ones included.
-    CastLidar(st.pos, st.heading - M_PI / 2, layout.lane_line_range, all_lines_,
+    all_lines_grid_.Near(st.pos, layout.lane_line_range, &near_lines_);
+    CastLidar(st.pos, st.heading - M_PI / 2, layout.lane_line_range, near_lines_,
               std::span<float>(o, layout.lane_line_beams));
     o += layout.lane_line_beams;
   } else {

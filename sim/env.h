@@ -218,6 +218,8 @@ class MultiAgentEnv {
   StepBatch batch_;
   std::vector<Box2> boxes_;                         // lidar-visible boxes, rebuilt per step
   std::vector<Box2> continuous_lines_, all_lines_;  // what the line detectors see
+  BoxGrid continuous_grid_, all_lines_grid_;        // the same, bucketed (BuildStatics)
+  mutable std::vector<Box2> near_lines_;            // ComputeObservation's scratch
   std::vector<int> box_owner_;                      // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step

@@ -5,6 +5,26 @@
 #include <vector>
 
 namespace copo::sim {
+namespace {
+
+// atan2 to within 1e-5 rad (a minimax polynomial on [0, 1] and octant folding): the beam
+// interval of a box only needs to be conservative, so it is widened by kAngleSlack and
+// every beam inside is then tested exactly. std::atan2 was a fifth of the Tollgate's step.
+constexpr double kAngleSlack = 1e-3;
+double FastAtan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const double mx = std::max(ax, ay), mn = std::min(ax, ay);
+  if (mx == 0) return 0;
+  const double a = mn / mx, s = a * a;
+  double r =
+      ((((-0.0134804 * s + 0.0574773) * s - 0.1212390) * s + 0.1956359) * s - 0.3329946) * s * a +
+      0.9999956 * a;
+  if (ay > ax) r = M_PI / 2 - r;
+  if (x < 0) r = M_PI - r;
+  return y < 0 ? -r : r;
+}
+
+}  // namespace
 
 double RayBoxDistance(Vec2 origin, Vec2 dir, const Box2& box) {
   // Into the box frame, then the slab test on both axes.
@@ -57,16 +77,18 @@ void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> 
     int k_lo = 0, k_hi = beams - 1;
     if (!inside) {
       // Angular interval of the corners around the direction to the box centre.
-      const double centre_angle = std::atan2(to.y, to.x);
+      const double centre_angle = FastAtan2(to.y, to.x);
       const Vec2 ax = axis * box.half_length;
       const Vec2 ay = Vec2{-axis.y, axis.x} * box.half_width;
       double lo = 0, hi = 0;
       const Vec2 corners[4] = {to + ax + ay, to + ax - ay, to - ax + ay, to - ax - ay};
       for (const Vec2& c : corners) {
-        const double off = WrapAngle(std::atan2(c.y, c.x) - centre_angle);
+        const double off = WrapAngle(FastAtan2(c.y, c.x) - centre_angle);
         lo = std::min(lo, off);
         hi = std::max(hi, off);
       }
+      lo -= kAngleSlack;
+      hi += kAngleSlack;
       if (hi - lo < M_PI) {
         const double rel = WrapAngle(centre_angle - heading);
         k_lo = static_cast<int>(std::ceil((rel + lo) / step));
@@ -99,6 +121,61 @@ void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> 
   }
   // Cast counter-clockwise above; beam k clockwise is beam (beams - k) counter-clockwise.
   std::reverse(out.begin() + 1, out.end());
+}
+
+void BoxGrid::Build(std::vector<Box2> boxes, double cell) {
+  boxes_ = std::move(boxes);
+  cell_ = cell;
+  double x1 = 0, y1 = 0;
+  x0_ = y0_ = 0;
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    const Box2& b = boxes_[i];
+    const double r = b.half_length + b.half_width;
+    if (i == 0) {
+      x0_ = x1 = b.center.x;
+      y0_ = y1 = b.center.y;
+    }
+    x0_ = std::min(x0_, b.center.x - r);
+    y0_ = std::min(y0_, b.center.y - r);
+    x1 = std::max(x1, b.center.x + r);
+    y1 = std::max(y1, b.center.y + r);
+  }
+  nx_ = static_cast<int>((x1 - x0_) / cell_) + 1;
+  ny_ = static_cast<int>((y1 - y0_) / cell_) + 1;
+  cells_.assign(static_cast<size_t>(nx_) * ny_, {});
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    const Box2& b = boxes_[i];
+    const double r = b.half_length + b.half_width;
+    const int cx0 = static_cast<int>((b.center.x - r - x0_) / cell_);
+    const int cx1 = static_cast<int>((b.center.x + r - x0_) / cell_);
+    const int cy0 = static_cast<int>((b.center.y - r - y0_) / cell_);
+    const int cy1 = static_cast<int>((b.center.y + r - y0_) / cell_);
+    for (int cy = cy0; cy <= cy1; ++cy)
+      for (int cx = cx0; cx <= cx1; ++cx)
+        cells_[static_cast<size_t>(cy) * nx_ + cx].push_back(static_cast<int>(i));
+  }
+  seen_.assign(boxes_.size(), 0);
+  stamp_ = 0;
+}
+
+void BoxGrid::Near(Vec2 p, double range, std::vector<Box2>* out) const {
+  out->clear();
+  if (boxes_.empty()) return;
+  if (++stamp_ == 0) {  // wrapped: forget every old mark
+    std::fill(seen_.begin(), seen_.end(), 0);
+    stamp_ = 1;
+  }
+  const int cx0 = std::max(0, static_cast<int>(std::floor((p.x - range - x0_) / cell_)));
+  const int cx1 = std::min(nx_ - 1, static_cast<int>(std::floor((p.x + range - x0_) / cell_)));
+  const int cy0 = std::max(0, static_cast<int>(std::floor((p.y - range - y0_) / cell_)));
+  const int cy1 = std::min(ny_ - 1, static_cast<int>(std::floor((p.y + range - y0_) / cell_)));
+  for (int cy = cy0; cy <= cy1; ++cy)
+    for (int cx = cx0; cx <= cx1; ++cx)
+      for (int i : cells_[static_cast<size_t>(cy) * nx_ + cx]) {
+        if (seen_[i] == stamp_) continue;
+        seen_[i] = stamp_;
+        out->push_back(boxes_[i]);
+      }
 }
 
 bool BoxesOverlap(const Box2& a, const Box2& b) {

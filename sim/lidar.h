@@ -30,6 +30,24 @@ double RayBoxDistance(Vec2 origin, Vec2 dir, const Box2& box);
 void CastLidar(Vec2 origin, double heading, double range, std::span<const Box2> boxes,
                std::span<float> out, int skip = -1);
 
+// Static boxes (lane lines) bucketed on a uniform grid, so that a detector only tests the
+// boxes near it: the Tollgate has thousands of line pieces.
+class BoxGrid {
+ public:
+  void Build(std::vector<Box2> boxes, double cell = 10.0);
+  // Boxes that may lie within `range` of p, each once, into `out` (cleared first).
+  void Near(Vec2 p, double range, std::vector<Box2>* out) const;
+  size_t size() const { return boxes_.size(); }
+
+ private:
+  std::vector<Box2> boxes_;
+  std::vector<std::vector<int>> cells_;
+  double cell_ = 10, x0_ = 0, y0_ = 0;
+  int nx_ = 0, ny_ = 0;
+  mutable std::vector<unsigned> seen_;
+  mutable unsigned stamp_ = 0;
+};
+
 // True when two boxes overlap (separating axis test).
 bool BoxesOverlap(const Box2& a, const Box2& b);
 
