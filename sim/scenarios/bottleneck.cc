@@ -33,12 +33,11 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
 
   const std::vector<LaneLines> four = {{"Cy", "B"}, {"B", "B"}, {"B", "B"}, {"B", "S"}};
   road.Add("start", "first", "entrance", StraightLanes(0, 10, four));
-  const auto [entry_eb, entry_wb] =
-      road.Add("first", "merge", "entry", StraightLanes(10, 60, four));
+  const auto entry = road.Add("first", "merge", "entry", StraightLanes(10, 60, four));
   road.Add("merge", "neck", "merge", StraightLanes(60, 80, {{"Cy", "-"}}));
   road.Add("neck", "split", "neck", StraightLanes(80, 100, {{"Cy", "S"}}));
   road.Add("split", "widened", "split", StraightLanes(100, 120, {{"Cy", "-"}}));
-  const auto [exit_eb, exit_wb] = road.Add("widened", "end", "exit", StraightLanes(120, 180, four));
+  const auto exit = road.Add("widened", "end", "exit", StraightLanes(120, 180, four));
   // Lanes 1 - 3 wave into lane 0 over the merge and out of it over the split; the outer
   // wave carries the road edge.
   for (int k = 1; k <= 3; ++k) {
@@ -55,13 +54,7 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
 
   // Each direction spawns on its entry road (floor((60 - 10) / 8) = 6 slots a lane) and
   // drives to the far end: eastbound the exit road, westbound the first block's road.
-  SpawnRoad east, west;
-  east.road = entry_eb;
-  east.destinations = {exit_eb};
-  west.road = exit_wb;
-  west.destinations = {entry_wb};
-  east.slots_per_lane = west.slots_per_lane = 6;
-  map->spawn_roads = {east, west};
+  map->spawn_roads = CorridorSpawns(entry, exit, 6);
   return map;
 }
 

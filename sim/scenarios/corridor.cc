@@ -89,4 +89,15 @@ std::pair<LaneSpec, LaneSpec> WaveLane(double x0, double x1, double y0, double s
   return {first, second};
 }
 
+std::vector<SpawnRoad> CorridorSpawns(std::pair<int, int> entry, std::pair<int, int> exit,
+                                      int slots_per_lane) {
+  SpawnRoad east, west;
+  east.road = entry.first;
+  east.destinations = {exit.first};
+  west.road = exit.second;
+  west.destinations = {entry.second};
+  east.slots_per_lane = west.slots_per_lane = slots_per_lane;
+  return {east, west};
+}
+
 }  // namespace copo::sim

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sim/road_network.h"
+#include "sim/scenario.h"
 
 namespace copo::sim {
 
@@ -47,5 +48,10 @@ std::vector<LaneSpec> StraightLanes(double x0, double x1, const std::vector<Lane
 // tangent arcs, starting at y = y0 heading east. Returns the two arcs, each one lane.
 std::pair<LaneSpec, LaneSpec> WaveLane(double x0, double x1, double y0, double shift,
                                        LaneLines lines);
+
+// The two spawn roads of a two-way corridor: eastbound on `entry_east` to the far end
+// `exit_east`, westbound on the negative of the exit to the negative of the entry.
+std::vector<SpawnRoad> CorridorSpawns(std::pair<int, int> entry, std::pair<int, int> exit,
+                                      int slots_per_lane);
 
 }  // namespace copo::sim

@@ -19,22 +19,6 @@
 #include "sim/scenario.h"
 
 namespace copo::sim {
-namespace {
-
-// An arc that starts at `start` with `heading` and turns by `sweep` (positive: left) on
-// `radius`: its centre and start angle.
-struct ArcStart {
-  Vec2 center;
-  double start_angle;
-};
-ArcStart TangentArc(Vec2 start, double heading, double radius, double sweep) {
-  const double side = sweep > 0 ? M_PI / 2 : -M_PI / 2;  // the centre lies on the turn's side
-  const Vec2 center = start + Heading(heading + side) * radius;
-  return {center, heading + side + M_PI};
-}
-
-}  // namespace
-
 std::unique_ptr<ScenarioMap> BuildRoundabout() {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "roundabout";
@@ -58,15 +42,15 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
   // Part of the first arm, chained along the outer lane from the first block's end
   // (outer lane at (60, -3.5), heading east).
   const Vec2 first_end_outer{60.0, -kLaneWidth};
-  const ArcStart entry = TangentArc(first_end_outer, 0, kBendRadius, -kBendAngle);
-  const Vec2 merge = entry.center + Heading(entry.start_angle - kBendAngle) * kBendRadius;
+  const LaneShape entry = LaneShape::ArcFrom(first_end_outer, 0, kBendRadius, -kBendAngle);
+  const Vec2 merge = entry.end();
   const double merge_heading = -kBendAngle;
-  const ArcStart ring = TangentArc(merge, merge_heading, ring_radius, ring_merge_sweep);
-  const Vec2 diverge = ring.center + Heading(ring.start_angle + ring_merge_sweep) * ring_radius;
+  const LaneShape ring = LaneShape::ArcFrom(merge, merge_heading, ring_radius, ring_merge_sweep);
+  const Vec2 diverge = ring.end();
   const double diverge_heading = merge_heading + ring_merge_sweep;
-  const ArcStart exit = TangentArc(diverge, diverge_heading, kBendRadius, -kBendAngle);
-  const Vec2 exit_end = exit.center + Heading(exit.start_angle - kBendAngle) * kBendRadius;
-  const ArcStart link = TangentArc(diverge, diverge_heading, link_radius, ring_link_sweep);
+  const LaneShape exit = LaneShape::ArcFrom(diverge, diverge_heading, kBendRadius, -kBendAngle);
+  const Vec2 exit_end = exit.end();
+  const LaneShape link = LaneShape::ArcFrom(diverge, diverge_heading, link_radius, ring_link_sweep);
   // The exit road's outer lane runs south from exit_end; the centre line is 1.5 w east of it.
   const Vec2 center{exit_end.x + 1.5 * kLaneWidth, kLaneWidth / 2};
   const double mouth = center.x - 60.0;  // arm mouths lie this far from C
@@ -108,19 +92,20 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
     // The bends and ring pieces, lane 0 inside the outer lane by one lane width.
     net.AddRoad(
         n.mouth_in, n.merge, arm + "_entry",
-        ConcentricArcs(place(entry.center), kBendRadius + kLaneWidth, entry.start_angle + turn,
+        ConcentricArcs(place(entry.center()), kBendRadius + kLaneWidth, entry.start_angle() + turn,
                        -kBendAngle, 2, kNone, kNone, kEdge, true));
     net.AddRoad(
         n.merge, n.diverge, arm + "_ring",
-        ConcentricArcs(place(ring.center), ring_radius - kLaneWidth, ring.start_angle + turn,
+        ConcentricArcs(place(ring.center()), ring_radius - kLaneWidth, ring.start_angle() + turn,
                        ring_merge_sweep, 2, kYellow, kBroken, kEdge, true));
     const Nodes& next = nodes[(k + 1) % 4];
-    net.AddRoad(n.diverge, next.mouth_out, arm + "_exit",
-                ConcentricArcs(place(exit.center), kBendRadius + kLaneWidth,
-                               exit.start_angle + turn, -kBendAngle, 2, kNone, kNone, kEdge, true));
+    net.AddRoad(
+        n.diverge, next.mouth_out, arm + "_exit",
+        ConcentricArcs(place(exit.center()), kBendRadius + kLaneWidth, exit.start_angle() + turn,
+                       -kBendAngle, 2, kNone, kNone, kEdge, true));
     net.AddRoad(
         n.diverge, next.merge, arm + "_ring_link",
-        ConcentricArcs(place(link.center), link_radius - kLaneWidth, link.start_angle + turn,
+        ConcentricArcs(place(link.center()), link_radius - kLaneWidth, link.start_angle() + turn,
                        ring_link_sweep, 2, kYellow, kBroken, kBroken, false));
 
     SpawnRoad spawn;

@@ -53,13 +53,12 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
   toll.push_back({"C", "S"});
 
   road.Add("start", "first", "entrance", StraightLanes(0, 10, three));
-  const auto [entry_eb, entry_wb] =
-      road.Add("first", "widen", "entry", StraightLanes(10, 70, three));
+  const auto entry = road.Add("first", "widen", "entry", StraightLanes(10, 70, three));
   road.Add("widen", "apron", "widen", StraightLanes(70, 105, open3));
   road.Add("apron", "toll", "apron", StraightLanes(105, 107, apron));
   const auto [toll_eb, toll_wb] = road.Add("toll", "narrow", "toll", StraightLanes(107, 117, toll));
   road.Add("narrow", "exit", "narrow", StraightLanes(117, 152, open3));
-  const auto [exit_eb, exit_wb] = road.Add("exit", "end", "exit", StraightLanes(152, 222, three));
+  const auto exit = road.Add("exit", "end", "exit", StraightLanes(152, 222, three));
   // Lanes 3 - 7 fan out from lane 2 over the widening and wave back into it over the
   // narrowing; the outermost wave carries the road edge.
   for (int k = 1; k <= 5; ++k) {
@@ -84,13 +83,7 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
     }
   }
   // floor((70 - 10) / 8) = 7 slots a lane on each entry road.
-  SpawnRoad east, west;
-  east.road = entry_eb;
-  east.destinations = {exit_eb};
-  west.road = exit_wb;
-  west.destinations = {entry_wb};
-  east.slots_per_lane = west.slots_per_lane = 7;
-  map->spawn_roads = {east, west};
+  map->spawn_roads = CorridorSpawns(entry, exit, 7);
   return map;
 }
 
