@@ -550,14 +550,15 @@ class FrameDrawer {
   }
 
   // The row to draw for `t` at `step`: live while it drives (and at the step it ended),
-  // dead for dead_steps after a failure; nullptr when it is not on the road.
+  // dead for dead_steps after any ending but success; nullptr when it is not on the road.
+  static bool Wrecked(sim::Event e) { return e != sim::Event::kNone && e != sim::Event::kSuccess; }
   const sim::LogRow* Present(const sim::AgentTrack& t, int step, bool* dead) const {
     if (step < t.first_step) return nullptr;
     if (step <= t.last_step) {
-      *dead = step == t.last_step && sim::IsFailure(t.end);
+      *dead = step == t.last_step && Wrecked(t.end);
       return RowAt(log_, t, step);
     }
-    if (sim::IsFailure(t.end) && step < t.last_step + log_.dead_steps) {
+    if (Wrecked(t.end) && step < t.last_step + log_.dead_steps) {
       *dead = true;
       return &log_.rows[t.rows.back()];
     }

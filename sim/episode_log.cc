@@ -64,8 +64,9 @@ std::vector<AgentTrack> BuildTracks(const EpisodeLog& log) {
 void EpisodeRecorder::Begin(const MultiAgentEnv& env) {
   log_ = EpisodeLog();
   log_.scenario = env.map().name;
-  log_.dead_steps =
-      static_cast<int>(std::lround(env.config().dead_vehicle_time_s() / kStepSeconds));
+  // MetaDrive's delay_done counts the step the agent ended on (see MultiAgentEnv).
+  log_.dead_steps = std::max(
+      0, static_cast<int>(std::lround(env.config().dead_vehicle_time_s() / kStepSeconds)) - 1);
   log_.num_steps = env.episode_step();
   max_id_ = -1;
   for (const Vehicle& v : env.vehicles()) {

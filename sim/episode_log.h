@@ -28,8 +28,8 @@ struct LogRow {
 
 struct EpisodeLog {
   std::string scenario;
-  // Env steps a crashed or out-of-road vehicle stays as an obstacle (SPEC 1.5).
-  int dead_steps = 20;
+  // Env steps after its last a vehicle that did not succeed stays as an obstacle.
+  int dead_steps = 24;
   int num_steps = 0;  // last step recorded
   // In step order; within a step, spawn rows come after the rows of the agents that acted.
   std::vector<LogRow> rows;
