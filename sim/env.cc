@@ -851,10 +851,10 @@ void MultiAgentEnv::NextAgents(bool spawned) {
   active_ids_ = std::move(next_ids);
   active_index_ = std::move(next_index);
   active_obs_ = std::move(next_obs);
-  // With respawning on, an empty road before the respawn deadline waits for new agents.
+  // MultiAgentMetaDrive.step: the episode ends when no agent is left to act (a respawn of
+  // this step counts), or at the hard cap (5 x horizon).
   const bool hard_cap = step_ >= config_.max_episode_steps();
-  done_ = hard_cap ||
-          (active_ids_.empty() && (step_ >= config_.respawn_until_step() || !config_.respawn()));
+  done_ = hard_cap || active_ids_.empty();
 }
 
 const Vehicle* MultiAgentEnv::FindVehicle(AgentId id) const {

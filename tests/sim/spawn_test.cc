@@ -101,9 +101,12 @@ TEST(Respawn, IdsAreNeverReusedAndRespawnStopsAtTheDeadline) {
   AgentId max_id = -1, max_at_deadline = -1;
   while (!env.done()) {
     std::vector<float> actions(env.agent_ids().size() * 2, 0.0f);
-    for (size_t i = 0; i < env.agent_ids().size(); ++i) {  // circle off the road
-      actions[2 * i] = 1;
-      actions[2 * i + 1] = 0.6f;
+    for (size_t i = 0; i < env.agent_ids().size(); ++i) {
+      // Most circle off the road; every third creeps on, so that the road is never empty
+      // (an empty road ends the episode, as in MetaDrive).
+      const bool creep = env.agent_ids()[i] % 3 == 0;
+      actions[2 * i] = creep ? 0.0f : 1.0f;
+      actions[2 * i + 1] = creep ? 0.1f : 0.6f;
     }
     const StepBatch& b = env.Step(actions);
     for (size_t i = 0; i < b.ids.size(); ++i) {
