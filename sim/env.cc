@@ -23,7 +23,6 @@ constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
 constexpr double kLidarHeight = 1.2;    // Lidar.DEFAULT_HEIGHT
 constexpr double kSidewalkPiece = 3.0;  // DrivableAreaProperty.SIDEWALK_LENGTH
 constexpr int kNavFeatures = 10;
-constexpr int kEgoFeatures = 9;
 // MetaDrive 0.2.5's normalisers: (BaseMap.MAX_LANE_NUM 3 + 1) x MAX_LANE_WIDTH 4.5 for the
 // side distances; BaseVehicle.MAX_STEERING; NAVI_POINT_DIST; the CURVE block's largest
 // radius (60 m) and angle (135 deg) in utils/space.py.
@@ -154,7 +153,6 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   // Navigation features per road (SPEC 1.6).
   for (const Road& r : net.roads()) {
     RoadNav nav;
-    nav.end_middle = net.RoadEndMiddle(r.id);
     const LaneShape& shape = net.lane(r.lanes[0]).shape;
     if (shape.is_arc()) {
       // MetaDrive's CircularLane.direction is +1 for its "clockwise" lanes, which turn
@@ -176,7 +174,8 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   return env;
 }
 
-void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool limit) {
+void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool limit,
+                                 std::vector<Box2>* all, std::vector<Box2>* continuous) {
   // MetaDrive's lane-line ghost boxes (component/lane/abs_lane.py): continuous lines as
   // pieces of 4 m (chords on arcs, so a bend's line lies a little inside its arc), broken
   // lines as 1.5 m dashes every 3 m from the lane's start, the last one ending 1.5 m before
@@ -184,13 +183,13 @@ void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool
   // a body the vehicles touch.
   if (type == LineType::kNone) return;
   const LaneShape& sh = lane.shape;
-  auto add = [&](double s0, double s1, bool continuous) {
+  auto add = [&](double s0, double s1, bool is_continuous) {
     const Vec2 a = sh.Position(s0, d), b = sh.Position(s1, d);
     const Vec2 ab = b - a;
     const double heading = std::atan2(ab.y, ab.x);
     const Box2 box{(a + b) * 0.5, heading, ab.Norm() / 2, kLineWidth / 2};
-    all_lines_.push_back(box);
-    if (continuous) continuous_lines_.push_back(box);
+    all->push_back(box);
+    if (is_continuous) continuous->push_back(box);
     if (limit)
       collision_->AddStaticBox(BodyKind::kLine, box.center, heading, ab.Norm(), kLineWidth, 0.1);
   };
@@ -237,18 +236,19 @@ void MultiAgentEnv::BuildStatics() {
     return (t == LineType::kContinuousYellow && rules.yellow_lines_are_limits) ||
            (t == LineType::kContinuousWhite && rules.white_lines_are_limits);
   };
+  std::vector<Box2> all_lines, continuous_lines;  // what the line detectors see
   for (const Lane& lane : net.lanes()) {
     for (double side : {1.0, -1.0}) {
       const LineType t = side > 0 ? lane.left : lane.right;
-      AddLineBoxes(lane, side * lane.width / 2, t, is_limit(t));
+      AddLineBoxes(lane, side * lane.width / 2, t, is_limit(t), &all_lines, &continuous_lines);
     }
     if (lane.curb_left) AddSidewalk(lane, lane.width / 2, 1.0);
     if (lane.curb_right) AddSidewalk(lane, -lane.width / 2, -1.0);
   }
   for (const StaticBox& b : map_->booths)
     collision_->AddStaticBox(BodyKind::kBooth, b.center, b.heading, b.length, b.width, 2.5);
-  continuous_grid_.Build(continuous_lines_);
-  all_lines_grid_.Build(all_lines_);
+  continuous_grid_.Build(std::move(continuous_lines));
+  all_lines_grid_.Build(std::move(all_lines));
 }
 
 int MultiAgentEnv::RouteId(int spawn_road_index, int destination_road) {
@@ -478,6 +478,14 @@ bool MultiAgentEnv::SharesTollCounter(const Vehicle& v) const {
   return config_.toll_flag_shared_counter() && !v.placed && (v.id == 0 || v.id >= num_agents_);
 }
 
+float* MultiAgentEnv::CastDetector(const BoxGrid& lines, const VehicleState& st, double range,
+                                   int beams, float* out) const {
+  // MetaDrive's SideDetector / LaneLineDetector: beam 0 to the right, then clockwise.
+  lines.Near(st.pos, range, &near_lines_);
+  CastLidar(st.pos, st.heading - M_PI / 2, range, near_lines_, std::span<float>(out, beams));
+  return out + beams;
+}
+
 void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const Vehicle& v = vehicles_[vi];
   const RoadNetwork& net = map_->net;
@@ -492,10 +500,8 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   // has y to the left), so its "lateral" and "right-hand side" are -d and -y here.
   if (layout.side_detector_beams > 0) {
     // SideDetector: rays on continuous lines and road edges, beam 0 to the right, clockwise.
-    continuous_grid_.Near(st.pos, layout.side_detector_range, &near_lines_);
-    CastLidar(st.pos, st.heading - M_PI / 2, layout.side_detector_range, near_lines_,
-              std::span<float>(o, layout.side_detector_beams));
-    o += layout.side_detector_beams;
+    o = CastDetector(continuous_grid_, st, layout.side_detector_range, layout.side_detector_beams,
+                     o);
   } else {
     // The distances to the route road's left and right edges (lane 0's left side).
     const Lane& left_lane = net.lane(road.lanes.front());
@@ -519,10 +525,7 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   *o++ = Unit(v.yaw_rate);
   if (layout.lane_line_beams > 0) {
     // LaneLineDetector: the same on every line, broken ones included.
-    all_lines_grid_.Near(st.pos, layout.lane_line_range, &near_lines_);
-    CastLidar(st.pos, st.heading - M_PI / 2, layout.lane_line_range, near_lines_,
-              std::span<float>(o, layout.lane_line_beams));
-    o += layout.lane_line_beams;
+    o = CastDetector(all_lines_grid_, st, layout.lane_line_range, layout.lane_line_beams, o);
   } else {
     *o++ = Unit((-v.ref_d * 2 / kMaxLaneWidth + 1) / 2);
   }

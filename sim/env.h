@@ -151,7 +151,10 @@ class MultiAgentEnv {
     int k;  // slot number along the lane
   };
   void BuildStatics();
-  void AddLineBoxes(const Lane& lane, double d, LineType type, bool limit);
+  void AddLineBoxes(const Lane& lane, double d, LineType type, bool limit, std::vector<Box2>* all,
+                    std::vector<Box2>* continuous);
+  float* CastDetector(const BoxGrid& lines, const VehicleState& st, double range, int beams,
+                      float* out) const;
   void AddSidewalk(const Lane& lane, double d, double outward);
   bool SpawnAt(const Slot& slot, bool jitter, bool assign_destination);
   bool PickDestination(int spawn_road_index, int* dest);
@@ -197,7 +200,6 @@ class MultiAgentEnv {
   std::vector<std::vector<std::pair<int, int>>> route_ids_;  // per spawn road: (dest, id)
   // Navigation features of each road (SPEC 1.6), fixed for the map.
   struct RoadNav {
-    Vec2 end_middle;
     float radius = 0, direction = 0.5f, angle = 0.5f;  // radius in metres, 0 when straight
   };
   std::vector<RoadNav> road_nav_;
@@ -216,11 +218,10 @@ class MultiAgentEnv {
   std::vector<int> active_index_;  // vehicles_ index of each active id
   std::vector<float> active_obs_;
   StepBatch batch_;
-  std::vector<Box2> boxes_;                         // lidar-visible boxes, rebuilt per step
-  std::vector<Box2> continuous_lines_, all_lines_;  // what the line detectors see
-  BoxGrid continuous_grid_, all_lines_grid_;        // the same, bucketed (BuildStatics)
-  mutable std::vector<Box2> near_lines_;            // ComputeObservation's scratch
-  std::vector<int> box_owner_;                      // vehicle index per box, -1 for booths
+  std::vector<Box2> boxes_;                   // lidar-visible boxes, rebuilt per step
+  BoxGrid continuous_grid_, all_lines_grid_;  // the same, bucketed (BuildStatics)
+  mutable std::vector<Box2> near_lines_;      // ComputeObservation's scratch
+  std::vector<int> box_owner_;                // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
   mutable Timing timing_;             // ComputeObservation (const) adds its lidar time

@@ -139,15 +139,6 @@ LanePoint RoadNetwork::NearestLaneOfRoad(int road, Vec2 p) const {
   return best;
 }
 
-Vec2 RoadNetwork::RoadEndMiddle(int road) const {
-  const Road& r = roads_[road];
-  const Lane& first = lanes_[r.lanes.front()];
-  const Lane& last = lanes_[r.lanes.back()];
-  const Vec2 left = first.shape.Position(first.shape.length(), first.width / 2);
-  const Vec2 right = last.shape.Position(last.shape.length(), -last.width / 2);
-  return (left + right) * 0.5;
-}
-
 double RoadNetwork::SuccessFromS(int road) const {
   const Road& r = roads_[road];
   return r.success_from_s >= 0 ? r.success_from_s : RoadLength(road) - 5.0;

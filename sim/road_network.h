@@ -84,8 +84,6 @@ class RoadNetwork {
 
   // Length of a road: that of its lane 0.
   double RoadLength(int road) const { return lanes_[roads_[road].lanes[0]].shape.length(); }
-  // Mid point across the road's lanes at its end (a navigation checkpoint, SPEC 1.6).
-  Vec2 RoadEndMiddle(int road) const;
   double SuccessFromS(int road) const;
 
   // Every lane whose surface contains p (|d| <= width/2, 0 <= s <= length).
