@@ -326,6 +326,10 @@ int main(int argc, char** argv) {
   train_cmd->add_option("--set", train_sets,
                         "PATH=VALUE: any setting of the trial, e.g. env.neighbour_radius_m=40, "
                         "algorithm.lcf_learning_rate=3e-4 (repeatable; after --config)");
+  train_cmd->add_option(
+      "--settings", train.settings,
+      "a settings profile: paper (the paper's text, the defaults) or reference (the CoPO "
+      "repository's scripts), docs/spec.md 2.5; under --config, the flags and --set");
   train_cmd
       ->add_option("--config", train.config,
                    "a settings file: a TrialConfig as text proto (.txtpb) or YAML / JSON "

@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "common/config/profiles.h"
 #include "common/config/trial_settings.h"
 #include "coordinator/process.h"
 #include "learner/algorithm.h"
@@ -78,7 +79,8 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
                                               "learner_threads",
                                               "rollout_streams",
                                               "set",
-                                              "grid"};
+                                              "grid",
+                                              "settings"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!kKeys.count(key) && !other_keys.count(key))
@@ -128,6 +130,13 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
     if (!s.ok()) return s;
   int64_t streams = 2;
   if (Status s = integer("rollout_streams", 1, 1024, &streams); !s.ok()) return s;
+  // `settings`: a settings profile (common/config/profiles.h) under every trial's settings.
+  std::string settings;
+  if (const YAML::Node n = root["settings"]) {
+    settings = n.IsScalar() ? n.Scalar() : std::string();
+    if (auto p = config::ProfilePath(settings); !p.ok())
+      return Status::Invalid(path + ": settings: " + p.status().message());
+  }
   if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
   const fs::path base = fs::path(dir) / root["out"].as<std::string>();
   plan.concurrent = static_cast<int>(concurrent);
@@ -188,7 +197,13 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
           t.checkpoint_every = static_cast<int>(every);
           t.learner_threads = static_cast<int>(threads);
           t.rollout_streams = static_cast<int>(streams);
-          t.sets = fixed;
+          t.settings = settings;
+          if (!settings.empty()) {
+            // As on the child's command line (--agents, --batch-steps): above the profile.
+            t.sets.push_back("env.num_agents=" + std::to_string(t.agents));
+            t.sets.push_back("train_batch_env_steps=" + std::to_string(t.batch_steps));
+          }
+          t.sets.insert(t.sets.end(), fixed.begin(), fixed.end());
           t.sets.insert(t.sets.end(), point_sets.begin(), point_sets.end());
           const fs::path folder =
               point.empty() ? base / scenario / algo : base / scenario / algo / point;
@@ -224,9 +239,21 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
   const SweepPlan* plan = &p;
   std::printf("sweep %s: %zu trials, %d at once\n", plan->name.c_str(), plan->trials.size(),
               plan->concurrent);
-  for (const auto& t : plan->trials)
-    std::printf("  %-36s %lld steps, %d workers -> %s\n", t.label.c_str(),
-                static_cast<long long>(t.steps), t.workers, t.out.c_str());
+  std::set<std::string> profiles;
+  for (const auto& t : plan->trials) {
+    std::printf("  %-36s %lld steps, %d workers -> %s%s\n", t.label.c_str(),
+                static_cast<long long>(t.steps), t.workers, t.out.c_str(),
+                t.settings.empty() ? "" : (" (settings " + t.settings + ")").c_str());
+    if (!t.settings.empty()) profiles.insert(t.settings);
+  }
+  // What each profile sets differently from the defaults (docs/spec.md 2.5).
+  for (const std::string& name : profiles) {
+    auto differ = config::ProfileDifferences(name);
+    if (!differ.ok()) return differ.status();
+    std::string list;
+    for (const std::string& d : differ.value()) list += (list.empty() ? "" : ", ") + d;
+    std::printf("  settings %s: %s\n", name.c_str(), list.empty() ? "the defaults" : list.c_str());
+  }
   if (dry_run) return Status::Ok();
 
   // A signal stops the running trials (each `copo train` stops its learner and workers and
@@ -285,6 +312,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
                                      std::to_string(t.rollout_streams),
                                      "--out",
                                      t.out};
+    if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
     for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
     if (started) argv.push_back("--resume");
     auto pid = Spawn(argv, (fs::path(t.out) / "train.log").string());

@@ -17,6 +17,8 @@
 //   checkpoint_every: 10
 //   learner_threads: 2
 //   rollout_streams: 2
+//   settings: reference         # a settings profile (common/config/profiles.h) under all
+//                               # of the trial's other settings: paper or reference
 //   set:                        # any trial setting, by its path (docs/settings.md)
 //     env.neighbour_radius_m: 40
 //   grid:                       # settings crossed with the algorithms, scenarios and seeds:

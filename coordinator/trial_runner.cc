@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/config/profiles.h"
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
 #include "coordinator/process.h"
@@ -121,10 +122,12 @@ std::string CheckpointPlace(const proto::TrialConfig& trial) {
 
 namespace {
 
-// Over `trial`: the settings file, then the assignments; then what the scenario decides
-// (its defaults, the observation size, the critic extras), every field written out, and
-// every range checked.
+// Over `trial`: the settings profile, the settings file, then the assignments; then what the
+// scenario decides (its defaults, the observation size, the critic extras), every field written
+// out, and every range checked.
 StatusOr<proto::TrialConfig> Settle(proto::TrialConfig trial, const TrainOptions& opt) {
+  if (!opt.settings.empty())
+    if (Status s = config::MergeProfile(opt.settings, &trial); !s.ok()) return s;
   if (!opt.config.empty())
     if (Status s = config::MergeSettingsFile(opt.config, &trial); !s.ok()) return s;
   for (const std::string& a : opt.sets)

@@ -37,6 +37,9 @@ struct TrainOptions {
   // on --resume, only what is here is compared with the stored trial.
   std::string config;
   std::vector<std::string> sets;
+  // A settings profile (common/config/profiles.h: "paper", "reference"), applied under
+  // everything above: profile < config < the command line's flags < sets.
+  std::string settings;
 };
 
 // The resolved trial for these options (obs_dim and extras from the scenario), every field

@@ -19,6 +19,12 @@ Sampler::Sampler(std::unique_ptr<sim::MultiAgentEnv> env, const learner::Algorit
     mfpo_radius_ = ac.mfpo_radius_m();
     extra_dim_ = policy_->extra_dim();
   }
+  // ipo_neighbour only (docs/spec.md 2.5): the other algorithms keep r_N as it is.
+  if (ac.name() == "ipo_neighbour" && ac.neighbour_ablation_reference()) {
+    ablation_reference_ = true;
+    ablation_radius_m_ = ac.neighbour_ablation_radius_m() > 0 ? ac.neighbour_ablation_radius_m()
+                                                              : config_.neighbour_radius_m;
+  }
   episode_seed_ = config_.seed * 1000003ULL;
   StartEpisode();
 }
@@ -40,6 +46,7 @@ void Sampler::StartEpisode() {
   env_->Reset(episode_seed_++);
   ++episode_count_;
   lcf_of_.clear();
+  ablation_phi_of_.clear();
   episode_ = EpisodeResult();
   episode_reward_ = 0;
 }
@@ -98,6 +105,74 @@ std::vector<float> NeighbourRewards(std::span<const sim::Vec2> positions,
   return out;
 }
 
+namespace {
+
+// For each agent that acted, the sum and number of the rewards of its neighbours, under the
+// paper's bookkeeping (every other agent that acted, within radius inclusive) or the
+// reference's (NeighbourRewardsAfterStep).
+void NeighbourSums(std::span<const sim::Vec2> positions, std::span<const float> rewards,
+                   std::span<const uint8_t> ended, std::span<const sim::Vec2> spawned,
+                   double radius, bool after_step, std::vector<double>* sum,
+                   std::vector<int>* count) {
+  const size_t n = positions.size();
+  sum->assign(n, 0.0);
+  count->assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (after_step && ended[i]) continue;  // dropped before the neighbourhood is formed
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dist = (positions[j] - positions[i]).Norm();
+      if (after_step ? (ended[j] || !(dist < radius)) : dist > radius) continue;
+      (*sum)[i] += rewards[j];
+      ++(*count)[i];
+    }
+    if (!after_step) continue;
+    for (const sim::Vec2& p : spawned)  // respawned in the step: reward 0
+      if ((p - positions[i]).Norm() < radius) ++(*count)[i];
+  }
+}
+
+}  // namespace
+
+std::vector<float> NeighbourRewardsAfterStep(std::span<const sim::Vec2> positions,
+                                             std::span<const float> rewards,
+                                             std::span<const uint8_t> ended,
+                                             std::span<const sim::Vec2> spawned, double radius) {
+  std::vector<double> sum;
+  std::vector<int> count;
+  NeighbourSums(positions, rewards, ended, spawned, radius, true, &sum, &count);
+  std::vector<float> out(positions.size(), 0.0f);
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = count[i] ? static_cast<float>(sum[i] / count[i]) : 0.0f;
+  return out;
+}
+
+double GlobalRewardAfterStep(std::span<const float> rewards, int spawned) {
+  double sum = 0;
+  for (float r : rewards) sum += r;
+  const size_t n = rewards.size() + static_cast<size_t>(std::max(spawned, 0));
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+std::vector<float> NeighbourAblationRewards(std::span<const sim::Vec2> positions,
+                                            std::span<const float> rewards,
+                                            std::span<const uint8_t> ended,
+                                            std::span<const sim::Vec2> spawned,
+                                            std::span<const float> phi, double radius,
+                                            bool after_step) {
+  std::vector<double> sum;
+  std::vector<int> count;
+  NeighbourSums(positions, rewards, ended, spawned, radius, after_step, &sum, &count);
+  std::vector<float> out(positions.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    // include_ego_reward (svo_env.py:131-132): the agent's own reward is in the mean.
+    const double local = (rewards[i] + sum[i]) / (count[i] + 1);
+    const double psi = phi[i] * M_PI / 2;  // svo_env.py:150-151
+    out[i] = static_cast<float>(std::cos(psi) * rewards[i] + std::sin(psi) * local);
+  }
+  return out;
+}
+
 SampleResult Sampler::Sample(int env_steps) {
   SampleResult result;
   const int d = env_->obs_dim();
@@ -121,7 +196,7 @@ SampleResult Sampler::Sample(int env_steps) {
     const auto ids = env_->agent_ids();
     const int n = static_cast<int>(ids.size());
     const std::vector<float> obs(env_->observations().begin(), env_->observations().end());
-    std::vector<float> lcf(n);
+    std::vector<float> lcf(n), phi;
     pos.resize(n);
     for (int i = 0; i < n; ++i) {
       auto [it, fresh] = lcf_of_.try_emplace(ids[i], 0.0f);
@@ -129,6 +204,16 @@ SampleResult Sampler::Sample(int env_steps) {
       if (fresh) it->second = static_cast<float>(policy_->DrawLcf(rng_));
       lcf[i] = it->second;
       pos[i] = env_->FindVehicle(ids[i])->state.pos;
+    }
+    if (ablation_reference_) {
+      // force_svo = 1 with svo_dist "normal", svo_normal_std 0.3 and no clip: phi ~ N(1, 0.3^2),
+      // kept from the agent's first appearance (svo_env.py:62, 116-118, 162-164).
+      phi.resize(n);
+      for (int i = 0; i < n; ++i) {
+        auto [it, fresh] = ablation_phi_of_.try_emplace(ids[i], 0.0f);
+        if (fresh) it->second = static_cast<float>(rng_.Normal(1.0, 0.3));
+        phi[i] = it->second;
+      }
     }
     nn::MatrixF heads, actions;
     nn::VectorF logp;
@@ -147,14 +232,34 @@ SampleResult Sampler::Sample(int env_steps) {
     ++total_steps_;
     ++result.env_steps;
 
-    // Neighbourhood and global rewards at this step (docs/spec.md 2.3).
+    // Neighbourhood and global rewards at this step (docs/spec.md 2.3, 2.5).
     double global = 0;
     for (float r : b.reward) global += r;
     global = n ? global / n : 0.0;
     pos.resize(n);
     for (int i = 0; i < n; ++i) pos[i] = b.info[i].pos;
-    const std::vector<float> neighbour =
-        NeighbourRewards(pos, b.reward, config_.neighbour_radius_m);
+    const bool after_step = env_->config().neighbours_after_step();
+    std::vector<float> neighbour;
+    if (after_step || ablation_reference_) {
+      std::vector<uint8_t> ended(n);
+      for (int i = 0; i < n; ++i) ended[i] = b.info[i].event != sim::Event::kNone;
+      // Respawned in this step: listed now, not among those that acted.
+      std::vector<sim::Vec2> spawned;
+      if (after_step)
+        for (sim::AgentId id : env_->agent_ids())
+          if (std::find(acted.begin(), acted.end(), id) == acted.end())
+            spawned.push_back(env_->FindVehicle(id)->state.pos);
+      if (after_step) {
+        global = GlobalRewardAfterStep(b.reward, static_cast<int>(spawned.size()));
+        neighbour =
+            NeighbourRewardsAfterStep(pos, b.reward, ended, spawned, config_.neighbour_radius_m);
+      }
+      if (ablation_reference_)
+        neighbour = NeighbourAblationRewards(pos, b.reward, ended, spawned, phi, ablation_radius_m_,
+                                             after_step);
+    } else {
+      neighbour = NeighbourRewards(pos, b.reward, config_.neighbour_radius_m);
+    }
     for (int i = 0; i < n; ++i) {
       Row row;
       row.id = key_of(acted[i]);
@@ -182,6 +287,7 @@ SampleResult Sampler::Sample(int env_steps) {
         final_obs[key_of(acted[i])].assign(b.obs.begin() + static_cast<size_t>(i) * d,
                                            b.obs.begin() + static_cast<size_t>(i + 1) * d);
         lcf_of_.erase(acted[i]);
+        ablation_phi_of_.erase(acted[i]);
         CountEvent(b.info[i].event, &episode_);
         CountEvent(b.info[i].event, &ended);
         ++ended.agents;

@@ -34,6 +34,34 @@ struct SampleResult {
 std::vector<float> NeighbourRewards(std::span<const sim::Vec2> positions,
                                     std::span<const float> rewards, double radius);
 
+// docs/spec.md 2.5, the reference's bookkeeping (env.neighbours_after_step): r_N formed as
+// the CoPO repo's ccenv.py:19-32 forms it, over the agents MetaDrive 0.2.5 still holds after
+// the step (multi_agent_metadrive.py:135-148: those that ended are finished, those respawned
+// are added with reward 0). For each agent that acted: 0 if it ended in the step (`ended`),
+// else the mean reward of the other agents that acted and did not end, within `radius`
+// (strictly, ccenv.py:43), and of the agents respawned in the step at `spawned` (reward 0);
+// 0 with none.
+std::vector<float> NeighbourRewardsAfterStep(std::span<const sim::Vec2> positions,
+                                             std::span<const float> rewards,
+                                             std::span<const uint8_t> ended,
+                                             std::span<const sim::Vec2> spawned, double radius);
+
+// r_G under the same bookkeeping (ccenv.py:32): the sum of the rewards of the agents that
+// acted over their number plus the number respawned in the step; 0 with none.
+double GlobalRewardAfterStep(std::span<const float> rewards, int spawned);
+
+// Ablation (c) as the reference trained it (algorithm.neighbour_ablation_reference;
+// train_ippo_maximize_local_reward.py:41-46 through svo_env.py:128-154): for each agent,
+// cos(psi) r_i + sin(psi) x the mean of r_i and its neighbours' rewards, psi = phi_i x pi/2.
+// The neighbours are those of NeighbourRewards (after_step false) or of
+// NeighbourRewardsAfterStep (true; an agent that ended in the step has none).
+std::vector<float> NeighbourAblationRewards(std::span<const sim::Vec2> positions,
+                                            std::span<const float> rewards,
+                                            std::span<const uint8_t> ended,
+                                            std::span<const sim::Vec2> spawned,
+                                            std::span<const float> phi, double radius,
+                                            bool after_step);
+
 class Sampler {
  public:
   // REQUIRES: `policy` outlives the sampler; its weights are whatever the caller loaded.
@@ -79,7 +107,11 @@ class Sampler {
   int64_t episode_count_ = 0;
   int64_t total_steps_ = 0;
   std::unordered_map<sim::AgentId, float> lcf_of_;  // live agents' LCF
-  EpisodeResult episode_;                           // the episode's endings (docs/spec.md 3)
+  // Ablation (c) as the reference trained it: each live agent's phi ~ N(1, 0.3^2).
+  bool ablation_reference_ = false;
+  double ablation_radius_m_ = 10.0;
+  std::unordered_map<sim::AgentId, float> ablation_phi_of_;
+  EpisodeResult episode_;  // the episode's endings (docs/spec.md 3)
   double episode_reward_ = 0;
 };
 

@@ -39,7 +39,7 @@ target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
 
 add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
-  learner/npz_policy_test.cc)
+  learner/npz_policy_test.cc learner/meta_gradient_test.cc)
 target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
@@ -117,3 +117,12 @@ set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 300 SKIP_R
 add_executable(learner_server_test learner/server_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)
 gtest_discover_tests(learner_server_test DISCOVERY_TIMEOUT 60)
+
+# Settings profiles (profiles/, docs/spec.md 2.5) and the reference's reward bookkeeping.
+add_executable(profiles_test common/profiles_test.cc rollout_worker/reference_rewards_test.cc)
+target_include_directories(profiles_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(profiles_test PRIVATE copo_coordinator GTest::gtest_main)
+gtest_discover_tests(profiles_test DISCOVERY_TIMEOUT 60)
+add_test(NAME cli_profiles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/profiles_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_profiles PROPERTIES TIMEOUT 300)

@@ -50,6 +50,11 @@ def main():
     print("take. The defaults are those of a trial with nothing set; `copo train` fills the")
     print("scenario's own values where a default says 0, and writes every setting to")
     print("`params.txtpb`. `copo settings` prints this list. Made by `tools/settings_doc.py`.\n")
+    print("Two settings profiles set the learning settings at once, under everything else:")
+    print("`copo train --settings paper` (the paper's text: these defaults) or `--settings")
+    print("reference` (the CoPO repository's scripts), or `settings:` in a sweep or experiment")
+    print("profile; the files are `profiles/paper.txtpb` and `profiles/reference.txtpb`, and")
+    print("docs/spec.md 2.5 says where each reference value comes from.\n")
     print("| setting | type | default | meaning |")
     print("|---|---|---|---|")
     for row in rows:

@@ -1,4 +1,7 @@
 # Reading trial files and keys directories (configs are protobuf messages, docs/architecture.md).
-add_library(copo_config STATIC trial_file.cc trial_settings.cc)
+add_library(copo_config STATIC trial_file.cc trial_settings.cc profiles.cc)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(copo_config PUBLIC copo_transport copo_proto yaml-cpp)
+# The settings profiles (common/config/profiles.h) of a build that is not installed.
+target_compile_definitions(copo_config PRIVATE
+                           COPO_SOURCE_PROFILES_DIR="${PROJECT_SOURCE_DIR}/profiles")

@@ -450,6 +450,7 @@ Status ValidateTrial(const proto::TrialConfig& t) {
       {"algorithm.mfpo_radius_m", a.mfpo_radius_m(), 0, 1000},
       {"algorithm.mfpo_neighbours", static_cast<double>(a.mfpo_neighbours()), 1, 64},
       {"algorithm.threads", static_cast<double>(a.threads()), 1, 64},
+      {"algorithm.neighbour_ablation_radius_m", a.neighbour_ablation_radius_m(), 0, 1e6},
   };
   for (const Range& r : ranges)
     if (!(r.value >= r.lo && r.value <= r.hi)) {

@@ -1,0 +1,31 @@
+# Issue 12 part 4: IPO against CoPO on the Intersection at the paper's budget (1M env steps
+# per trial, 3 seeds), in the MetaDrive-faithful world, once per settings profile
+# (docs/spec.md 2.5). `reference` trains with the CoPO repository's scripts' settings
+# (profiles/reference.txtpb: d_n 40 m, the minibatch-mean LCF estimator, KL coefficient 0.2,
+# r_N over MetaDrive's agents after the step), the setup behind its MetaDrive 0.2.5 benchmark
+# (CoPO 79.47 %, IPO 71.91 %); `paper` with the paper's text (profiles/paper.txtpb, copo's
+# defaults; paper Table 1: CoPO 78.97 %, IPO 60.47 %). Each profile is 6 trials of about an
+# hour each on this 2-core machine, one at a time; `copo experiment` resumes across sessions.
+title: "Intersection, 1M env steps: IPO and CoPO"
+episodes: 20
+tests:
+  - {}
+profiles:
+  reference:
+    settings: reference
+    algorithms: [ipo, copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-reference
+  paper:
+    settings: paper
+    algorithms: [ipo, copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-paper
