@@ -14,27 +14,6 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Floating-point operations of one update: per sample and pass, a forward costs
-// 2 x multiply-adds, a backward about twice the forward; the LCF step runs both policies
-// forward once over the batch, then per epoch the updated one backward (g) and the old one
-// through a JVP (about 2 forwards each).
-double UpdateFlops(const learner::Algorithm& a, int n) {
-  const auto& c = a.config();
-  const int mb = std::min(c.minibatch_size(), n);
-  const int used = n / mb * mb;
-  const double policy = 2 * a.policy().FlopsPerSample();
-  double critics = 0;
-  for (int k = 0; k < 3; ++k)
-    if (a.critic(k)) critics += 2 * a.critic(k)->FlopsPerSample();
-  double flops = n * critics;                                       // values for GAE
-  flops += double(c.sgd_epochs()) * used * 3 * (policy + critics);  // PPO epochs
-  if (a.traits().lcf == learner::LcfMode::kLearned) {
-    const int lmb = std::min(c.lcf_minibatch_size(), n);
-    flops += 2.0 * n * policy + double(c.lcf_epochs()) * (n / lmb * lmb) * 4 * policy;
-  }
-  return flops;
-}
-
 }  // namespace
 
 Status RunBenchLearner(const BenchLearnerOptions& opt) {
@@ -46,6 +25,7 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
   double inference_us = 0;
   const int fragment_length = 200;  // docs/spec.md 2.2: fragments of 200 env steps
   nn::SetBlasThreads(1);  // our own threads split the work; BLAS threads would oversubscribe
+  learner::KeepUpdateMemory();
   for (int threads : {1, 2}) {
     proto::AlgorithmConfig config;
     config.set_name(opt.algorithm);
@@ -60,11 +40,16 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
     spec.terminate_last = false;
     spec.lcf = std::nanf("");
     const learner::TrainBatch batch = learner::MakeSyntheticBatch(algo, spec, 3);
+    // The second of two updates is timed: a learner runs one after another with the memory
+    // of the last one kept (KeepUpdateMemory), so only its first update faults in pages.
+    if (auto warm = algo.Update(batch); !warm.ok()) return warm.status();
     const double t0 = Now();
     auto stats = algo.Update(batch);
     const double seconds = Now() - t0;
     if (!stats.ok()) return stats.status();
-    runs.push_back({threads, seconds, UpdateFlops(algo, batch.size()) / seconds / 1e9});
+    // The products the update ran, as it counts them (clipped samples left out of the LCF
+    // step's g are not counted).
+    runs.push_back({threads, seconds, stats->flops / seconds / 1e9});
     if (threads == 1) {
       // Policy inference for 40 agents, as a rollout worker does every env step.
       std::vector<float> obs(40 * opt.obs_dim, 0.5f), lcf(40, 0.0f);
@@ -92,7 +77,7 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
         n / runs[0].seconds, n / runs[1].seconds, runs[0].gflops, runs[1].gflops, gemm1, gemm2,
         runs[0].gflops / gemm1, speedup, inference_us);
   } else {
-    std::printf("bench learner: %s, one update of %d transitions (obs %d, 256x256 tanh networks)\n",
+    std::printf("bench learner: %s, the second of two updates of %d transitions (obs %d, 256x256 tanh networks)\n",
                 opt.algorithm.c_str(), n, opt.obs_dim);
     std::printf("  OpenBLAS core %s\n", nn::BlasCoreName().c_str());
     for (const Run& r : runs)

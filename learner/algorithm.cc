@@ -1,16 +1,20 @@
 #include "learner/algorithm.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
-#include <thread>
 
 #include "common/nn/gaussian.h"
 #include "common/nn/serialize.h"
 #include "common/strings.h"
 #include "learner/gae.h"
 #include "learner/losses.h"
+#include "learner/meta_gradient.h"
+#include "learner/thread_pair.h"
 
 namespace copo::learner {
 namespace {
@@ -36,10 +40,16 @@ const std::vector<AlgorithmTraits>& AllTraits() {
 }
 
 // Columns idx of x (rows x n) into out (rows x idx.size()).
-void Gather(const MatrixF& x, std::span<const int> idx, MatrixF* out) {
+void Gather(const Eigen::Ref<const MatrixF>& x, std::span<const int> idx, MatrixF* out) {
   out->resize(x.rows(), static_cast<Eigen::Index>(idx.size()));
-  for (size_t j = 0; j < idx.size(); ++j) out->col(static_cast<Eigen::Index>(j)) = x.col(idx[j]);
+  const size_t bytes = sizeof(float) * static_cast<size_t>(x.rows());
+  for (size_t j = 0; j < idx.size(); ++j)
+    std::memcpy(out->data() + j * x.rows(), x.data() + idx[j] * x.outerStride(), bytes);
 }
+
+// Full-batch forward passes whose activations are read once go in chunks of this many
+// columns, so that they allocate (and page-fault) no batch-sized matrices.
+constexpr int kValueChunk = 2048;
 
 void Standardize(std::vector<float>* v, double* mean_out = nullptr, double* std_out = nullptr) {
   double mean = 0, var = 0;
@@ -136,10 +146,19 @@ StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmCon
   a->policy_ = nn::Mlp(sizes(obs_dim + lcf_in, 2 * a->act_dim_));
   a->policy_.Init(a->rng_);
   a->policy_opt_ = nn::Adam(a->policy_.num_params(), adam);
+  // The individual critic only where its advantage is used: IPO on the neighbourhood or
+  // the global reward trains that reward's critic alone.
+  a->has_critic_[0] = a->traits_.objective == Objective::kIndividual ||
+                      a->traits_.objective == Objective::kCoordinated;
   a->has_critic_[1] = a->traits_.neighbour_critic || a->traits_.objective == Objective::kNeighbour;
   a->has_critic_[2] = a->traits_.global_critic || a->traits_.objective == Objective::kGlobal;
   for (int k = 0; k < 3; ++k) {
-    if (!a->has_critic_[k]) continue;
+    if (!a->has_critic_[k]) {
+      // The individual critic's draws are made even when it is left out, so that every
+      // other network starts as it does in the algorithms that have one.
+      if (k == 0) nn::Mlp(sizes(obs_dim + lcf_in + a->extra_dim_, 1)).Init(a->rng_);
+      continue;
+    }
     a->critics_[k] = nn::Mlp(sizes(obs_dim + lcf_in + a->extra_dim_, 1));
     a->critics_[k].Init(a->rng_);
     a->critic_opt_[k] = nn::Adam(a->critics_[k].num_params(), adam);
@@ -224,11 +243,27 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
                                           &batch.reward_global};
   const float gammas[3] = {config_.gamma(), config_.gamma(), config_.gamma_global()};
   std::vector<float> values[3], returns[3], adv[3];
-  auto evaluate = [&](int k) {
+  // The values of every critic over the batch, in chunks of columns (they are read once, so
+  // no batch-sized activations); the helper thread takes every other chunk.
+  std::vector<int> ks;
+  for (int k = 0; k < 3; ++k)
+    if (has_critic_[k]) ks.push_back(k);
+  const int chunks = (n + kValueChunk - 1) / kValueChunk;
+  for (int k : ks) values[k].resize(n);
+  ThreadPair pair(config_.threads() > 1);
+  pair.Run([&](int parity) {
     nn::Workspace ws;
-    const MatrixF v = critics_[k].Forward(critic_in, &ws);
-    const MatrixF vb = critics_[k].Forward(bootstrap_in, &ws);
-    values[k].assign(v.data(), v.data() + n);
+    for (size_t i = 0; i < ks.size() * chunks; ++i) {
+      if (static_cast<int>(i % 2) != parity) continue;
+      const int k = ks[i / chunks], start = static_cast<int>(i % chunks) * kValueChunk;
+      const int len = std::min(kValueChunk, n - start);
+      const MatrixF& v = critics_[k].Forward(critic_in.middleCols(start, len), &ws);
+      std::copy(v.data(), v.data() + len, values[k].begin() + start);
+    }
+  });
+  for (int k : ks) {
+    nn::Workspace ws;
+    const MatrixF& vb = critics_[k].Forward(bootstrap_in, &ws);
     // The global value of CoPO is discounted with gamma 1; as the single critic of the
     // IPO-on-global ablation it keeps IPO's gamma.
     const float gamma =
@@ -238,23 +273,6 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
                    std::span<const float>(vb.data(), vb.size()), gamma, config_.gae_lambda());
     adv[k] = std::move(g.advantages);
     returns[k] = std::move(g.returns);
-  };
-  {
-    // The critics are independent: with two threads the second takes every other one.
-    std::vector<int> ks;
-    for (int k = 0; k < 3; ++k)
-      if (has_critic_[k]) ks.push_back(k);
-    auto run = [&](int parity) {
-      for (size_t i = 0; i < ks.size(); ++i)
-        if (config_.threads() <= 1 || static_cast<int>(i % 2) == parity) evaluate(ks[i]);
-    };
-    if (config_.threads() > 1 && ks.size() > 1) {
-      std::thread other([&] { run(1); });
-      run(0);
-      other.join();
-    } else {
-      run(0);
-    }
   }
 
   // The advantage PPO maximises.
@@ -291,18 +309,19 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   int last_epoch_batches = 0;
 
   // Each network updates on the minibatch independently of the others, so with two
-  // threads they are split in two groups (policy and V_I | V_N and V_G, or policy | V_I):
-  // the result is the same bit for bit whatever the thread count.
+  // threads they are split in two groups (policy and V_N | V_I and V_G, or policy | V_I):
+  // the result is the same bit for bit whatever the thread count. The minibatch's inputs
+  // are gathered once for all of them: the policy reads the top rows of the critics'.
   struct NetScratch {
-    MatrixF in, act, beh;
+    MatrixF act, beh;
     std::vector<float> a, b;
     std::vector<float> grad;
     nn::Workspace ws;
   };
   NetScratch scratch[4];
+  MatrixF minibatch_in;
   auto update_policy = [&](std::span<const int> idx, bool last_epoch) {
     NetScratch& w = scratch[0];
-    Gather(policy_in, idx, &w.in);
     Gather(actions, idx, &w.act);
     Gather(behaviour, idx, &w.beh);
     w.a.resize(idx.size());
@@ -312,7 +331,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
       w.b[j] = a_policy[idx[j]];
     }
     // Clipped surrogate plus the adaptive KL penalty (docs/spec.md 2.2).
-    const MatrixF& head = policy_.Forward(w.in, &w.ws);
+    const MatrixF& head = policy_.Forward(minibatch_in.topRows(policy_in.rows()), &w.ws);
     const PolicyLoss pl = ClippedSurrogateLoss(head, w.act, w.beh, w.a, w.b, eps, kl_coeff_);
     if (last_epoch) {
       kl_sum += pl.kl;
@@ -327,14 +346,13 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   auto update_critic = [&](int k, std::span<const int> idx, bool last_epoch) {
     // Each critic on its own GAE targets with value clipping (docs/spec.md 2.2, 2.3).
     NetScratch& w = scratch[1 + k];
-    Gather(critic_in, idx, &w.in);
     w.a.resize(idx.size());
     w.b.resize(idx.size());
     for (size_t j = 0; j < idx.size(); ++j) {
       w.a[j] = values[k][idx[j]];
       w.b[j] = returns[k][idx[j]];
     }
-    const MatrixF& v = critics_[k].Forward(w.in, &w.ws);
+    const MatrixF& v = critics_[k].Forward(minibatch_in, &w.ws);
     ValueLoss vl = ClippedValueLoss(v, w.a, w.b, vclip);
     vl.d_v *= config_.value_loss_weight();
     w.grad.assign(critics_[k].num_params(), 0.0f);
@@ -342,20 +360,10 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     critic_opt_[k].Step(critics_[k].params(), w.grad);
     if (last_epoch) vloss_sum[k] += vl.loss;
   };
-  // Task t: 0 the policy, 1 + k critic k. Thread 1 takes every other task.
+  // Task t: 0 the policy, 1 + k critic k. The helper thread takes every other task.
   std::vector<int> tasks = {0};
   for (int k = 0; k < 3; ++k)
     if (has_critic_[k]) tasks.push_back(1 + k);
-  const bool two_threads = config_.threads() > 1;
-  auto run_tasks = [&](int parity, std::span<const int> idx, bool last_epoch) {
-    for (size_t t = 0; t < tasks.size(); ++t) {
-      if (two_threads && static_cast<int>(t % 2) != parity) continue;
-      if (tasks[t] == 0)
-        update_policy(idx, last_epoch);
-      else
-        update_critic(tasks[t] - 1, idx, last_epoch);
-    }
-  };
 
   for (int epoch = 0; epoch < config_.sgd_epochs(); ++epoch) {
     // Reshuffled each epoch (docs/spec.md 2.2), reproducible from the seed.
@@ -363,13 +371,16 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     const bool last_epoch = epoch == config_.sgd_epochs() - 1;
     for (int start = 0; start + mb <= n; start += mb) {
       const std::span<const int> idx(order.data() + start, mb);
-      if (two_threads) {
-        std::thread other([&] { run_tasks(1, idx, last_epoch); });
-        run_tasks(0, idx, last_epoch);
-        other.join();
-      } else {
-        run_tasks(0, idx, last_epoch);
-      }
+      Gather(critic_in, idx, &minibatch_in);
+      pair.Run([&](int parity) {
+        for (size_t t = 0; t < tasks.size(); ++t) {
+          if (static_cast<int>(t % 2) != parity) continue;
+          if (tasks[t] == 0)
+            update_policy(idx, last_epoch);
+          else
+            update_critic(tasks[t] - 1, idx, last_epoch);
+        }
+      });
     }
   }
   const int batches = std::max(1, last_epoch_batches);
@@ -383,9 +394,24 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   else if (stats.kl < config_.kl_target() / 2)
     kl_coeff_ *= 0.5;
   stats.kl_coeff = kl_coeff_;
+  {
+    // Multiply-adds: the values, then per PPO minibatch every network's forward pass and
+    // its backward pass (weight gradients of every layer, signals through all but the first).
+    double values_per_sample = 0, ppo_per_sample = 0;
+    auto add = [&](const nn::Mlp& net, bool is_critic) {
+      const double f = net.FlopsPerSample(), first = double(net.in_dim()) * net.sizes()[1];
+      if (is_critic) values_per_sample += f;
+      ppo_per_sample += 3 * f - first;
+    };
+    add(policy_, false);
+    for (int k = 0; k < 3; ++k)
+      if (has_critic_[k]) add(critics_[k], true);
+    stats.flops = 2 * (double(n) * values_per_sample +
+                       ppo_per_sample * config_.sgd_epochs() * static_cast<double>(n / mb * mb));
+  }
 
   if (traits_.lcf == LcfMode::kLearned && meta_update_)
-    MetaUpdate(batch, policy_in, theta_old, adv[0], adv[1], adv[2], &stats);
+    MetaUpdate(batch, policy_in, theta_old, adv[0], adv[1], adv[2], pair, &stats);
   stats.lcf_mu = lcf_.mu();
   stats.lcf_sigma = lcf_.sigma();
   ++iterations_;
@@ -396,10 +422,10 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
 void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
                            const std::vector<float>& theta_old, const std::vector<float>& adv_i,
                            const std::vector<float>& adv_n, const std::vector<float>& adv_g,
-                           UpdateStats* stats) {
+                           ThreadPair& pair, UpdateStats* stats) {
   // docs/spec.md 2.3 / paper Eq. 10-12: J_LCF = mean_i c_i A_Phi(i), with
   //   g   = grad_theta_new of the clipped surrogate on the standardised A_G,
-  //   c_i = g . grad_theta_old log pi_old(a_i | s_i)   (a Jacobian-vector product),
+  //   c_i = g . grad_theta_old log pi_old(a_i | s_i),
   //   A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,  psi_i = (mu + sigma eps_i) pi/2.
   const int n = batch.size();
   std::vector<float> a_global = adv_g;
@@ -423,81 +449,20 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   const nn::ConstMapF actions(batch.actions.data(), act_dim_, n);
   const float eps = config_.clip_epsilon();
   const int mb = std::min(config_.lcf_minibatch_size(), n);
+  MetaGradient meta(policy_, old_policy, policy_in, actions, batch.behaviour_logp, a_global, eps,
+                    mb, pair);
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::vector<double> noise(mb);
   std::vector<float> c_mb(mb), ai_mb(mb), an_mb(mb);
-  // The minibatch is always handled in two halves (g = g_0 + g_1 in that order), so the
-  // result is the same on one thread or two.
-  struct Half {
-    std::span<const int> idx;
-    MatrixF act;
-    nn::Workspace ws_new, ws_old;
-    std::vector<float> g;
-    VectorF c;
-  };
-  Half halves[2];
-  std::vector<float> g;
-  const bool two_threads = config_.threads() > 1;
-  auto both = [two_threads](auto&& fn) {
-    if (two_threads) {
-      std::thread other([&] { fn(1); });
-      fn(0);
-      other.join();
-    } else {
-      fn(0);
-      fn(1);
-    }
-  };
-  // Neither policy changes during the LCF epochs, so both run forward once over the whole
-  // batch and the minibatches take their columns (saves 2 of the ~5.5 forward-equivalents
-  // per sample and epoch).
-  nn::Workspace full[2];
-  both([&](int h) { (h == 0 ? policy_ : old_policy).Forward(policy_in, &full[h]); });
-  auto take_columns = [](const nn::Workspace& from, std::span<const int> idx, nn::Workspace* to) {
-    to->activations.resize(from.activations.size());
-    for (size_t l = 0; l < from.activations.size(); ++l)
-      Gather(from.activations[l], idx, &to->activations[l]);
-  };
+  VectorF c;
   double objective_sum = 0;
   int steps = 0;
   for (int epoch = 0; epoch < config_.lcf_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[i], order[lcf_rng_.Below(i + 1)]);
     for (int start = 0; start + mb <= n; start += mb) {
       const std::span<const int> idx(order.data() + start, mb);
-      halves[0].idx = idx.subspan(0, mb / 2);
-      halves[1].idx = idx.subspan(mb / 2);
-      // g: gradient of the surrogate objective on A_G at the updated policy.
-      both([&](int h) {
-        Half& w = halves[h];
-        Gather(actions, w.idx, &w.act);
-        take_columns(full[0], w.idx, &w.ws_new);
-        const MatrixF& head_new = w.ws_new.activations.back();
-        const VectorF logp_new = nn::GaussianLogProb(head_new, w.act);
-        MatrixF d_head = nn::GaussianLogProbGrad(head_new, w.act);
-        for (int j = 0; j < static_cast<int>(w.idx.size()); ++j) {
-          const float ratio = std::exp(logp_new[j] - batch.behaviour_logp[w.idx[j]]);
-          const float a = a_global[w.idx[j]];
-          // d/d logp of the surrogate objective (not loss): the unclipped branch only.
-          const float unclipped = ratio * a, clipped = std::clamp(ratio, 1 - eps, 1 + eps) * a;
-          d_head.col(j) *= (unclipped <= clipped ? unclipped : 0.0f) / mb;
-        }
-        w.g.assign(policy_.num_params(), 0.0f);
-        policy_.Backward(&w.ws_new, d_head, w.g);
-      });
-      g = halves[0].g;
-      for (size_t k = 0; k < g.size(); ++k) g[k] += halves[1].g[k];
-      // c_i: the directional derivative of log pi_old(a_i | s_i) along g.
-      both([&](int h) {
-        Half& w = halves[h];
-        take_columns(full[1], w.idx, &w.ws_old);
-        const MatrixF& head_old = w.ws_old.activations.back();
-        const MatrixF tangent = old_policy.Jvp(&w.ws_old, g);
-        const MatrixF dlogp_old = nn::GaussianLogProbGrad(head_old, w.act);
-        w.c = (dlogp_old.array() * tangent.array()).colwise().sum().transpose();
-      });
-      VectorF c(mb);
-      c << halves[0].c, halves[1].c;
+      meta.Coefficients(idx, &c);
 
       // Fresh reparameterised angles, then J and its gradient w.r.t. (p, q).
       for (int j = 0; j < mb; ++j) {
@@ -521,6 +486,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
     }
   }
   stats->lcf_objective = steps ? objective_sum / steps : 0.0;
+  stats->flops += meta.flops();
 }
 
 namespace {
@@ -634,6 +600,11 @@ Status Algorithm::LoadWeights(const proto::Weights& in) {
   lcf_.p = in.lcf_p();
   lcf_.q = in.lcf_q();
   return Status::Ok();
+}
+
+void KeepUpdateMemory() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 int CurriculumAgents(int num_agents, int64_t done, int64_t total) {

@@ -52,7 +52,10 @@ struct UpdateStats {
   double value_loss[3] = {0, 0, 0};  // individual, neighbourhood, global
   double lcf_mu = 0, lcf_sigma = 0, lcf_objective = 0;
   double seconds = 0;
+  double flops = 0;  // floating-point operations of the update's matrix products
 };
+
+class ThreadPair;
 
 class Algorithm {
  public:
@@ -102,7 +105,7 @@ class Algorithm {
   void MetaUpdate(const TrainBatch& batch, const nn::MatrixF& policy_in,
                   const std::vector<float>& theta_old, const std::vector<float>& adv_i,
                   const std::vector<float>& adv_n, const std::vector<float>& adv_g,
-                  UpdateStats* stats);
+                  ThreadPair& pair, UpdateStats* stats);
 
   proto::AlgorithmConfig config_;
   AlgorithmTraits traits_;
@@ -122,6 +125,11 @@ class Algorithm {
   int64_t iterations_ = 0;
   int64_t rejected_ = 0;
 };
+
+// Keeps the memory one update frees for the next one (glibc: large blocks from the heap, not
+// mmap, and no trimming), so that after the first update a learner faults in no fresh pages
+// for its batch-sized matrices. Call once, early, in a process that runs updates.
+void KeepUpdateMemory();
 
 // CL (docs/spec.md 2.4): the share of num_agents active in each of 4 equal phases of training.
 int CurriculumAgents(int num_agents, int64_t env_steps_done, int64_t total_env_steps);

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   // The update splits its work over its own threads; BLAS threads on top would only
   // oversubscribe the cores.
   copo::nn::SetBlasThreads(1);
+  copo::learner::KeepUpdateMemory();
   copo::transport::Context ctx;
   auto server = copo::learner::LearnerServer::Create(trial.value(), ctx, opt);
   if (!server.ok()) return Fail(server.status());

@@ -120,6 +120,46 @@ MatrixF Mlp::Jvp(Workspace* ws, std::span<const float> v) const {
   return dz;
 }
 
+void Mlp::BackwardSignals(Workspace* ws, const Eigen::Ref<const MatrixF>& dy,
+                          std::vector<MatrixF>* deltas) const {
+  const auto& act = ws->activations;
+  assert(static_cast<int>(act.size()) == num_layers() + 1);
+  assert(dy.rows() == out_dim() && dy.cols() == act.back().cols());
+  deltas->resize(static_cast<size_t>(num_layers()));
+  (*deltas)[num_layers() - 1] = dy;  // the output layer is linear
+  for (int l = num_layers() - 1; l > 0; --l) {
+    MatrixF& prev = (*deltas)[l - 1];
+    prev.noalias() = W(params(), l).transpose() * (*deltas)[l];
+    prev.array() *= 1.0f - act[l].array().square();
+  }
+}
+
+void Mlp::AddGradFromSignals(std::span<const MatrixF> acts, std::span<const MatrixF> deltas,
+                             std::span<float> grad) const {
+  assert(static_cast<int>(acts.size()) >= num_layers());
+  assert(static_cast<int>(deltas.size()) == num_layers());
+  for (int l = 0; l < num_layers(); ++l) {
+    W(grad, l).noalias() += deltas[l] * acts[l].transpose();
+    b(grad, l) += deltas[l].rowwise().sum();
+  }
+}
+
+VectorF Mlp::GradDotsFromSignals(std::span<const MatrixF> acts, std::span<const MatrixF> deltas,
+                                 std::span<const float> v, std::vector<MatrixF>* scratch) const {
+  assert(static_cast<int>(acts.size()) >= num_layers());
+  assert(static_cast<int>(deltas.size()) == num_layers());
+  // v . grad f_j = sum_l delta_l^T (V_l a_l + v_b_l): one product per layer for the batch.
+  scratch->resize(1);
+  MatrixF& t = (*scratch)[0];
+  VectorF dots = VectorF::Zero(acts[0].cols());
+  for (int l = 0; l < num_layers(); ++l) {
+    t.noalias() = W(v, l) * acts[l];
+    t.colwise() += b(v, l);
+    dots.noalias() += (t.array() * deltas[l].array()).colwise().sum().matrix().transpose();
+  }
+  return dots;
+}
+
 double Mlp::FlopsPerSample() const {
   double macs = 0.0;
   for (int l = 0; l < num_layers(); ++l) macs += static_cast<double>(sizes_[l]) * sizes_[l + 1];

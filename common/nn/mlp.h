@@ -61,6 +61,20 @@ class Mlp {
   // (shaped like params()): d y / d theta . v, (out x n). Needed by the LCF meta-gradient.
   MatrixF Jvp(Workspace* ws, std::span<const float> v) const;
 
+  // Per-sample gradients without forming them (the LCF meta-gradient's products). For a
+  // per-sample scalar f_j with d f_j / d y_j = dy.col(j), a sample's gradient is, layer by
+  // layer, dW_l = delta_l a_l^T and db_l = delta_l with delta_l = d f_j / d z_{l+1}.
+  // BackwardSignals writes every layer's delta_l for the last Forward (deltas[l]: out_l x n).
+  void BackwardSignals(Workspace* ws, const Eigen::Ref<const MatrixF>& dy,
+                       std::vector<MatrixF>* deltas) const;
+  // Given the layer inputs acts[l] (in_l x n; activations[0..L-1] of a Forward, or some of
+  // their columns) and the matching deltas, adds sum_j grad f_j into `grad`.
+  void AddGradFromSignals(std::span<const MatrixF> acts, std::span<const MatrixF> deltas,
+                          std::span<float> grad) const;
+  // v . grad f_j for every sample j (a vector of n), from the same acts and deltas.
+  VectorF GradDotsFromSignals(std::span<const MatrixF> acts, std::span<const MatrixF> deltas,
+                              std::span<const float> v, std::vector<MatrixF>* scratch) const;
+
   // Multiply-add count of one forward pass per sample (for GFLOP/s figures).
   double FlopsPerSample() const;
 

@@ -144,6 +144,68 @@ TEST(Mlp, JvpMatchesFiniteDifferencesOfForward) {
   }
 }
 
+// The per-sample signals of BackwardSignals rebuild what Backward sums (one path checked
+// by finite differences above, the other by its equality with it).
+TEST(Mlp, SignalsGiveBackwardsGradient) {
+  Mlp net = RandomNet({5, 7, 6, 3}, 51);
+  Rng rng(52);
+  const MatrixF x = RandomMatrix(5, 9, rng);
+  const MatrixF dy = RandomMatrix(3, 9, rng);
+  Workspace ws;
+  net.Forward(x, &ws);
+  std::vector<float> want(net.num_params(), 0.0f), got(net.num_params(), 0.0f);
+  net.Backward(&ws, dy, want);
+  std::vector<MatrixF> deltas;
+  net.BackwardSignals(&ws, dy, &deltas);
+  ASSERT_EQ(deltas.size(), 3u);
+  EXPECT_EQ(deltas[0].rows(), 7);
+  EXPECT_EQ(deltas[2].rows(), 3);
+  net.AddGradFromSignals(std::span<const MatrixF>(ws.activations).first(3), deltas, got);
+  for (int i = 0; i < net.num_params(); ++i)
+    EXPECT_NEAR(got[i], want[i], 1e-5 * (1 + std::fabs(want[i]))) << i;
+}
+
+// GradDotsFromSignals: for each sample its own gradient dotted with v, here checked against
+// one Backward per sample, also on a subset of the columns (the LCF minibatches).
+TEST(Mlp, GradDotsAreEachSamplesGradientAlongV) {
+  Mlp net = RandomNet({4, 8, 5, 2}, 61);
+  Rng rng(62);
+  const MatrixF x = RandomMatrix(4, 7, rng);
+  const MatrixF dy = RandomMatrix(2, 7, rng);
+  std::vector<float> v(net.num_params());
+  for (float& e : v) e = static_cast<float>(rng.Normal());
+  Workspace ws;
+  net.Forward(x, &ws);
+  std::vector<MatrixF> deltas, scratch;
+  net.BackwardSignals(&ws, dy, &deltas);
+  const VectorF dots = net.GradDotsFromSignals(std::span<const MatrixF>(ws.activations).first(3),
+                                               deltas, v, &scratch);
+  ASSERT_EQ(dots.size(), 7);
+  std::vector<double> want(7);
+  for (int j = 0; j < 7; ++j) {
+    Workspace one;
+    net.Forward(x.col(j), &one);
+    std::vector<float> grad(net.num_params(), 0.0f);
+    net.Backward(&one, dy.col(j), grad);
+    for (int i = 0; i < net.num_params(); ++i) want[j] += double(grad[i]) * v[i];
+    EXPECT_NEAR(dots[j], want[j], 1e-4 * (1 + std::fabs(want[j]))) << j;
+  }
+  // Columns 5, 1, 2 alone give their own values.
+  std::vector<MatrixF> acts(3), sub(3);
+  const int cols[3] = {5, 1, 2};
+  for (int l = 0; l < 3; ++l) {
+    acts[l].resize(ws.activations[l].rows(), 3);
+    sub[l].resize(deltas[l].rows(), 3);
+    for (int k = 0; k < 3; ++k) {
+      acts[l].col(k) = ws.activations[l].col(cols[k]);
+      sub[l].col(k) = deltas[l].col(cols[k]);
+    }
+  }
+  const VectorF some = net.GradDotsFromSignals(acts, sub, v, &scratch);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(some[k], dots[cols[k]], 1e-5 * (1 + std::fabs(dots[cols[k]])));
+}
+
 TEST(Mlp, InitNormalisesEachUnitsWeights) {
   Mlp net({9, 16, 12, 4});
   Rng rng(7);
