@@ -14,6 +14,9 @@ add_library(copo_common STATIC
   tfevents.cc
 )
 target_include_directories(copo_common PUBLIC ${CMAKE_SOURCE_DIR})
+# Adam's square roots never set errno here; without it the loop vectorises (same results:
+# sqrtps rounds as sqrtss does).
+set_source_files_properties(nn/adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 # Eigen hands its large products to OpenBLAS's sgemm / sgemv.
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} ZLIB::ZLIB copo_proto)

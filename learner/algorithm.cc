@@ -47,10 +47,6 @@ void Gather(const Eigen::Ref<const MatrixF>& x, std::span<const int> idx, Matrix
     std::memcpy(out->data() + j * x.rows(), x.data() + idx[j] * x.outerStride(), bytes);
 }
 
-// Full-batch forward passes whose activations are read once go in chunks of this many
-// columns, so that they allocate (and page-fault) no batch-sized matrices.
-constexpr int kValueChunk = 2048;
-
 void Standardize(std::vector<float>* v, double* mean_out = nullptr, double* std_out = nullptr) {
   double mean = 0, var = 0;
   for (float x : *v) mean += x;
@@ -243,24 +239,27 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
                                           &batch.reward_global};
   const float gammas[3] = {config_.gamma(), config_.gamma(), config_.gamma_global()};
   std::vector<float> values[3], returns[3], adv[3];
-  // The values of every critic over the batch, in chunks of columns (they are read once, so
-  // no batch-sized activations); the helper thread takes every other chunk.
+  // The values of every critic over the batch; the helper thread takes every other critic.
+  // Their batch-sized activations are allocated here, on the calling thread (MetaGradient
+  // says why).
   std::vector<int> ks;
   for (int k = 0; k < 3; ++k)
     if (has_critic_[k]) ks.push_back(k);
-  const int chunks = (n + kValueChunk - 1) / kValueChunk;
-  for (int k : ks) values[k].resize(n);
+  std::vector<nn::Workspace> value_ws(ks.size());
+  for (size_t i = 0; i < ks.size(); ++i) {
+    const std::vector<int>& sizes = critics_[ks[i]].sizes();
+    value_ws[i].activations.resize(sizes.size());
+    for (size_t l = 0; l < sizes.size(); ++l) value_ws[i].activations[l].resize(sizes[l], n);
+  }
   ThreadPair pair(config_.threads() > 1);
   pair.Run([&](int parity) {
-    nn::Workspace ws;
-    for (size_t i = 0; i < ks.size() * chunks; ++i) {
+    for (size_t i = 0; i < ks.size(); ++i) {
       if (static_cast<int>(i % 2) != parity) continue;
-      const int k = ks[i / chunks], start = static_cast<int>(i % chunks) * kValueChunk;
-      const int len = std::min(kValueChunk, n - start);
-      const MatrixF& v = critics_[k].Forward(critic_in.middleCols(start, len), &ws);
-      std::copy(v.data(), v.data() + len, values[k].begin() + start);
+      const MatrixF& v = critics_[ks[i]].Forward(critic_in, &value_ws[i]);
+      values[ks[i]].assign(v.data(), v.data() + n);
     }
   });
+  value_ws.clear();
   for (int k : ks) {
     nn::Workspace ws;
     const MatrixF& vb = critics_[k].Forward(bootstrap_in, &ws);
