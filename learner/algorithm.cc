@@ -422,7 +422,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
                            const std::vector<float>& theta_old, const std::vector<float>& adv_i,
                            const std::vector<float>& adv_n, const std::vector<float>& adv_g,
                            ThreadPair& pair, UpdateStats* stats) {
-  // docs/spec.md 2.3 / paper Eq. 10-12: J_LCF = mean_i c_i A_Phi(i), with
+  // docs/spec.md 2.3 / paper Eq. 8-11: J_LCF = mean_i c_i A_Phi(i), with
   //   g   = grad_theta_new of the clipped surrogate on the standardised A_G,
   //   c_i = g . grad_theta_old log pi_old(a_i | s_i),
   //   A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,  psi_i = (mu + sigma eps_i) pi/2.

@@ -1,4 +1,4 @@
-// The per-sample coefficients of CoPO's LCF meta-gradient (docs/spec.md 2.3, paper Eq. 11-12).
+// The per-sample coefficients of CoPO's LCF meta-gradient (docs/spec.md 2.3, paper Eq. 9-11).
 // For an LCF minibatch B:
 //   g_B = sum_{j in B} w_j grad_theta log pi_new(a_j | s_j),  the gradient of the clipped
 //         surrogate objective on the standardised global advantage at the updated policy,
@@ -8,7 +8,7 @@
 // Neither policy changes during the LCF epochs, so each sample's backprop signals are
 // computed once for the whole batch; a minibatch then costs one product per layer for g_B
 // (its clipped samples left out) and one for the c_i, not a backward pass and a
-// Jacobian-vector product.
+// Jacobian-vector product per minibatch.
 #pragma once
 
 #include <span>
