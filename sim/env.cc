@@ -509,8 +509,14 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
     double s0, d0, sn, dn;
     left_lane.shape.LocalCoordinates(st.pos, &s0, &d0);
     right_lane.shape.LocalCoordinates(st.pos, &sn, &dn);
-    *o++ = Unit((left_lane.width / 2 - d0) / kSideNorm);
-    *o++ = Unit((right_lane.width / 2 + dn) / kSideNorm);
+    // PGDrive 2021 (pgdrive/obs/state_obs.py StateObservation.vehicle_state until MetaDrive's
+    // commit 21ddbf71 of 2021-08-17), which the published populations were trained with:
+    // (lanes of the route road + 1) x lane width instead of MetaDrive 0.2.5's
+    // (MAX_LANE_NUM 3 + 1) x MAX_LANE_WIDTH 4.5.
+    const double side_norm =
+        config_.pgdrive_2021_state_encoding() ? (road.lanes.size() + 1) * lane.width : kSideNorm;
+    *o++ = Unit((left_lane.width / 2 - d0) / side_norm);
+    *o++ = Unit((right_lane.width / 2 + dn) / side_norm);
   }
   // BaseVehicle.heading_diff: cos(heading, the lane's lateral) / 2 + 0.5, the lateral
   // pointing right of the lane, at the vehicle's own projection on it.
@@ -519,7 +525,10 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   *o++ = Unit((std::fabs(st.speed) * 3.6 + 1) / (params_.max_speed * 3.6 + 1));
   // vehicle.steering holds the action in [-1, 1], divided by the class constant
   // MAX_STEERING = 60 (not the 40 deg wheel limit): MetaDrive's value stays near 0.5.
-  *o++ = Unit((st.steer / kMetaDriveMaxSteering + 1) / 2);
+  // PGDrive 2021 divides by the vehicle's max_steering (40) instead.
+  const double steer_norm = config_.pgdrive_2021_state_encoding() ? params_.max_steer * 180 / M_PI
+                                                                  : kMetaDriveMaxSteering;
+  *o++ = Unit((st.steer / steer_norm + 1) / 2);
   *o++ = Unit((v.prev_action[0] + 1) / 2);
   *o++ = Unit((v.prev_action[1] + 1) / 2);
   *o++ = Unit(v.yaw_rate);
@@ -527,7 +536,9 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
     // LaneLineDetector: the same on every line, broken ones included.
     o = CastDetector(all_lines_grid_, st, layout.lane_line_range, layout.lane_line_beams, o);
   } else {
-    *o++ = Unit((-v.ref_d * 2 / kMaxLaneWidth + 1) / 2);
+    // PGDrive 2021 normalises by the lane width instead of MAX_LANE_WIDTH 4.5.
+    const double lat_norm = config_.pgdrive_2021_state_encoding() ? lane.width : kMaxLaneWidth;
+    *o++ = Unit((-v.ref_d * 2 / lat_norm + 1) / 2);
   }
 
   // Navigation (vehicle_navigation_module/base_navigation.py _get_info_for_checkpoint):

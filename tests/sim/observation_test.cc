@@ -123,6 +123,28 @@ TEST(Observation, EgoStateOnAStraightLane) {
   EXPECT_EQ(o[kNav + 4], 0.5f);
 }
 
+TEST(Observation, Pgdrive2021StateEncoding) {
+  // The same car as above with env.pgdrive_2021_state_encoding: PGDrive's 2021 normalisers,
+  // (2 lanes + 1) x 3.5 m for the edge distances and the lane width for the lateral offset.
+  proto::EnvConfig c;
+  c.set_scenario("intersection");
+  c.set_num_agents(1);
+  c.set_respawn(false);
+  c.set_dynamics(proto::EnvConfig::KINEMATIC);
+  c.set_pgdrive_2021_state_encoding(true);
+  auto created = MultiAgentEnv::Create(c);
+  ASSERT_TRUE(created.ok()) << created.status().message();
+  MultiAgentEnv& env = *created.value();
+  const PlacedVehicle p{LaneOf(env, "arm2_in", 1),  20, -0.5, 0, Deg(-10),
+                        RoadByName(env, "arm0_out")};
+  const auto o = ObservationOf(env, p);
+  EXPECT_NEAR(o[0], 5.75 / 10.5, 1e-6);
+  EXPECT_NEAR(o[1], 1.25 / 10.5, 1e-6);
+  EXPECT_NEAR(o[2], 0.5 + 0.5 * std::sin(Deg(10)), 1e-6);
+  EXPECT_NEAR(o[4], 0.5, 1e-6);
+  EXPECT_NEAR(o[8], (0.5 * 2 / 3.5 + 1) / 2, 1e-6);
+}
+
 TEST(Observation, ActionsSteeringYawRateAndSpeed) {
   auto env = MakeEnv("intersection", 1, false);
   const PlacedVehicle p{LaneOf(*env, "arm2_in", 0), 5, 0, 8, 0, RoadByName(*env, "arm0_out")};
