@@ -1,11 +1,15 @@
 #include "coordinator/commands.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <vector>
 
+#include "common/config/trial_file.h"
 #include "common/strings.h"
+#include "learner/npz_policy.h"
 #include "learner/server.h"
 #include "render/render.h"
 #include "rollout_worker/episode_runner.h"
@@ -53,8 +57,23 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
                              "' (add --cross-scenario to test it there)");
   }
   if (scenario.empty()) return Status::Invalid("--env is required");
+  const auto encodings = ObsEncodingNames();
+  if (std::find(encodings.begin(), encodings.end(), src.obs_encoding) == encodings.end())
+    return Status::Invalid("unknown --obs-encoding '" + src.obs_encoding +
+                           "'; valid: " + JoinNames(encodings));
+  bool pgdrive_2021 = src.obs_encoding == "pgdrive2021";
+  if (src.obs_encoding == "auto") {
+    if (!src.policy_npz.empty()) {
+      auto npz = learner::ReadPolicyNpz(src.policy_npz);
+      if (!npz.ok()) return npz.status();
+      pgdrive_2021 = learner::UsesPgdrive2021Encoding(npz.value());
+    } else if (!src.checkpoint.empty()) {
+      pgdrive_2021 = TrialUsesPgdrive2021Encoding(src.checkpoint);
+    }
+  }
   proto::EnvConfig config;
   config.set_scenario(scenario);
+  config.set_pgdrive_2021_state_encoding(pgdrive_2021);
   config.set_num_agents(agents);
   if (max_steps > 0) config.set_max_episode_steps(max_steps);
   auto env = sim::MultiAgentEnv::Create(config);
@@ -87,6 +106,22 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
 }
 
 }  // namespace
+
+std::vector<std::string> ObsEncodingNames() { return {"auto", "metadrive", "pgdrive2021"}; }
+
+bool TrialUsesPgdrive2021Encoding(const std::string& checkpoint) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(checkpoint, ec);
+  if (!p.has_filename()) p = p.parent_path();
+  // DIR, DIR/checkpoints or DIR/checkpoints/<file>.
+  for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path()) {
+    if (!fs::is_regular_file(p / "params.txtpb", ec)) continue;
+    auto trial = config::ReadTrialFile((p / "params.txtpb").string());
+    return trial.ok() && trial->env().pgdrive_2021_state_encoding();
+  }
+  return false;
+}
 
 std::string PopulationName(const PopulationSource& src) {
   if (!src.checkpoint.empty()) return "checkpoint " + src.checkpoint;

@@ -20,7 +20,17 @@ struct PopulationSource {
   std::string policy_npz;          // a .npz policy (needs the scenario)
   double lcf_mean = std::nan("");  // .npz CoPO: the LCF every agent gets (phi units)
   double lcf_std = std::nan("");   // .npz CoPO: draw each agent's LCF from N(mean, std)
+  // The observation's ego-state encoding (env.pgdrive_2021_state_encoding): "metadrive"
+  // (MetaDrive 0.2.5's), "pgdrive2021", or "auto": a .npz's own marker (the CoPO authors'
+  // files, which have none, PGDrive 2021's), a checkpoint's trial setting, else MetaDrive's.
+  std::string obs_encoding = "auto";
 };
+
+// The valid obs_encoding names.
+std::vector<std::string> ObsEncodingNames();
+// Whether the trial of a checkpoint (a results folder, its checkpoints/ or a file in it)
+// observed with PGDrive 2021's encoding; false when its params.txtpb is not found.
+bool TrialUsesPgdrive2021Encoding(const std::string& checkpoint);
 
 struct EvalOptions : PopulationSource {
   std::string scenario;               // empty with a checkpoint: the checkpoint's scenario

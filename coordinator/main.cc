@@ -123,6 +123,11 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "file's copo/lcf_mean, else 0)");
   cmd->add_option("--lcf-std", src->lcf_std,
                   "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
+  cmd->add_option("--obs-encoding", src->obs_encoding,
+                  "ego-state encoding: metadrive (0.2.5), pgdrive2021 (what the CoPO authors' "
+                  "populations were trained with), or auto (a .npz's own marker, else "
+                  "pgdrive2021; a checkpoint's trial setting)")
+      ->check(CLI::IsMember(copo::coordinator::ObsEncodingNames()));
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -358,6 +363,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10000));
   transplant_cmd->add_option("--seed", transplant.seed, "seed of the first episode")
       ->check(IntegerIn(0, kMaxSeed));
+  transplant_cmd
+      ->add_option("--obs-encoding", transplant.obs_encoding,
+                   "ego-state encoding, as for eval (auto: each file's marker, else pgdrive2021)")
+      ->check(CLI::IsMember(copo::coordinator::ObsEncodingNames()));
 
   std::string sweep_file;
   bool sweep_dry = false, sweep_resume = false;

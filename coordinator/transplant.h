@@ -15,6 +15,7 @@ struct TransplantOptions {
   std::string out;    // Markdown table (default: print only)
   int episodes = 20;  // stochastic test episodes per population
   uint64_t seed = 0;
+  std::string obs_encoding = "auto";  // as copo eval's --obs-encoding
 };
 Status RunTransplant(const TransplantOptions& opt);
 

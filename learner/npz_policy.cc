@@ -159,10 +159,17 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
     if (!std::isfinite(v)) return Status::Invalid(path + ": the policy has a non-finite weight");
   p.lcf_mean = Scalar(a, "copo/lcf_mean");
   p.lcf_std = Scalar(a, "copo/lcf_std");
+  if (const auto marker = Scalar(a, "copo/pgdrive_2021_state_encoding"))
+    p.pgdrive_2021_state_encoding = *marker != 0;
   return p;
 }
 
-Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path) {
+bool UsesPgdrive2021Encoding(const NpzPolicy& npz) {
+  return npz.pgdrive_2021_state_encoding.value_or(true);
+}
+
+Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
+                      bool pgdrive_2021_state_encoding) {
   const nn::Mlp& mlp = algorithm.policy();
   const bool copo = algorithm.traits().lcf_in_obs;
   const std::string suffix = copo ? "_1" : "";
@@ -185,6 +192,7 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path) {
     a["copo/lcf_mean"] = {{}, {static_cast<float>(algorithm.lcf().mu())}};
     a["copo/lcf_std"] = {{}, {static_cast<float>(algorithm.lcf().sigma())}};
   }
+  a["copo/pgdrive_2021_state_encoding"] = {{}, {pgdrive_2021_state_encoding ? 1.0f : 0.0f}};
   return nn::WriteNpz(path, a);
 }
 

@@ -8,7 +8,10 @@
 //   _hidden_layers.K._model.0.bias, _logits._model.0.weight, _logits._model.0.bias.
 // Both compute x -> tanh(.) -> tanh(.) -> (mean steer, mean throttle, log-std steer,
 // log-std throttle), as our Mlp does. A CoPO file may also hold copo/lcf_mean and
-// copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF.
+// copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
+// exports also hold copo/pgdrive_2021_state_encoding (0 or 1): the observation encoding the
+// population was trained with (env.pgdrive_2021_state_encoding). The authors' files have no
+// such array; their populations were trained with PGDrive 2021's (docs/simulator.md).
 #pragma once
 
 #include <optional>
@@ -28,15 +31,22 @@ struct NpzPolicy {
   nn::Mlp policy;
   NpzLayout layout = NpzLayout::kTensorFlow;
   std::optional<double> lcf_mean, lcf_std;
+  std::optional<bool> pgdrive_2021_state_encoding;  // absent in the authors' files
 };
+
+// The encoding to observe with for a policy file: its own marker, else PGDrive 2021's (the
+// CoPO authors' populations).
+bool UsesPgdrive2021Encoding(const NpzPolicy& npz);
 
 // Reads and checks a policy file: consistent layer shapes, tanh MLP with 4 outputs. An
 // unknown layout is an error listing the array names found.
 StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path);
 
 // Writes the algorithm's policy in the TensorFlow layout. A policy with the LCF in its
-// input is written with the CoPO files' names (suffix "_1") and its LCF mean and std.
-Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path);
+// input is written with the CoPO files' names (suffix "_1") and its LCF mean and std; the
+// observation encoding it was trained with is written as copo/pgdrive_2021_state_encoding.
+Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
+                      bool pgdrive_2021_state_encoding = false);
 
 // An inference-only Algorithm ("copo" when the policy takes the LCF as its last input,
 // else "ipo") holding the imported policy and, for CoPO, the LCF N(mean, std).

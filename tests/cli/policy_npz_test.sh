@@ -33,6 +33,7 @@ assert d["default/fc_1_1/kernel"].shape == (92, 256), d["default/fc_1_1/kernel"]
 assert d["default/fc_out_1/kernel"].shape == (256, 4)
 assert d["default/fc_2_1/kernel"].dtype == numpy.float32
 assert -1 < float(d["copo/lcf_mean"]) < 1 and float(d["copo/lcf_std"]) > 0
+assert float(d["copo/pgdrive_2021_state_encoding"]) == 0  # trained with MetaDrive 0.2.5's
 PY
 lcf=$(/usr/bin/python3 -c "import numpy,sys; print(float(numpy.load(sys.argv[1])['copo/lcf_mean']))" "$work/p.npz")
 h1=$("$copo" eval --checkpoint "$work/t" --lcf "$(/usr/bin/python3 -c "print($lcf*90)")" --agents 4 \
@@ -41,6 +42,21 @@ h2=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --epi
   --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
 [ -n "$h1" ] && [ "$h1" = "$h2" ] && ok "the imported export drives exactly as its checkpoint ($h1)" \
   || bad "round trip: checkpoint $h1, npz $h2"
+
+# 2b. The authors' files carry no encoding marker and are observed with PGDrive 2021's
+#     ego-state encoding (what they were trained with); --obs-encoding overrides it.
+enc_hash() {
+  "$copo" eval --env intersection --policy-npz "$data/ippo_inter.npz" --agents 4 --episodes 1 \
+    --seed 3 --json "$@" | tail -1 | grep -o '"hash":"[0-9a-f]*"'
+}
+ha=$(enc_hash); hp=$(enc_hash --obs-encoding pgdrive2021); hm=$(enc_hash --obs-encoding metadrive)
+[ -n "$ha" ] && [ "$ha" = "$hp" ] && [ "$ha" != "$hm" ] \
+  && ok "an authors' file is observed with PGDrive 2021's encoding unless told otherwise" \
+  || bad "encodings: auto $ha, pgdrive2021 $hp, metadrive $hm"
+# Our export, marked MetaDrive 0.2.5, drives the same under auto and metadrive.
+h3=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --episodes 1 --seed 3 \
+  --obs-encoding metadrive --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
+[ "$h3" = "$h2" ] && ok "an export's marker picks its encoding" || bad "export marker: $h3 vs $h2"
 
 # 3. The transplant table over a folder of populations.
 mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \
@@ -70,5 +86,7 @@ expect_error "not a .npz (zip) file" \
 expect_error "give one of --policy, --checkpoint and --policy-npz" \
   eval --env intersection --policy random --policy-npz "$data/ippo_inter.npz"
 expect_error "no .npz files in" transplant "$work/t"
+expect_error "obs-encoding" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
+  --obs-encoding pgdrive --episodes 1
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

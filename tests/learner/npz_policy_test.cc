@@ -59,6 +59,9 @@ TEST(NpzPolicy, PublishedTensorFlowFilesGiveTheirNetworks) {
     ASSERT_TRUE(p.ok()) << p.status().message();
     EXPECT_EQ(p->layout, NpzLayout::kTensorFlow);
     EXPECT_EQ(p->policy.sizes(), (std::vector<int>{in, 256, 256, 4}));
+    // No encoding marker: the authors' populations observe with PGDrive 2021's.
+    EXPECT_FALSE(p->pgdrive_2021_state_encoding.has_value());
+    EXPECT_TRUE(UsesPgdrive2021Encoding(p.value()));
     const auto archive = nn::ReadNpz(kData + file);
     ASSERT_TRUE(archive.ok());
     const std::vector<float> x = TestInput(in);
@@ -122,6 +125,12 @@ TEST(NpzPolicy, ExportThenImportActsIdentically) {
   ASSERT_TRUE(npz.ok()) << npz.status().message();
   EXPECT_NEAR(*npz->lcf_mean, 0.37, 1e-6);
   EXPECT_NEAR(*npz->lcf_std, 0.09, 1e-6);
+  // Marked as trained with MetaDrive 0.2.5's encoding (the default); PGDrive 2021's when
+  // the trial had it.
+  ASSERT_TRUE(npz->pgdrive_2021_state_encoding.has_value());
+  EXPECT_FALSE(UsesPgdrive2021Encoding(npz.value()));
+  ASSERT_TRUE(WritePolicyNpz(*algo.value(), path, true).ok());
+  EXPECT_TRUE(UsesPgdrive2021Encoding(ReadPolicyNpz(path).value()));
   auto back = AlgorithmFromNpz(npz.value(), 91, path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back.value()->config().name(), "copo");
