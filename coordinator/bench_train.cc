@@ -27,7 +27,7 @@ Status RunBenchTrain(const BenchTrainOptions& opt) {
   t.out = dir.string();
   t.progress = false;
   t.picture = false;
-  t.checkpoint_every = 1000000;  // the last one only
+  t.checkpoint_every = 100000;  // the largest allowed: only the last one in a bench run
   const auto t0 = std::chrono::steady_clock::now();
   if (Status s = RunTrial(t); !s.ok()) return s;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -199,5 +199,13 @@ printf 'algorithms: [ipo]\nscenarios: [bottleneck]\nseeds: [0]\nout: x\nstepz: 5
   || { grep -q "bad.yaml: unknown key 'stepz' (line 5)" "$work/b2.log" && ok "a sweep file's unknown key is named" \
        || bad "bad key: $(cat "$work/b2.log")"; }
 
+# The benchmarks are programs users run: each must run to its figures.
+"$copo" bench train --env parkinglot --algo ipo --steps 2048 --json > "$work/bt.json" 2>&1 \
+  && grep -q '"env_steps_per_s"' "$work/bt.json" && ok "copo bench train runs a trial and reports it" \
+  || bad "bench train: $(tail -2 "$work/bt.json")"
+"$copo" bench learner --algo ipo --transitions 600 --json > "$work/bl.json" 2>&1 \
+  && grep -q '"seconds_2t"' "$work/bl.json" && ok "copo bench learner reports its update" \
+  || bad "bench learner: $(tail -2 "$work/bl.json")"
+
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]
