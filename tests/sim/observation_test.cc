@@ -145,6 +145,24 @@ TEST(Observation, Pgdrive2021StateEncoding) {
   EXPECT_NEAR(o[8], (0.5 * 2 / 3.5 + 1) / 2, 1e-6);
 }
 
+TEST(Observation, Pgdrive2021SteeringDivisor) {
+  // As in ActionsSteeringYawRateAndSpeed, with the steering action divided by the
+  // vehicle's max_steering, 40, instead of MetaDrive's 60.
+  proto::EnvConfig c;
+  c.set_scenario("intersection");
+  c.set_num_agents(1);
+  c.set_respawn(false);
+  c.set_pgdrive_2021_state_encoding(true);
+  auto created = MultiAgentEnv::Create(c);
+  ASSERT_TRUE(created.ok()) << created.status().message();
+  MultiAgentEnv& env = *created.value();
+  const PlacedVehicle p{LaneOf(env, "arm2_in", 0), 5, 0, 8, 0, RoadByName(env, "arm0_out")};
+  ASSERT_TRUE(env.ResetWith(1, {&p, 1}).ok());
+  const float first[2] = {0.6f, 0.2f}, second[2] = {-0.4f, -0.8f};
+  env.Step(first);
+  EXPECT_NEAR(env.Step(second).obs[4], (-0.4 / 40 + 1) / 2, 1e-6);
+}
+
 TEST(Observation, ActionsSteeringYawRateAndSpeed) {
   auto env = MakeEnv("intersection", 1, false);
   const PlacedVehicle p{LaneOf(*env, "arm2_in", 0), 5, 0, 8, 0, RoadByName(*env, "arm0_out")};
