@@ -77,8 +77,10 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
         n / runs[0].seconds, n / runs[1].seconds, runs[0].gflops, runs[1].gflops, gemm1, gemm2,
         runs[0].gflops / gemm1, speedup, inference_us);
   } else {
-    std::printf("bench learner: %s, the second of two updates of %d transitions (obs %d, 256x256 tanh networks)\n",
-                opt.algorithm.c_str(), n, opt.obs_dim);
+    std::printf(
+        "bench learner: %s, the second of two updates of %d transitions (obs %d, 256x256 tanh "
+        "networks)\n",
+        opt.algorithm.c_str(), n, opt.obs_dim);
     std::printf("  OpenBLAS core %s\n", nn::BlasCoreName().c_str());
     for (const Run& r : runs)
       std::printf("  %d thread%s: %6.2f s per update, %7.0f samples/s, %6.1f GFLOP/s\n", r.threads,
