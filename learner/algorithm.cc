@@ -39,14 +39,6 @@ const std::vector<AlgorithmTraits>& AllTraits() {
   return *all;
 }
 
-// Columns idx of x (rows x n) into out (rows x idx.size()).
-void Gather(const Eigen::Ref<const MatrixF>& x, std::span<const int> idx, MatrixF* out) {
-  out->resize(x.rows(), static_cast<Eigen::Index>(idx.size()));
-  const size_t bytes = sizeof(float) * static_cast<size_t>(x.rows());
-  for (size_t j = 0; j < idx.size(); ++j)
-    std::memcpy(out->data() + j * x.rows(), x.data() + idx[j] * x.outerStride(), bytes);
-}
-
 void Standardize(std::vector<float>* v, double* mean_out = nullptr, double* std_out = nullptr) {
   double mean = 0, var = 0;
   for (float x : *v) mean += x;
@@ -246,11 +238,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   for (int k = 0; k < 3; ++k)
     if (has_critic_[k]) ks.push_back(k);
   std::vector<nn::Workspace> value_ws(ks.size());
-  for (size_t i = 0; i < ks.size(); ++i) {
-    const std::vector<int>& sizes = critics_[ks[i]].sizes();
-    value_ws[i].activations.resize(sizes.size());
-    for (size_t l = 0; l < sizes.size(); ++l) value_ws[i].activations[l].resize(sizes[l], n);
-  }
+  for (size_t i = 0; i < ks.size(); ++i) critics_[ks[i]].SizeWorkspace(n, &value_ws[i]);
   ThreadPair pair(config_.threads() > 1);
   pair.Run([&](int parity) {
     for (size_t i = 0; i < ks.size(); ++i) {
@@ -321,8 +309,8 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   MatrixF minibatch_in;
   auto update_policy = [&](std::span<const int> idx, bool last_epoch) {
     NetScratch& w = scratch[0];
-    Gather(actions, idx, &w.act);
-    Gather(behaviour, idx, &w.beh);
+    nn::GatherColumns(actions, idx, &w.act);
+    nn::GatherColumns(behaviour, idx, &w.beh);
     w.a.resize(idx.size());
     w.b.resize(idx.size());
     for (size_t j = 0; j < idx.size(); ++j) {
@@ -370,7 +358,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     const bool last_epoch = epoch == config_.sgd_epochs() - 1;
     for (int start = 0; start + mb <= n; start += mb) {
       const std::span<const int> idx(order.data() + start, mb);
-      Gather(critic_in, idx, &minibatch_in);
+      nn::GatherColumns(critic_in, idx, &minibatch_in);
       pair.Run([&](int parity) {
         for (size_t t = 0; t < tasks.size(); ++t) {
           if (static_cast<int>(t % 2) != parity) continue;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "common/nn/gaussian.h"
 
@@ -21,9 +20,8 @@ MetaGradient::MetaGradient(const nn::Mlp& updated, const nn::Mlp& before, const 
   // system when freed, so that every update would fault them in again.
   const std::vector<int>& sizes = updated_.sizes();
   for (Signals& sig : net_) {
-    sig.ws.activations.resize(sizes.size());
+    updated_.SizeWorkspace(n, &sig.ws);
     sig.deltas.resize(sizes.size() - 1);
-    for (size_t l = 0; l < sizes.size(); ++l) sig.ws.activations[l].resize(sizes[l], n);
     for (size_t l = 0; l + 1 < sizes.size(); ++l) sig.deltas[l].resize(sizes[l + 1], n);
   }
   pair_.Run([&](int h) {
@@ -56,15 +54,8 @@ MetaGradient::MetaGradient(const nn::Mlp& updated, const nn::Mlp& before, const 
 
 void MetaGradient::Take(const Signals& from, std::span<const int> idx, Half* to) const {
   for (int l = 0; l < updated_.num_layers(); ++l) {
-    const MatrixF* src[2] = {&from.ws.activations[l], &from.deltas[l]};
-    MatrixF* dst[2] = {&to->acts[l], &to->deltas[l]};
-    for (int k = 0; k < 2; ++k) {
-      const auto rows = src[k]->rows();
-      dst[k]->resize(rows, static_cast<Eigen::Index>(idx.size()));
-      for (size_t j = 0; j < idx.size(); ++j)
-        std::memcpy(dst[k]->data() + j * rows, src[k]->data() + idx[j] * rows,
-                    sizeof(float) * rows);
-    }
+    nn::GatherColumns(from.ws.activations[l], idx, &to->acts[l]);
+    nn::GatherColumns(from.deltas[l], idx, &to->deltas[l]);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace copo::nn {
 
@@ -158,6 +159,18 @@ VectorF Mlp::GradDotsFromSignals(std::span<const MatrixF> acts, std::span<const 
     dots.noalias() += (t.array() * deltas[l].array()).colwise().sum().matrix().transpose();
   }
   return dots;
+}
+
+void Mlp::SizeWorkspace(int n, Workspace* ws) const {
+  ws->activations.resize(sizes_.size());
+  for (size_t l = 0; l < sizes_.size(); ++l) ws->activations[l].resize(sizes_[l], n);
+}
+
+void GatherColumns(const Eigen::Ref<const MatrixF>& x, std::span<const int> idx, MatrixF* out) {
+  out->resize(x.rows(), static_cast<Eigen::Index>(idx.size()));
+  const size_t bytes = sizeof(float) * static_cast<size_t>(x.rows());
+  for (size_t j = 0; j < idx.size(); ++j)
+    std::memcpy(out->data() + j * x.rows(), x.data() + idx[j] * x.outerStride(), bytes);
 }
 
 double Mlp::FlopsPerSample() const {

@@ -27,6 +27,9 @@ struct Workspace {
   std::vector<MatrixF> scratch;      // Backward / Jvp temporaries
 };
 
+// Columns idx of x into out (x.rows() x idx.size()).
+void GatherColumns(const Eigen::Ref<const MatrixF>& x, std::span<const int> idx, MatrixF* out);
+
 class Mlp {
  public:
   Mlp() = default;
@@ -74,6 +77,10 @@ class Mlp {
   // v . grad f_j for every sample j (a vector of n), from the same acts and deltas.
   VectorF GradDotsFromSignals(std::span<const MatrixF> acts, std::span<const MatrixF> deltas,
                               std::span<const float> v, std::vector<MatrixF>* scratch) const;
+
+  // Sizes ws's activations for a Forward of n samples, so that the matrices are allocated
+  // by the calling thread (a helper thread's malloc arena gives big blocks back).
+  void SizeWorkspace(int n, Workspace* ws) const;
 
   // Multiply-add count of one forward pass per sample (for GFLOP/s figures).
   double FlopsPerSample() const;
