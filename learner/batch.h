@@ -14,12 +14,21 @@ namespace copo::learner {
 // appending and the wire codec (fragment_codec.cc, whose proto fields carry the same names)
 // all walk these lists, so a field cannot be added to one of them and forgotten in another.
 // Each entry is (name, width): the values per row, see TrainBatch::Width.
-#define COPO_TRANSITION_FIELDS(X)                                                            \
-  X(obs, kObs)                                                                               \
-  X(actions, kAct)                                                                           \
-  X(behaviour_logp, kOne) X(behaviour_dist, kDist) X(reward, kOne) X(reward_neighbour, kOne) \
-      X(reward_global, kOne) X(terminated, kOne) X(truncated, kOne) X(lcf, kOne)             \
-          X(critic_extra, kExtra) X(step, kOne)
+// clang-format off (it re-wraps these lists differently on every run)
+#define COPO_TRANSITION_FIELDS(X) \
+  X(obs, kObs)                    \
+  X(actions, kAct)                \
+  X(behaviour_logp, kOne)         \
+  X(behaviour_dist, kDist)        \
+  X(reward, kOne)                 \
+  X(reward_neighbour, kOne)       \
+  X(reward_global, kOne)          \
+  X(terminated, kOne)             \
+  X(truncated, kOne)              \
+  X(lcf, kOne)                    \
+  X(critic_extra, kExtra)         \
+  X(step, kOne)
+// clang-format on
 #define COPO_FRAGMENT_FIELDS(Y) Y(bootstrap_obs, kObs) Y(bootstrap_extra, kExtra)
 
 struct TrainBatch {
