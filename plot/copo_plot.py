@@ -155,7 +155,8 @@ def band(ax, grid, curves, label, color):
         return
     mean = np.nanmean(curves, axis=0)
     std = np.nanstd(curves, axis=0)
-    ax.plot(grid, mean, label=f"{label} ({len(curves)} seeds)", color=color)
+    seeds = f"{len(curves)} seed" + ("" if len(curves) == 1 else "s")
+    ax.plot(grid, mean, label=f"{label} ({seeds})", color=color)
     ax.fill_between(grid, mean - std, mean + std, color=color, alpha=0.2)
 
 
