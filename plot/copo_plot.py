@@ -257,6 +257,13 @@ def final_metrics(t):
             "training")
 
 
+def best_training_success(t):
+    """The highest success_rate of a trial's progress rows: the measure of the CoPO
+    repository's MetaDrive 0.2.5 benchmark (each seed's maximum training success)."""
+    p = t["progress"].dropna(subset=["success_rate"])
+    return math.nan if p.empty else float(p["success_rate"].max())
+
+
 # The radar's fixed ranges when there is one algorithm (nothing to normalise over): the raw
 # value is drawn at (v - lo) / (hi - lo), clipped to [0, 1]; the outer rim is the better end.
 # success: success rate; efficiency: (successes - failures) per 1000 env steps; safety:
@@ -409,8 +416,9 @@ def write_report(trials, path, title):
     for s in scenarios:
         lines += ["", f"## {s}", "",
                   "| Algorithm | Seeds | Success rate (%) | Efficiency (per 1000 steps) | "
-                  "Safety (failures / episode) | Env steps trained |",
-                  "|---|---|---|---|---|---|"]
+                  "Safety (failures / episode) | Best training success (%) | "
+                  "Env steps trained |",
+                  "|---|---|---|---|---|---|---|"]
         for a in algorithms:
             ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
             if not ts:
@@ -418,7 +426,8 @@ def write_report(trials, path, title):
             m = [final_metrics(t) for t in ts]
             steps = int(np.mean([t["progress"]["env_steps"].max() for t in ts]))
             lines.append(f"| {a} | {len(ts)} | {pm([x[0] for x in m], 100)} | "
-                         f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | {steps} |")
+                         f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | "
+                         f"{pm([best_training_success(t) for t in ts], 100)} | {steps} |")
     for key, metric, name, what in (
             ("heuristic_fraction", "learned_success_rate_mean",
              "Generalisation: share of heuristic vehicles",

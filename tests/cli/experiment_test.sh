@@ -120,6 +120,19 @@ grep -q "^| copo | 2 | [^|]* | $want |" "$work/report.md" \
   && ok "report cell = mean ± std over seeds of their tests ($want)" \
   || bad "report copo efficiency, want $want: $(grep '^| copo | 2' "$work/report.md" | head -1)"
 
+# The best-training-success column: each seed's highest progress.csv success (the CoPO
+# benchmark's measure), mean ± std over seeds. Seeds by hand: maxima 0.7 and 0.6, so 65.0 ±
+# 5.0; their last rows (0.5, 0.6) would give 55.0 ± 5.0.
+for s in 0 1; do mkdir -p "$work/best/roundabout/ipo/seed_$s"; done
+printf 'env_steps,success_rate,efficiency,safety\n1000,0.2,0,1\n2000,0.7,0,1\n3000,0.5,0,1\n' \
+  > "$work/best/roundabout/ipo/seed_0/progress.csv"
+printf 'env_steps,success_rate,efficiency,safety\n1000,0.4,0,1\n2000,0.6,0,1\n' \
+  > "$work/best/roundabout/ipo/seed_1/progress.csv"
+"$copo" plot "$work/best" --out "$work/best" --report "$work/best/report.md" > /dev/null 2>&1
+grep -q "^| ipo | 2 | [^|]* | [^|]* | [^|]* | 65.0 ± 5.0 |" "$work/best/report.md" \
+  && ok "report's best training success = mean ± std of each seed's maximum" \
+  || bad "best training success, want 65.0 ± 5.0: $(grep '^| ipo | 2' "$work/best/report.md")"
+
 # 4. Bad plot input.
 mkdir -p "$work/empty/trial"
 expect_error "$work/empty: no progress.csv found" plot "$work/empty"
