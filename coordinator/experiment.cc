@@ -68,12 +68,18 @@ StatusOr<ExperimentTest> ParseTest(const YAML::Node& n, const std::string& where
           if (std::find(known.begin(), known.end(), t.scenarios.back()) == known.end())
             return Status::Invalid(at + ": unknown scenario '" + t.scenarios.back() + "'");
         }
+      } else if (key == "checkpoint") {
+        const std::string which = kv.second.as<std::string>();
+        if (which != "best" && which != "latest")
+          return Status::Invalid(at + ": 'checkpoint' must be best or latest, not '" + which + "'");
+        t.best_checkpoint = which == "best";
       } else {
         return Status::Invalid(at + ": unknown test key '" + key +
-                               "'; valid: agents, heuristic_fraction, lcf, scenarios");
+                               "'; valid: agents, heuristic_fraction, lcf, scenarios, checkpoint");
       }
     } catch (const YAML::Exception&) {
-      return Status::Invalid(at + ": '" + key + "' must be a number");
+      return Status::Invalid(at + ": '" + key + "' must be " +
+                             (key == "checkpoint" ? "best or latest" : "a number"));
     }
   }
   // The same label copo eval gives these options, so results name their test alike.
@@ -82,6 +88,7 @@ StatusOr<ExperimentTest> ParseTest(const YAML::Node& n, const std::string& where
   e.heuristic_fraction = t.heuristic_fraction;
   e.lcf_degrees = t.lcf_degrees;
   t.name = TestLabel(e);
+  if (t.best_checkpoint) t.name = (t.name == "default" ? "" : t.name + ",") + "checkpoint=best";
   return t;
 }
 
@@ -265,7 +272,8 @@ Status RunExperiment(const ExperimentOptions& opt) {
         continue;
       }
       EvalOptions e;
-      e.checkpoint = t.out;
+      e.checkpoint =
+          test.best_checkpoint ? (fs::path(t.out) / "checkpoints" / "best").string() : t.out;
       e.episodes = plan.episodes;
       // Test episodes use seeds no training episode of this trial used.
       e.seed = 1000000000ULL + t.seed * 100000ULL;
@@ -275,6 +283,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
       auto r = Evaluate(e);
       if (!r.ok())
         return Status::Invalid(t.label + " / " + test.name + ": " + r.status().message());
+      r->label.test = test.name;  // copo eval cannot tell the best checkpoint's test apart
       if (Status s =
               evaluation::WriteJson(EvalPath(t, test, ".json"), r->label, r->scores, r->summary);
           !s.ok())

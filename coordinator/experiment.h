@@ -34,7 +34,11 @@ struct ExperimentTest {
   double heuristic_fraction = 0;
   double lcf_degrees = std::nan("");
   std::vector<std::string> scenarios;  // only for these scenarios (empty: all)
-  std::string name;                    // as copo eval labels it: "default", "agents=20", ...
+  // Test the checkpoint of the highest training success instead of the final one: the
+  // population the CoPO repository's benchmark evaluates.
+  bool best_checkpoint = false;
+  std::string name;  // as copo eval labels it ("default", "agents=20", ...), plus
+                     // ",checkpoint=best" ("checkpoint=best" alone) for the best checkpoint
 };
 
 struct ExperimentPlan {

@@ -8,8 +8,11 @@
 # hour each on this 2-core machine, one at a time; `copo experiment` resumes across sessions.
 title: "Intersection, 1M env steps: IPO and CoPO"
 episodes: 20
+# The final population, and the checkpoint of the highest training success (the one the CoPO
+# repository's benchmark tests), on the same test episodes.
 tests:
   - {}
+  - {checkpoint: best}
 profiles:
   reference:
     settings: reference

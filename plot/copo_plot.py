@@ -428,6 +428,24 @@ def write_report(trials, path, title):
             lines.append(f"| {a} | {len(ts)} | {pm([x[0] for x in m], 100)} | "
                          f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | "
                          f"{pm([best_training_success(t) for t in ts], 100)} | {steps} |")
+    best = [t for t in trials if "checkpoint=best" in t["eval"]]
+    if best:
+        lines += ["", "## The best checkpoint (highest training success), tested", "",
+                  "The checkpoint each seed saved at its highest training success, on the same "
+                  "test episodes; mean ± std over seeds.", "",
+                  "| Scenario | Algorithm | Seeds | Success rate (%) | "
+                  "Efficiency (per 1000 steps) | Safety (failures / episode) |",
+                  "|---|---|---|---|---|---|"]
+        for s in scenarios:
+            for a in algorithms:
+                es = [t["eval"]["checkpoint=best"] for t in best
+                      if t["scenario"] == s and t["algorithm"] == a]
+                if es:
+                    lines.append(
+                        f"| {s} | {a} | {len(es)} | "
+                        f"{pm([e['success_rate_mean'] for e in es], 100)} | "
+                        f"{pm([e['efficiency_mean'] for e in es], 1000, 2)} | "
+                        f"{pm([e['safety_mean'] for e in es])} |")
     for key, metric, name, what in (
             ("heuristic_fraction", "learned_success_rate_mean",
              "Generalisation: share of heuristic vehicles",

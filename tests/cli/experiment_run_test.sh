@@ -18,6 +18,7 @@ tests:
   - {}
   - {agents: 4}
   - {heuristic_fraction: 0.5}
+  - {checkpoint: best}
 profiles:
   reduced:
     algorithms: [ipo, copo]
@@ -37,12 +38,15 @@ else bad "experiment: $(tail -5 "$work/run.log")"; fi
 for a in ipo copo; do
   t="$out/parkinglot/$a/seed_0"
   [ -s "$t/progress.csv" ] && ok "$a trained" || bad "$a: no progress.csv"
-  for test in default agents=4 heuristic_fraction=0.5; do
+  for test in default agents=4 heuristic_fraction=0.5 checkpoint=best; do
     [ -s "$t/eval/$test.json" ] && [ "$(tail -n +2 "$t/eval/$test.csv" | grep -c .)" -eq 4 ] \
       && ok "$a tested: $test (2 episodes, mean, std)" || bad "$a $test results"
   done
   grep -q '"test":"agents=4"' "$t/eval/agents=4.json" && ok "$a: the test is named in its result" \
     || bad "$a agents=4 label"
+  grep -q "\"policy\":\"checkpoint [^\"]*/checkpoints/best\",\"test\":\"checkpoint=best\"" \
+    "$t/eval/checkpoint=best.json" && ok "$a: checkpoint=best tested checkpoints/best" \
+    || bad "$a checkpoint=best: $(head -c 300 "$t/eval/checkpoint=best.json")"
 done
 # With half the vehicles heuristic, exactly the other half counts as learned (ids 0..n-1
 # hand agent k to the heuristic when floor((k + 1) / 2) > floor(k / 2)).
@@ -60,7 +64,7 @@ done
 
 # A second run finds everything done.
 "$copo" experiment "$work/tiny.yaml" > "$work/run2.log" 2>&1
-[ "$(grep -c "already done" "$work/run2.log")" -eq 2 ] && [ "$(grep -c "tested already" "$work/run2.log")" -eq 6 ] \
+[ "$(grep -c "already done" "$work/run2.log")" -eq 2 ] && [ "$(grep -c "tested already" "$work/run2.log")" -eq 8 ] \
   && ok "a second run trains and tests nothing" || bad "second run: $(cat "$work/run2.log")"
 
 # The trained population's pictures.

@@ -36,8 +36,8 @@ varying_agents full 96 576
 varying_agents reduced 6 36
 lcf_sweep full 8 56
 lcf_sweep reduced 3 21
-intersection_1m reference 6 6
-intersection_1m paper 6 6
+intersection_1m reference 6 12
+intersection_1m paper 6 12
 TABLE
 # The grids are the intended ones: the paper's algorithms, scenarios, seeds and steps.
 "$copo" experiment table1 --profile full --dry-run > "$work/t1.log" 2>&1
@@ -55,6 +55,9 @@ grep -q "tests of every population, 20 episodes each: default, heuristic_fractio
   || bad "generalisation tests"
 grep -q "lcf=0, lcf=15, lcf=30, lcf=45, lcf=60, lcf=75, lcf=90" <("$copo" experiment lcf_sweep --dry-run 2>&1) \
   && ok "lcf_sweep tests 0 .. 90 degrees" || bad "lcf_sweep tests"
+grep -q "tests of every population, 20 episodes each: default, checkpoint=best$" \
+  <("$copo" experiment intersection_1m --dry-run --profile reference 2>&1) \
+  && ok "intersection_1m tests the final and the best checkpoint" || bad "intersection_1m tests"
 # Restricting the grid, as the README's run does.
 n=$("$copo" experiment table1 --dry-run --algorithms ipo,copo --scenarios intersection | grep -c " steps, ")
 [ "$n" -eq 6 ] && ok "--algorithms ipo,copo --scenarios intersection: 6 trials" || bad "restricted: $n"
@@ -77,6 +80,14 @@ tests:
   - {agentz: 4}
 YAML
 expect_error "bad_test.yaml (line 4): unknown test key 'agentz'" experiment "$work/bad_test.yaml" --dry-run
+cat > "$work/bad_ckpt.yaml" <<'YAML'
+profiles:
+  reduced: {algorithms: [ipo], scenarios: [parkinglot], seeds: [0], out: r}
+tests:
+  - {checkpoint: first}
+YAML
+expect_error "bad_ckpt.yaml (line 4): 'checkpoint' must be best or latest, not 'first'" \
+  experiment "$work/bad_ckpt.yaml" --dry-run
 cat > "$work/too_many.yaml" <<'YAML'
 profiles:
   reduced: {algorithms: [ipo], scenarios: [parkinglot], seeds: [0], out: r}
@@ -128,10 +139,18 @@ printf 'env_steps,success_rate,efficiency,safety\n1000,0.2,0,1\n2000,0.7,0,1\n30
   > "$work/best/roundabout/ipo/seed_0/progress.csv"
 printf 'env_steps,success_rate,efficiency,safety\n1000,0.4,0,1\n2000,0.6,0,1\n' \
   > "$work/best/roundabout/ipo/seed_1/progress.csv"
+mkdir -p "$work/best/roundabout/ipo/seed_0/eval" "$work/best/roundabout/ipo/seed_1/eval"
+for s in 0 1; do  # tested best checkpoints: success 0.8 and 0.9, so 85.0 ± 5.0
+  printf '{"summary": {"test": "checkpoint=best", "success_rate_mean": 0.%d, "efficiency_mean": 0,
+    "safety_mean": 1, "episodes": 20}}' $((8 + s)) > "$work/best/roundabout/ipo/seed_$s/eval/best.json"
+done
 "$copo" plot "$work/best" --out "$work/best" --report "$work/best/report.md" > /dev/null 2>&1
 grep -q "^| ipo | 2 | [^|]* | [^|]* | [^|]* | 65.0 ± 5.0 |" "$work/best/report.md" \
   && ok "report's best training success = mean ± std of each seed's maximum" \
   || bad "best training success, want 65.0 ± 5.0: $(grep '^| ipo | 2' "$work/best/report.md")"
+grep -q "^| roundabout | ipo | 2 | 85.0 ± 5.0 |" "$work/best/report.md" \
+  && ok "report's best-checkpoint table = mean ± std of the seeds' tests" \
+  || bad "best-checkpoint table: $(grep -A6 'best checkpoint' "$work/best/report.md")"
 
 # 4. Bad plot input.
 mkdir -p "$work/empty/trial"
