@@ -431,8 +431,9 @@ def write_report(trials, path, title):
     best = [t for t in trials if "checkpoint=best" in t["eval"]]
     if best:
         lines += ["", "## The best checkpoint (highest training success), tested", "",
-                  "The checkpoint each seed saved at its highest training success, on the same "
-                  "test episodes; mean ± std over seeds.", "",
+                  "Each seed's checkpoints/best (of the checkpoints it saved, the one of the "
+                  "highest training success), on the same test episodes; mean ± std over "
+                  "seeds.", "",
                   "| Scenario | Algorithm | Seeds | Success rate (%) | "
                   "Efficiency (per 1000 steps) | Safety (failures / episode) |",
                   "|---|---|---|---|---|---|"]
