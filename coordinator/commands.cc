@@ -143,6 +143,9 @@ std::string TestLabel(const EvalOptions& opt) {
     std::snprintf(buf, sizeof(buf), "lcf=%g", opt.lcf_degrees);
     add(buf);
   }
+  // A trial's checkpoints/best is a population of its own (copo experiment's checkpoint: best).
+  if (!opt.checkpoint.empty() && std::filesystem::path(opt.checkpoint).filename() == "best")
+    add("checkpoint=best");
   return t.empty() ? "default" : t;
 }
 

@@ -55,7 +55,8 @@ StatusOr<EvalResult> Evaluate(
     const EvalOptions& opt, const std::function<void(const evaluation::EpisodeScore&)>& each = {});
 // "checkpoint DIR", "npz FILE" or the built-in policy's name.
 std::string PopulationName(const PopulationSource& src);
-// The name copo eval gives a test: "default", or e.g. "agents=20,heuristic_fraction=0.25".
+// The name copo eval gives a test: "default", or e.g. "agents=20,heuristic_fraction=0.25";
+// a population read from a trial's checkpoints/best adds "checkpoint=best".
 std::string TestLabel(const EvalOptions& opt);
 // `copo eval`: Evaluate, then print per episode and overall (text or JSON), optional CSV.
 Status RunEval(const EvalOptions& opt);

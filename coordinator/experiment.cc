@@ -87,8 +87,8 @@ StatusOr<ExperimentTest> ParseTest(const YAML::Node& n, const std::string& where
   e.agents = t.agents;
   e.heuristic_fraction = t.heuristic_fraction;
   e.lcf_degrees = t.lcf_degrees;
+  if (t.best_checkpoint) e.checkpoint = "checkpoints/best";
   t.name = TestLabel(e);
-  if (t.best_checkpoint) t.name = (t.name == "default" ? "" : t.name + ",") + "checkpoint=best";
   return t;
 }
 
@@ -283,7 +283,6 @@ Status RunExperiment(const ExperimentOptions& opt) {
       auto r = Evaluate(e);
       if (!r.ok())
         return Status::Invalid(t.label + " / " + test.name + ": " + r.status().message());
-      r->label.test = test.name;  // copo eval cannot tell the best checkpoint's test apart
       if (Status s =
               evaluation::WriteJson(EvalPath(t, test, ".json"), r->label, r->scores, r->summary);
           !s.ok())

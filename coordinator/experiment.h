@@ -37,8 +37,7 @@ struct ExperimentTest {
   // Test the checkpoint of the highest training success instead of the final one: the
   // population the CoPO repository's benchmark evaluates.
   bool best_checkpoint = false;
-  std::string name;  // as copo eval labels it ("default", "agents=20", ...), plus
-                     // ",checkpoint=best" ("checkpoint=best" alone) for the best checkpoint
+  std::string name;  // as copo eval labels it: "default", "agents=20", "checkpoint=best", ...
 };
 
 struct ExperimentPlan {
