@@ -57,23 +57,32 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
                              "' (add --cross-scenario to test it there)");
   }
   if (scenario.empty()) return Status::Invalid("--env is required");
-  const auto encodings = ObsEncodingNames();
-  if (std::find(encodings.begin(), encodings.end(), src.obs_encoding) == encodings.end())
-    return Status::Invalid("unknown --obs-encoding '" + src.obs_encoding +
-                           "'; valid: " + JoinNames(encodings));
-  bool pgdrive_2021 = src.obs_encoding == "pgdrive2021";
-  if (src.obs_encoding == "auto") {
-    if (!src.policy_npz.empty()) {
-      auto npz = learner::ReadPolicyNpz(src.policy_npz);
-      if (!npz.ok()) return npz.status();
-      pgdrive_2021 = learner::UsesPgdrive2021Encoding(npz.value());
-    } else if (!src.checkpoint.empty()) {
-      pgdrive_2021 = TrialUsesPgdrive2021Encoding(src.checkpoint);
-    }
+  const auto versions = WorldVersionNames();
+  for (const auto& [flag, value] :
+       {std::pair{"--obs-encoding", &src.obs_encoding}, std::pair{"--vehicle", &src.vehicle}})
+    if (std::find(versions.begin(), versions.end(), *value) == versions.end())
+      return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
+                             "'; valid: " + JoinNames(versions));
+  // "auto": what the population was trained with. The authors' files (no copo markers)
+  // learned in PGDrive's world of mid 2021; a checkpoint's trial says its own.
+  bool auto_encoding = false, auto_vehicle = false;
+  if (!src.policy_npz.empty()) {
+    auto npz = learner::ReadPolicyNpz(src.policy_npz);
+    if (!npz.ok()) return npz.status();
+    auto_encoding = learner::UsesPgdrive2021Encoding(npz.value());
+    auto_vehicle = learner::UsesPgdrive2021Vehicle(npz.value());
+  } else if (!src.checkpoint.empty()) {
+    const proto::EnvConfig trial = TrialEnvConfig(src.checkpoint);
+    auto_encoding = trial.pgdrive_2021_state_encoding();
+    auto_vehicle = trial.pgdrive_2021_vehicle();
   }
+  auto pick = [](const std::string& v, bool auto_value) {
+    return v == "auto" ? auto_value : v == "pgdrive2021";
+  };
   proto::EnvConfig config;
   config.set_scenario(scenario);
-  config.set_pgdrive_2021_state_encoding(pgdrive_2021);
+  config.set_pgdrive_2021_state_encoding(pick(src.obs_encoding, auto_encoding));
+  config.set_pgdrive_2021_vehicle(pick(src.vehicle, auto_vehicle));
   config.set_num_agents(agents);
   if (max_steps > 0) config.set_max_episode_steps(max_steps);
   auto env = sim::MultiAgentEnv::Create(config);
@@ -107,9 +116,9 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
 
 }  // namespace
 
-std::vector<std::string> ObsEncodingNames() { return {"auto", "metadrive", "pgdrive2021"}; }
+std::vector<std::string> WorldVersionNames() { return {"auto", "metadrive", "pgdrive2021"}; }
 
-bool TrialUsesPgdrive2021Encoding(const std::string& checkpoint) {
+proto::EnvConfig TrialEnvConfig(const std::string& checkpoint) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::path p = fs::absolute(checkpoint, ec);
@@ -118,9 +127,9 @@ bool TrialUsesPgdrive2021Encoding(const std::string& checkpoint) {
   for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path()) {
     if (!fs::is_regular_file(p / "params.txtpb", ec)) continue;
     auto trial = config::ReadTrialFile((p / "params.txtpb").string());
-    return trial.ok() && trial->env().pgdrive_2021_state_encoding();
+    return trial.ok() ? trial->env() : proto::EnvConfig();
   }
-  return false;
+  return proto::EnvConfig();
 }
 
 std::string PopulationName(const PopulationSource& src) {

@@ -9,6 +9,7 @@
 
 #include "common/status.h"
 #include "evaluation/metrics.h"
+#include "proto/env_config.pb.h"
 
 namespace copo::coordinator {
 
@@ -24,13 +25,16 @@ struct PopulationSource {
   // (MetaDrive 0.2.5's), "pgdrive2021", or "auto": a .npz's own marker (the CoPO authors'
   // files, which have none, PGDrive 2021's), a checkpoint's trial setting, else MetaDrive's.
   std::string obs_encoding = "auto";
+  // The vehicle (env.pgdrive_2021_vehicle): "metadrive" (0.2.5's), "pgdrive2021" (PGDrive's
+  // multi-agent vehicle of mid 2021), or "auto", decided as obs_encoding is.
+  std::string vehicle = "auto";
 };
 
-// The valid obs_encoding names.
-std::vector<std::string> ObsEncodingNames();
-// Whether the trial of a checkpoint (a results folder, its checkpoints/ or a file in it)
-// observed with PGDrive 2021's encoding; false when its params.txtpb is not found.
-bool TrialUsesPgdrive2021Encoding(const std::string& checkpoint);
+// The valid obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
+std::vector<std::string> WorldVersionNames();
+// The env settings of the trial of a checkpoint (a results folder, its checkpoints/ or a
+// file in it); the defaults (MetaDrive 0.2.5's world) when its params.txtpb is not found.
+proto::EnvConfig TrialEnvConfig(const std::string& checkpoint);
 
 struct EvalOptions : PopulationSource {
   std::string scenario;               // empty with a checkpoint: the checkpoint's scenario

@@ -127,7 +127,12 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "ego-state encoding: metadrive (0.2.5), pgdrive2021 (what the CoPO authors' "
                   "populations were trained with), or auto (a .npz's own marker, else "
                   "pgdrive2021; a checkpoint's trial setting)")
-      ->check(CLI::IsMember(copo::coordinator::ObsEncodingNames()));
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  cmd->add_option("--vehicle", src->vehicle,
+                  "vehicle: metadrive (0.2.5), pgdrive2021 (PGDrive's multi-agent vehicle of "
+                  "mid 2021, what the CoPO authors' populations were trained with), or auto "
+                  "(decided as for --obs-encoding)")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -366,7 +371,11 @@ int main(int argc, char** argv) {
   transplant_cmd
       ->add_option("--obs-encoding", transplant.obs_encoding,
                    "ego-state encoding, as for eval (auto: each file's marker, else pgdrive2021)")
-      ->check(CLI::IsMember(copo::coordinator::ObsEncodingNames()));
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd
+      ->add_option("--vehicle", transplant.vehicle,
+                   "vehicle, as for eval (auto: each file's marker, else pgdrive2021)")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 
   std::string sweep_file;
   bool sweep_dry = false, sweep_resume = false;

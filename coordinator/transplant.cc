@@ -72,8 +72,11 @@ Status RunExport(const std::string& checkpoint, const std::string& npz) {
   auto algo = learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
   if (!algo.ok()) return algo.status();
   if (Status s = algo.value()->Load(ckpt.value()); !s.ok()) return s;
-  const bool pgdrive_2021 = TrialUsesPgdrive2021Encoding(checkpoint);
-  if (Status s = learner::WritePolicyNpz(*algo.value(), npz, pgdrive_2021); !s.ok()) return s;
+  const proto::EnvConfig trial = TrialEnvConfig(checkpoint);
+  if (Status s = learner::WritePolicyNpz(*algo.value(), npz, trial.pgdrive_2021_state_encoding(),
+                                         trial.pgdrive_2021_vehicle());
+      !s.ok())
+    return s;
   const auto& a = *algo.value();
   std::printf("wrote %s: %s policy of scenario '%s', input %d%s\n", npz.c_str(),
               ckpt->algorithm().name().c_str(), ckpt->scenario().c_str(), a.policy_input_dim(),
@@ -112,6 +115,7 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.episodes = opt.episodes;
     eval.seed = opt.seed;
     eval.obs_encoding = opt.obs_encoding;
+    eval.vehicle = opt.vehicle;
     if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);
     if (!r.ok()) return r.status();

@@ -16,6 +16,7 @@ struct TransplantOptions {
   int episodes = 20;  // stochastic test episodes per population
   uint64_t seed = 0;
   std::string obs_encoding = "auto";  // as copo eval's --obs-encoding
+  std::string vehicle = "auto";       // as copo eval's --vehicle
 };
 Status RunTransplant(const TransplantOptions& opt);
 

@@ -161,6 +161,8 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
   p.lcf_std = Scalar(a, "copo/lcf_std");
   if (const auto marker = Scalar(a, "copo/pgdrive_2021_state_encoding"))
     p.pgdrive_2021_state_encoding = *marker != 0;
+  if (const auto marker = Scalar(a, "copo/pgdrive_2021_vehicle"))
+    p.pgdrive_2021_vehicle = *marker != 0;
   return p;
 }
 
@@ -168,8 +170,12 @@ bool UsesPgdrive2021Encoding(const NpzPolicy& npz) {
   return npz.pgdrive_2021_state_encoding.value_or(true);
 }
 
+bool UsesPgdrive2021Vehicle(const NpzPolicy& npz) {
+  return npz.pgdrive_2021_vehicle.value_or(!npz.pgdrive_2021_state_encoding.has_value());
+}
+
 Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
-                      bool pgdrive_2021_state_encoding) {
+                      bool pgdrive_2021_state_encoding, bool pgdrive_2021_vehicle) {
   const nn::Mlp& mlp = algorithm.policy();
   const bool copo = algorithm.traits().lcf_in_obs;
   const std::string suffix = copo ? "_1" : "";
@@ -193,6 +199,7 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
     a["copo/lcf_std"] = {{}, {static_cast<float>(algorithm.lcf().sigma())}};
   }
   a["copo/pgdrive_2021_state_encoding"] = {{}, {pgdrive_2021_state_encoding ? 1.0f : 0.0f}};
+  a["copo/pgdrive_2021_vehicle"] = {{}, {pgdrive_2021_vehicle ? 1.0f : 0.0f}};
   return nn::WriteNpz(path, a);
 }
 

@@ -17,11 +17,12 @@ constexpr double kSubstepDt = 0.02;  // s
 constexpr double kStepDt = kSubsteps * kSubstepDt;
 constexpr double kSlotSpacing = 8.0;  // docs/spec.md 1.5
 constexpr double kFirstSlot = 4.0;
-constexpr double kLineWidth = 0.075;    // MetaDrive's lane-line ghost boxes
-constexpr double kLineSegment = 4.0;    // DrivableAreaProperty.LANE_SEGMENT_LENGTH
-constexpr double kStripe = 1.5;         // DrivableAreaProperty.STRIPE_LENGTH
-constexpr double kLidarHeight = 1.2;    // Lidar.DEFAULT_HEIGHT
-constexpr double kSidewalkPiece = 3.0;  // DrivableAreaProperty.SIDEWALK_LENGTH
+constexpr double kLineWidth = 0.075;             // MetaDrive's lane-line ghost boxes
+constexpr double kLineSegment = 4.0;             // DrivableAreaProperty.LANE_SEGMENT_LENGTH
+constexpr double kStripe = 1.5;                  // DrivableAreaProperty.STRIPE_LENGTH
+constexpr double kLidarHeight = 1.2;             // Lidar.DEFAULT_HEIGHT
+constexpr double kPgdrive2021LidarHeight = 0.5;  // pgdrive's Lidar.DEFAULT_HEIGHT until 2021-08-13
+constexpr double kSidewalkPiece = 3.0;           // DrivableAreaProperty.SIDEWALK_LENGTH
 constexpr int kNavFeatures = 10;
 // MetaDrive 0.2.5's normalisers: (BaseMap.MAX_LANE_NUM 3 + 1) x MAX_LANE_WIDTH 4.5 for the
 // side distances; BaseVehicle.MAX_STEERING; NAVI_POINT_DIST; the CURVE block's largest
@@ -118,10 +119,22 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
                        (layout.lane_line_beams > 0 ? layout.lane_line_beams : 1) +
                        (layout.navigation ? kNavFeatures : 0);
   env->obs_dim_ = env->lidar_offset_ + config.lidar_beams() + env->map_->extra_obs;
+  RaycastVehicleParams body;
+  env->lidar_height_ = kLidarHeight;
+  if (config.pgdrive_2021_vehicle()) {
+    body = Pgdrive2021Vehicle();
+    env->params_.length = 2 * body.half_length;
+    env->params_.width = 2 * body.half_width;
+    env->params_.height = 2 * body.half_height;
+    env->lidar_height_ = kPgdrive2021LidarHeight;
+  }
+  // Lidar rays miss a chassis whose box bottom is above them (a car still falling after its
+  // spawn).
+  env->hidden_above_ = env->lidar_height_ - (body.box_z - body.half_height);
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
   if (config.dynamics() == proto::EnvConfig::RAYCAST)
-    env->fleet_ = std::make_unique<RaycastFleet>(agents);
+    env->fleet_ = std::make_unique<RaycastFleet>(agents, body);
   env->BuildStatics();
 
   const RoadNetwork& net = env->map_->net;
@@ -433,9 +446,10 @@ void MultiAgentEnv::RebuildBoxes() {
   box_owner_.clear();
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
     const Vehicle& v = vehicles_[i];
-    // MetaDrive's lidar rays run 1.2 m above the road: a vehicle still falling onto its
-    // wheels after its spawn (chassis bottom above them) is not seen. It keeps its slot.
-    if (fleet_ && !v.dead && fleet_->active(v.slot) && fleet_->Height(v.slot) > kLidarHeight)
+    // MetaDrive's lidar rays run 1.2 m above the road (pgdrive's of 2021 0.5 m): a vehicle
+    // still falling onto its wheels after its spawn (box bottom above them) is not seen. It
+    // keeps its slot.
+    if (fleet_ && !v.dead && fleet_->active(v.slot) && fleet_->Height(v.slot) > hidden_above_)
       boxes_.push_back({{1e9, 1e9}, 0, 0, 0});
     else
       boxes_.push_back({v.state.pos, v.state.heading, params_.length / 2, params_.width / 2});

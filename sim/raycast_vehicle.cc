@@ -63,11 +63,12 @@ struct RaycastFleet::Impl {
     // Panda3D's BulletWorld: 10 solver iterations, split impulse off.
     world->getSolverInfo().m_numIterations = 10;
     world->getSolverInfo().m_splitImpulse = false;
-    // Panda3D wraps a shape added with an offset in a compound: the box sits on the body
-    // origin, which is the bottom centre of the chassis and its centre of mass.
+    // Panda3D wraps a shape added with an offset in a compound: the box centre sits box_z
+    // above the body origin, the centre of mass (MetaDrive 0.2.5: half the height, so the
+    // origin is the bottom centre of the box).
     btTransform offset;
     offset.setIdentity();
-    offset.setOrigin(btVector3(0, 0, params.half_height));
+    offset.setOrigin(btVector3(0, 0, static_cast<btScalar>(params.box_z)));
     chassis_shape.addChildShape(offset, &box);
     chassis_shape.calculateLocalInertia(params.mass, inertia);
     ground = std::make_unique<btRigidBody>(
@@ -92,6 +93,28 @@ struct RaycastFleet::Impl {
     return std::sqrt(v.x() * v.x() + v.y() * v.y());
   }
 };
+
+RaycastVehicleParams Pgdrive2021Vehicle() {
+  RaycastVehicleParams p;
+  p.half_width = 0.75;  // vehicle_width 1.5, vehicle_length 4 (pgdrive_env.py)
+  p.half_length = 2.0;
+  p.half_height = 0.5;  // vehicle_height 1
+  p.box_z = 0.6;        // chassis_height 0.3 x 2
+  p.mass = 800;
+  p.wheel_x = 0.8;  // tire_lateral
+  p.front_y = 1.05;
+  p.rear_y = 1.17;
+  p.wheel_radius = 0.25;
+  p.wheel_to_axis = -0.05;  // connection height tire_radius + 0.05
+  p.max_travel_cm = 40;
+  p.stiffness = 30;
+  p.friction_slip = 0.8;
+  p.roll_influence = 1.5;
+  p.max_engine_force = 1000;
+  p.max_brake = 100;
+  p.spawn_height = 1.0;  // the chassis placed at z = 1 (BaseVehicle.reset)
+  return p;
+}
 
 RaycastFleet::RaycastFleet(int slots, const RaycastVehicleParams& params)
     : impl_(std::make_unique<Impl>(params)) {

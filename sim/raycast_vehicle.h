@@ -22,11 +22,12 @@ namespace copo::sim {
 // Panda3D leaves in place (rest length, max suspension force).
 struct RaycastVehicleParams {
   double half_width = 0.926, half_length = 2.255, half_height = 0.595;  // chassis box, m
-  double mass = 1100;                                                   // kg
-  double wheel_x = 0.815;                                               // LATERAL_TIRE_TO_CENTER
-  double front_y = 1.05234;                                             // FRONT_WHEELBASE
-  double rear_y = 1.4166;                                               // REAR_WHEELBASE
-  double wheel_radius = 0.313;                                          // TIRE_RADIUS
+  double box_z = 0.595;             // box centre above the body origin (centre of mass), m
+  double mass = 1100;               // kg
+  double wheel_x = 0.815;           // LATERAL_TIRE_TO_CENTER
+  double front_y = 1.05234;         // FRONT_WHEELBASE
+  double rear_y = 1.4166;           // REAR_WHEELBASE
+  double wheel_radius = 0.313;      // TIRE_RADIUS
   double wheel_to_axis = 0.2;       // CHASSIS_TO_WHEEL_AXIS: connection height = r - 0.2
   double rest_length = 0.4;         // Panda3D BulletVehicle::create_wheel
   double max_travel_cm = 15;        // SUSPENSION_LENGTH
@@ -43,6 +44,15 @@ struct RaycastVehicleParams {
   double max_speed_kmh = 80;           // no engine force above
   double spawn_height = 0.595 + 1.0;   // BaseVehicle.reset: HEIGHT / 2 + 1 above the road
 };
+
+// The vehicle of PGDrive's multi-agent envs before 2021-08-11, which the CoPO authors'
+// published populations were trained with (env.pgdrive_2021_vehicle): the body of
+// pgdrive/scene_creator/vehicle/base_vehicle.py (_add_chassis, _create_wheel) with
+// VehicleParameterSpace.BASE_VEHICLE (utils/pg_space.py) and the vehicle_config of
+// PGDriveEnvV2 (envs/pgdrive_env_v2.py), which MultiAgentPGDrive extended then: a 4 x 1.5 x
+// 1 m box 0.6 m above an 800 kg body, 0.25 m tyres, 40 cm / 30 suspension, roll influence
+// 1.5, friction 0.8, 1000 N per wheel, brake 100. Same steering (40 deg) and 80 km/h limit.
+RaycastVehicleParams Pgdrive2021Vehicle();
 
 // The vehicles of one environment, by collision slot.
 class RaycastFleet {

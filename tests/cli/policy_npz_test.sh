@@ -34,6 +34,7 @@ assert d["default/fc_out_1/kernel"].shape == (256, 4)
 assert d["default/fc_2_1/kernel"].dtype == numpy.float32
 assert -1 < float(d["copo/lcf_mean"]) < 1 and float(d["copo/lcf_std"]) > 0
 assert float(d["copo/pgdrive_2021_state_encoding"]) == 0  # trained with MetaDrive 0.2.5's
+assert float(d["copo/pgdrive_2021_vehicle"]) == 0  # and its vehicle
 PY
 lcf=$(/usr/bin/python3 -c "import numpy,sys; print(float(numpy.load(sys.argv[1])['copo/lcf_mean']))" "$work/p.npz")
 h1=$("$copo" eval --checkpoint "$work/t" --lcf "$(/usr/bin/python3 -c "print($lcf*90)")" --agents 4 \
@@ -57,6 +58,19 @@ ha=$(enc_hash); hp=$(enc_hash --obs-encoding pgdrive2021); hm=$(enc_hash --obs-e
 h3=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --episodes 1 --seed 3 \
   --obs-encoding metadrive --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
 [ "$h3" = "$h2" ] && ok "an export's marker picks its encoding" || bad "export marker: $h3 vs $h2"
+
+# 2c. The authors' files also drive PGDrive 2021's vehicle unless told otherwise; our export,
+#     marked MetaDrive 0.2.5, drives MetaDrive's under auto.
+hv=$(enc_hash --vehicle pgdrive2021); hmv=$(enc_hash --vehicle metadrive)
+[ -n "$ha" ] && [ "$ha" = "$hv" ] && [ "$ha" != "$hmv" ] \
+  && ok "an authors' file drives PGDrive 2021's vehicle unless told otherwise" \
+  || bad "vehicles: auto $ha, pgdrive2021 $hv, metadrive $hmv"
+h4=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --episodes 1 --seed 3 \
+  --vehicle metadrive --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
+h5=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --episodes 1 --seed 3 \
+  --vehicle pgdrive2021 --json | tail -1 | grep -o '"hash":"[0-9a-f]*"')
+[ "$h4" = "$h2" ] && [ "$h5" != "$h2" ] && ok "an export's marker picks its vehicle" \
+  || bad "export vehicle marker: metadrive $h4, pgdrive2021 $h5, auto $h2"
 
 # 3. The transplant table over a folder of populations.
 mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \
@@ -88,5 +102,7 @@ expect_error "give one of --policy, --checkpoint and --policy-npz" \
 expect_error "no .npz files in" transplant "$work/t"
 expect_error "obs-encoding" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
   --obs-encoding pgdrive --episodes 1
+expect_error "vehicle" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
+  --vehicle pgdrive --episodes 1
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]
