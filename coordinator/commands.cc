@@ -57,32 +57,10 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
                              "' (add --cross-scenario to test it there)");
   }
   if (scenario.empty()) return Status::Invalid("--env is required");
-  const auto versions = WorldVersionNames();
-  for (const auto& [flag, value] :
-       {std::pair{"--obs-encoding", &src.obs_encoding}, std::pair{"--vehicle", &src.vehicle}})
-    if (std::find(versions.begin(), versions.end(), *value) == versions.end())
-      return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
-                             "'; valid: " + JoinNames(versions));
-  // "auto": what the population was trained with. The authors' files (no copo markers)
-  // learned in PGDrive's world of mid 2021; a checkpoint's trial says its own.
-  bool auto_encoding = false, auto_vehicle = false;
-  if (!src.policy_npz.empty()) {
-    auto npz = learner::ReadPolicyNpz(src.policy_npz);
-    if (!npz.ok()) return npz.status();
-    auto_encoding = learner::UsesPgdrive2021Encoding(npz.value());
-    auto_vehicle = learner::UsesPgdrive2021Vehicle(npz.value());
-  } else if (!src.checkpoint.empty()) {
-    const proto::EnvConfig trial = TrialEnvConfig(src.checkpoint);
-    auto_encoding = trial.pgdrive_2021_state_encoding();
-    auto_vehicle = trial.pgdrive_2021_vehicle();
-  }
-  auto pick = [](const std::string& v, bool auto_value) {
-    return v == "auto" ? auto_value : v == "pgdrive2021";
-  };
-  proto::EnvConfig config;
+  auto world = PopulationWorld(src);
+  if (!world.ok()) return world.status();
+  proto::EnvConfig config = world.value();
   config.set_scenario(scenario);
-  config.set_pgdrive_2021_state_encoding(pick(src.obs_encoding, auto_encoding));
-  config.set_pgdrive_2021_vehicle(pick(src.vehicle, auto_vehicle));
   config.set_num_agents(agents);
   if (max_steps > 0) config.set_max_episode_steps(max_steps);
   auto env = sim::MultiAgentEnv::Create(config);
@@ -117,6 +95,39 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
 }  // namespace
 
 std::vector<std::string> WorldVersionNames() { return {"auto", "metadrive", "pgdrive2021"}; }
+
+StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
+  const auto versions = WorldVersionNames();
+  for (const auto& [flag, value] :
+       {std::pair{"--world", &src.world}, std::pair{"--obs-encoding", &src.obs_encoding},
+        std::pair{"--vehicle", &src.vehicle}})
+    if (std::find(versions.begin(), versions.end(), *value) == versions.end())
+      return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
+                             "'; valid: " + JoinNames(versions));
+  proto::EnvConfig w;  // MetaDrive 0.2.5's world: the settings' defaults
+  auto set_world = [&w](bool pgdrive_2021) {
+    w.set_pgdrive_2021_state_encoding(pgdrive_2021);
+    w.set_pgdrive_2021_vehicle(pgdrive_2021);
+    w.set_toll_flag_shared_counter(!pgdrive_2021);
+  };
+  set_world(false);
+  if (src.world != "auto") {
+    set_world(src.world == "pgdrive2021");
+  } else if (!src.policy_npz.empty()) {
+    auto npz = learner::ReadPolicyNpz(src.policy_npz);
+    if (!npz.ok()) return npz.status();
+    w = learner::TrainedWorld(npz.value());
+  } else if (!src.checkpoint.empty()) {
+    const proto::EnvConfig trial = TrialEnvConfig(src.checkpoint);
+    w.set_pgdrive_2021_state_encoding(trial.pgdrive_2021_state_encoding());
+    w.set_pgdrive_2021_vehicle(trial.pgdrive_2021_vehicle());
+    w.set_toll_flag_shared_counter(trial.toll_flag_shared_counter());
+  }
+  if (src.obs_encoding != "auto")
+    w.set_pgdrive_2021_state_encoding(src.obs_encoding == "pgdrive2021");
+  if (src.vehicle != "auto") w.set_pgdrive_2021_vehicle(src.vehicle == "pgdrive2021");
+  return w;
+}
 
 proto::EnvConfig TrialEnvConfig(const std::string& checkpoint) {
   namespace fs = std::filesystem;

@@ -21,17 +21,23 @@ struct PopulationSource {
   std::string policy_npz;          // a .npz policy (needs the scenario)
   double lcf_mean = std::nan("");  // .npz CoPO: the LCF every agent gets (phi units)
   double lcf_std = std::nan("");   // .npz CoPO: draw each agent's LCF from N(mean, std)
-  // The observation's ego-state encoding (env.pgdrive_2021_state_encoding): "metadrive"
-  // (MetaDrive 0.2.5's), "pgdrive2021", or "auto": a .npz's own marker (the CoPO authors'
-  // files, which have none, PGDrive 2021's), a checkpoint's trial setting, else MetaDrive's.
+  // The world the population is tested in: "metadrive" (MetaDrive 0.2.5's), "pgdrive2021"
+  // (pgdrive's multi-agent envs of mid 2021, where the CoPO authors' populations learned: its
+  // ego-state encoding, its vehicle and every agent's own toll counter), or "auto": what the
+  // population trained in (a .npz's markers, the authors' files having none; a
+  // checkpoint's trial settings; else MetaDrive's).
+  std::string world = "auto";
+  // Parts of it, when not "auto": the ego-state encoding (env.pgdrive_2021_state_encoding)
+  // and the vehicle (env.pgdrive_2021_vehicle), "metadrive" or "pgdrive2021".
   std::string obs_encoding = "auto";
-  // The vehicle (env.pgdrive_2021_vehicle): "metadrive" (0.2.5's), "pgdrive2021" (PGDrive's
-  // multi-agent vehicle of mid 2021), or "auto", decided as obs_encoding is.
   std::string vehicle = "auto";
 };
 
-// The valid obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
+// The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
 std::vector<std::string> WorldVersionNames();
+// The world settings of src (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle and
+// toll_flag_shared_counter; nothing else set). Errors: an unknown name, an unreadable .npz.
+StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src);
 // The env settings of the trial of a checkpoint (a results folder, its checkpoints/ or a
 // file in it); the defaults (MetaDrive 0.2.5's world) when its params.txtpb is not found.
 proto::EnvConfig TrialEnvConfig(const std::string& checkpoint);

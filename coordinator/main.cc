@@ -123,15 +123,19 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "file's copo/lcf_mean, else 0)");
   cmd->add_option("--lcf-std", src->lcf_std,
                   "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
+  cmd->add_option("--world", src->world,
+                  "metadrive (0.2.5), pgdrive2021 (pgdrive's multi-agent envs of mid 2021, where "
+                  "the CoPO authors' populations learned: its ego-state encoding, vehicle and "
+                  "per-agent toll counter), or auto (a .npz's markers, else pgdrive2021; a "
+                  "checkpoint's trial settings)")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--obs-encoding", src->obs_encoding,
-                  "ego-state encoding: metadrive (0.2.5), pgdrive2021 (what the CoPO authors' "
-                  "populations were trained with), or auto (a .npz's own marker, else "
-                  "pgdrive2021; a checkpoint's trial setting)")
+                  "only the ego-state encoding: metadrive (0.2.5) or pgdrive2021, over --world; "
+                  "auto: the world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--vehicle", src->vehicle,
-                  "vehicle: metadrive (0.2.5), pgdrive2021 (PGDrive's multi-agent vehicle of "
-                  "mid 2021, what the CoPO authors' populations were trained with), or auto "
-                  "(decided as for --obs-encoding)")
+                  "only the vehicle: metadrive (0.2.5) or pgdrive2021, over --world; auto: the "
+                  "world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }
 
@@ -369,12 +373,14 @@ int main(int argc, char** argv) {
   transplant_cmd->add_option("--seed", transplant.seed, "seed of the first episode")
       ->check(IntegerIn(0, kMaxSeed));
   transplant_cmd
-      ->add_option("--obs-encoding", transplant.obs_encoding,
-                   "ego-state encoding, as for eval (auto: each file's marker, else pgdrive2021)")
+      ->add_option("--world", transplant.world,
+                   "the world, as for eval (auto: each file's markers, else pgdrive2021)")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   transplant_cmd
-      ->add_option("--vehicle", transplant.vehicle,
-                   "vehicle, as for eval (auto: each file's marker, else pgdrive2021)")
+      ->add_option("--obs-encoding", transplant.obs_encoding,
+                   "only the ego-state encoding, as for eval")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd->add_option("--vehicle", transplant.vehicle, "only the vehicle, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 
   std::string sweep_file;

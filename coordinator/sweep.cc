@@ -148,6 +148,7 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
     if (!n.IsMap()) return Status::Invalid(path + ": 'set' must be a mapping of settings");
     for (const auto& kv : n) fixed.push_back(kv.first.as<std::string>() + "=" + scalar(kv.second));
   }
+  plan.fixed_sets = fixed;
   // Every combination of the grid's values: a list of (label, assignments).
   std::vector<std::pair<std::string, std::vector<std::string>>> points = {{"", {}}};
   if (const YAML::Node n = root["grid"]) {
@@ -253,6 +254,11 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     std::string list;
     for (const std::string& d : differ.value()) list += (list.empty() ? "" : ", ") + d;
     std::printf("  settings %s: %s\n", name.c_str(), list.empty() ? "the defaults" : list.c_str());
+  }
+  if (!plan->fixed_sets.empty()) {
+    std::string list;
+    for (const std::string& s : plan->fixed_sets) list += (list.empty() ? "" : ", ") + s;
+    std::printf("  set in every trial: %s\n", list.c_str());
   }
   if (dry_run) return Status::Ok();
 

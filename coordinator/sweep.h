@@ -41,6 +41,7 @@ struct SweepPlan {
   std::string name;
   int concurrent = 1;
   std::vector<TrainOptions> trials;
+  std::vector<std::string> fixed_sets;  // `set:`, every trial's settings (path=value)
   std::string resume_command;  // what continues it after an interruption ("copo sweep ...")
 };
 

@@ -18,29 +18,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What the CoPO authors published about their best populations in MetaDrive 0.2.5 (CoPO
-// repository, commit 86975e9): the LCF mean each CoPO population was tested with, and the
-// success rates measured there. `benchmark` is the repository's MetaDrive-0.2.5 benchmark
-// table (mean over 8 seeds of each seed's best training success, %); `checkpoint` is the
+// What the CoPO authors published about their best populations (CoPO repository, commit
+// 86975e9), which learned in pgdrive of mid 2021 (docs/simulator.md): the LCF mean each CoPO
+// population was tested with, and success rates. `benchmark` is the repository's
+// MetaDrive-0.2.5 benchmark table (mean over 8 seeds of each seed's best training success,
+// %, other trials in the later world); `paper` the paper's Table 1 for the algorithm and
+// scenario (tests of 8 seeds' populations, %, in the world of 2021); `checkpoint` the
 // authors' own figure for the kept checkpoint where they give one.
 struct Published {
   const char* file;
   double lcf_mean;  // phi units; NaN for IPPO
   double benchmark;
+  double paper;
   const char* checkpoint;
 };
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 const Published kPublished[] = {
-    {"ippo_inter.npz", kNone, 71.91, "27 - 65 (20-episode evaluations)"},
-    {"copo_inter.npz", 0.3682, 79.47, "65 - 85 (20-episode evaluations)"},
-    {"ippo_round.npz", kNone, 66.43, ""},
-    {"copo_round.npz", 0.2914, 72.82, "85.8"},
-    {"ippo_bottle.npz", kNone, 24.04, ""},
-    {"copo_bottle.npz", 0.2068, 47.39, "86.7"},
-    {"ippo_tollgate.npz", kNone, 4.41, ""},
-    {"copo_tollgate.npz", 0.5575, 27.19, ""},
-    {"ippo_parking.npz", kNone, 16.98, ""},
-    {"copo_parking.npz", 0.2107, 19.51, ""},
+    {"ippo_inter.npz", kNone, 71.91, 60.47, "27 - 65 (20-episode evaluations)"},
+    {"copo_inter.npz", 0.3682, 79.47, 78.97, "65 - 85 (20-episode evaluations)"},
+    {"ippo_round.npz", kNone, 66.43, 70.81, ""},
+    {"copo_round.npz", 0.2914, 72.82, 73.67, "85.8"},
+    {"ippo_bottle.npz", kNone, 24.04, 72.43, ""},
+    {"copo_bottle.npz", 0.2068, 47.39, 79.68, "86.7"},
+    {"ippo_tollgate.npz", kNone, 4.41, 82.90, ""},
+    {"copo_tollgate.npz", 0.5575, 27.19, 86.13, ""},
+    {"ippo_parking.npz", kNone, 16.98, 61.05, ""},
+    {"copo_parking.npz", 0.2107, 19.51, 65.04, ""},
 };
 
 const Published* FindPublished(const std::string& name) {
@@ -72,10 +75,7 @@ Status RunExport(const std::string& checkpoint, const std::string& npz) {
   auto algo = learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
   if (!algo.ok()) return algo.status();
   if (Status s = algo.value()->Load(ckpt.value()); !s.ok()) return s;
-  const proto::EnvConfig trial = TrialEnvConfig(checkpoint);
-  if (Status s = learner::WritePolicyNpz(*algo.value(), npz, trial.pgdrive_2021_state_encoding(),
-                                         trial.pgdrive_2021_vehicle());
-      !s.ok())
+  if (Status s = learner::WritePolicyNpz(*algo.value(), npz, TrialEnvConfig(checkpoint)); !s.ok())
     return s;
   const auto& a = *algo.value();
   std::printf("wrote %s: %s policy of scenario '%s', input %d%s\n", npz.c_str(),
@@ -99,8 +99,8 @@ Status RunTransplant(const TransplantOptions& opt) {
 
   std::string table =
       "| population | scenario | episodes | agents / episode | success (%) | crash (%) | out of "
-      "road (%) | timeout (%) | MetaDrive 0.2.5: benchmark mean (%) | MetaDrive: this checkpoint "
-      "(%) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+      "road (%) | timeout (%) | MetaDrive 0.2.5: benchmark mean (%) | paper Table 1 (%) | "
+      "authors: this checkpoint (%) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const fs::path& f : files) {
     const std::string name = f.filename().string();
     const std::string scenario = ScenarioOfPolicyFile(name);
@@ -116,6 +116,7 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.seed = opt.seed;
     eval.obs_encoding = opt.obs_encoding;
     eval.vehicle = opt.vehicle;
+    eval.world = opt.world;
     if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);
     if (!r.ok()) return r.status();
@@ -129,12 +130,14 @@ Status RunTransplant(const TransplantOptions& opt) {
     }
     auto pct = [&](int k) { return agents ? 100.0 * k / agents : 0.0; };
     char row[512];
-    std::snprintf(
-        row, sizeof(row), "| %s | %s | %d | %.1f | %.1f ± %.1f | %.1f | %.1f | %.1f | %s | %s |\n",
-        name.c_str(), scenario.c_str(), opt.episodes, static_cast<double>(agents) / opt.episodes,
-        100 * r->summary.success_rate.mean, 100 * r->summary.success_rate.std, pct(crash), pct(oor),
-        pct(timeout), pub ? (std::to_string(pub->benchmark).substr(0, 5)).c_str() : "-",
-        pub && *pub->checkpoint ? pub->checkpoint : "-");
+    std::snprintf(row, sizeof(row),
+                  "| %s | %s | %d | %.1f | %.1f ± %.1f | %.1f | %.1f | %.1f | %s | %s | %s |\n",
+                  name.c_str(), scenario.c_str(), opt.episodes,
+                  static_cast<double>(agents) / opt.episodes, 100 * r->summary.success_rate.mean,
+                  100 * r->summary.success_rate.std, pct(crash), pct(oor), pct(timeout),
+                  pub ? (std::to_string(pub->benchmark).substr(0, 5)).c_str() : "-",
+                  pub ? (std::to_string(pub->paper).substr(0, 5)).c_str() : "-",
+                  pub && *pub->checkpoint ? pub->checkpoint : "-");
     std::printf("%s", row);
     std::fflush(stdout);
     table += row;

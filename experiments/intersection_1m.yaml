@@ -4,8 +4,11 @@
 # (profiles/reference.txtpb: d_n 40 m, the minibatch-mean LCF estimator, KL coefficient 0.2,
 # r_N over MetaDrive's agents after the step), the setup behind its MetaDrive 0.2.5 benchmark
 # (CoPO 79.47 %, IPO 71.91 %); `paper` with the paper's text (profiles/paper.txtpb, copo's
-# defaults; paper Table 1: CoPO 78.97 %, IPO 60.47 %). Each profile is 6 trials of about an
-# hour each on this 2-core machine, one at a time; `copo experiment` resumes across sessions.
+# defaults; paper Table 1: CoPO 78.97 %, IPO 60.47 %). `pgdrive2021` trains with the
+# reference settings in the world the paper's numbers and the authors' published populations
+# come from (pgdrive's multi-agent envs of mid 2021: its smaller vehicle and ego-state
+# encoding, docs/simulator.md). Each profile is 6 trials of 25 - 50 min each on this 2-core
+# machine, one at a time; `copo experiment` resumes across sessions.
 title: "Intersection, 1M env steps: IPO and CoPO"
 episodes: 20
 # The final population, and the checkpoint of the highest training success (the one the CoPO
@@ -32,3 +35,15 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/intersection-1m-paper
+  pgdrive2021:
+    settings: reference
+    set:
+      env.pgdrive_2021_vehicle: true
+      env.pgdrive_2021_state_encoding: true
+    algorithms: [ipo, copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-pgdrive2021

@@ -159,23 +159,30 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
     if (!std::isfinite(v)) return Status::Invalid(path + ": the policy has a non-finite weight");
   p.lcf_mean = Scalar(a, "copo/lcf_mean");
   p.lcf_std = Scalar(a, "copo/lcf_std");
-  if (const auto marker = Scalar(a, "copo/pgdrive_2021_state_encoding"))
-    p.pgdrive_2021_state_encoding = *marker != 0;
-  if (const auto marker = Scalar(a, "copo/pgdrive_2021_vehicle"))
-    p.pgdrive_2021_vehicle = *marker != 0;
+  auto flag = [&](const char* name) -> std::optional<bool> {
+    if (const auto v = Scalar(a, name)) return *v != 0;
+    return std::nullopt;
+  };
+  p.pgdrive_2021_state_encoding = flag("copo/pgdrive_2021_state_encoding");
+  p.pgdrive_2021_vehicle = flag("copo/pgdrive_2021_vehicle");
+  p.toll_flag_shared_counter = flag("copo/toll_flag_shared_counter");
   return p;
 }
 
-bool UsesPgdrive2021Encoding(const NpzPolicy& npz) {
-  return npz.pgdrive_2021_state_encoding.value_or(true);
-}
-
-bool UsesPgdrive2021Vehicle(const NpzPolicy& npz) {
-  return npz.pgdrive_2021_vehicle.value_or(!npz.pgdrive_2021_state_encoding.has_value());
+proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
+  // The first marker copo wrote; without it the file is the authors'.
+  const bool authors = !npz.pgdrive_2021_state_encoding.has_value();
+  const proto::EnvConfig metadrive;
+  proto::EnvConfig w;
+  w.set_pgdrive_2021_state_encoding(npz.pgdrive_2021_state_encoding.value_or(true));
+  w.set_pgdrive_2021_vehicle(npz.pgdrive_2021_vehicle.value_or(authors));
+  w.set_toll_flag_shared_counter(npz.toll_flag_shared_counter.value_or(
+      authors ? false : metadrive.toll_flag_shared_counter()));
+  return w;
 }
 
 Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
-                      bool pgdrive_2021_state_encoding, bool pgdrive_2021_vehicle) {
+                      const proto::EnvConfig& trained_env) {
   const nn::Mlp& mlp = algorithm.policy();
   const bool copo = algorithm.traits().lcf_in_obs;
   const std::string suffix = copo ? "_1" : "";
@@ -198,8 +205,10 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
     a["copo/lcf_mean"] = {{}, {static_cast<float>(algorithm.lcf().mu())}};
     a["copo/lcf_std"] = {{}, {static_cast<float>(algorithm.lcf().sigma())}};
   }
-  a["copo/pgdrive_2021_state_encoding"] = {{}, {pgdrive_2021_state_encoding ? 1.0f : 0.0f}};
-  a["copo/pgdrive_2021_vehicle"] = {{}, {pgdrive_2021_vehicle ? 1.0f : 0.0f}};
+  auto flag = [](bool b) { return nn::NpyArray{{}, {b ? 1.0f : 0.0f}}; };
+  a["copo/pgdrive_2021_state_encoding"] = flag(trained_env.pgdrive_2021_state_encoding());
+  a["copo/pgdrive_2021_vehicle"] = flag(trained_env.pgdrive_2021_vehicle());
+  a["copo/toll_flag_shared_counter"] = flag(trained_env.toll_flag_shared_counter());
   return nn::WriteNpz(path, a);
 }
 

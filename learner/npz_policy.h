@@ -9,10 +9,10 @@
 // Both compute x -> tanh(.) -> tanh(.) -> (mean steer, mean throttle, log-std steer,
 // log-std throttle), as our Mlp does. A CoPO file may also hold copo/lcf_mean and
 // copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
-// exports also hold copo/pgdrive_2021_state_encoding and copo/pgdrive_2021_vehicle (0 or 1):
-// the observation encoding and the vehicle the population was trained with
-// (env.pgdrive_2021_state_encoding, env.pgdrive_2021_vehicle). The authors' files have no
-// such arrays; their populations were trained with PGDrive 2021's (docs/simulator.md).
+// exports also mark the world the population was trained in, as 0 or 1 under the names of
+// its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle and
+// copo/toll_flag_shared_counter. The authors' files have no such arrays; their populations
+// learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
 #pragma once
 
 #include <optional>
@@ -22,6 +22,7 @@
 #include "common/nn/mlp.h"
 #include "common/status.h"
 #include "learner/algorithm.h"
+#include "proto/env_config.pb.h"
 
 namespace copo::learner {
 
@@ -32,17 +33,16 @@ struct NpzPolicy {
   nn::Mlp policy;
   NpzLayout layout = NpzLayout::kTensorFlow;
   std::optional<double> lcf_mean, lcf_std;
-  std::optional<bool> pgdrive_2021_state_encoding;  // absent in the authors' files
-  std::optional<bool> pgdrive_2021_vehicle;         // absent there and in older exports
+  // copo's world markers; all absent in the authors' files, the later ones in older exports.
+  std::optional<bool> pgdrive_2021_state_encoding, pgdrive_2021_vehicle, toll_flag_shared_counter;
 };
 
-// The encoding to observe with for a policy file: its own marker, else PGDrive 2021's (the
-// CoPO authors' populations).
-bool UsesPgdrive2021Encoding(const NpzPolicy& npz);
-// The vehicle to drive for a policy file: its own marker; else PGDrive 2021's for the
-// authors' files (no copo marker at all), MetaDrive 0.2.5's for copo exports that predate
-// the vehicle marker (all trained with it).
-bool UsesPgdrive2021Vehicle(const NpzPolicy& npz);
+// The world a policy file was trained in, as the env settings pgdrive_2021_state_encoding,
+// pgdrive_2021_vehicle and toll_flag_shared_counter (the rest left unset): its markers; for
+// the authors' files, which have none, pgdrive's multi-agent envs of mid 2021 (that
+// encoding and vehicle, every agent its own toll counter); MetaDrive 0.2.5's value for a
+// marker an older export lacks (copo trained in no other world before it had the marker).
+proto::EnvConfig TrainedWorld(const NpzPolicy& npz);
 
 // Reads and checks a policy file: consistent layer shapes, tanh MLP with 4 outputs. An
 // unknown layout is an error listing the array names found.
@@ -50,10 +50,10 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path);
 
 // Writes the algorithm's policy in the TensorFlow layout. A policy with the LCF in its
 // input is written with the CoPO files' names (suffix "_1") and its LCF mean and std; the
-// observation encoding and vehicle it was trained with as copo/pgdrive_2021_state_encoding
-// and copo/pgdrive_2021_vehicle.
+// world it was trained in (`trained_env`: its trial's env settings; default MetaDrive
+// 0.2.5's) as the markers above.
 Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
-                      bool pgdrive_2021_state_encoding = false, bool pgdrive_2021_vehicle = false);
+                      const proto::EnvConfig& trained_env = {});
 
 // An inference-only Algorithm ("copo" when the policy takes the LCF as its last input,
 // else "ipo") holding the imported policy and, for CoPO, the LCF N(mean, std).

@@ -130,6 +130,13 @@ add_executable(profiles_test common/profiles_test.cc rollout_worker/reference_re
 target_include_directories(profiles_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(profiles_test PRIVATE copo_coordinator GTest::gtest_main)
 gtest_discover_tests(profiles_test DISCOVERY_TIMEOUT 60)
+# The world a tested population drives in (coordinator/commands.h PopulationWorld).
+add_executable(world_test coordinator/world_test.cc)
+target_include_directories(world_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(world_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(world_test PRIVATE copo_coordinator GTest::gtest_main)
+gtest_discover_tests(world_test DISCOVERY_TIMEOUT 60)
+
 add_test(NAME cli_profiles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/profiles_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_profiles PROPERTIES TIMEOUT 300)

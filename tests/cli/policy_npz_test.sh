@@ -72,6 +72,14 @@ h5=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --epi
 [ "$h4" = "$h2" ] && [ "$h5" != "$h2" ] && ok "an export's marker picks its vehicle" \
   || bad "export vehicle marker: metadrive $h4, pgdrive2021 $h5, auto $h2"
 
+# 2d. --world sets every part at once; a part's own flag goes over it.
+hw=$(enc_hash --world pgdrive2021); hwm=$(enc_hash --world metadrive)
+hparts=$(enc_hash --obs-encoding metadrive --vehicle metadrive)
+hmix=$(enc_hash --world metadrive --vehicle pgdrive2021)
+[ "$hw" = "$ha" ] && [ "$hwm" = "$hparts" ] && [ "$hwm" != "$ha" ] && [ "$hmix" != "$hwm" ] \
+  && [ "$hmix" != "$ha" ] && ok "--world pgdrive2021 is the authors' default, --world metadrive its parts" \
+  || bad "worlds: auto $ha, pgdrive2021 $hw, metadrive $hwm, parts $hparts, mixed $hmix"
+
 # 3. The transplant table over a folder of populations.
 mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \
   && mv "$work/pop/p.npz" "$work/pop/copo_inter_ours.npz"
@@ -104,5 +112,7 @@ expect_error "obs-encoding" eval --env intersection --policy-npz "$data/ippo_int
   --obs-encoding pgdrive --episodes 1
 expect_error "vehicle" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
   --vehicle pgdrive --episodes 1
+expect_error "world" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
+  --world 2021 --episodes 1
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]

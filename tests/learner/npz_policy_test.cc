@@ -59,9 +59,12 @@ TEST(NpzPolicy, PublishedTensorFlowFilesGiveTheirNetworks) {
     ASSERT_TRUE(p.ok()) << p.status().message();
     EXPECT_EQ(p->layout, NpzLayout::kTensorFlow);
     EXPECT_EQ(p->policy.sizes(), (std::vector<int>{in, 256, 256, 4}));
-    // No encoding marker: the authors' populations observe with PGDrive 2021's.
+    // No markers: the authors' populations learned in pgdrive's world of mid 2021.
     EXPECT_FALSE(p->pgdrive_2021_state_encoding.has_value());
-    EXPECT_TRUE(UsesPgdrive2021Encoding(p.value()));
+    const proto::EnvConfig world = TrainedWorld(p.value());
+    EXPECT_TRUE(world.pgdrive_2021_state_encoding());
+    EXPECT_TRUE(world.pgdrive_2021_vehicle());
+    EXPECT_FALSE(world.toll_flag_shared_counter());
     const auto archive = nn::ReadNpz(kData + file);
     ASSERT_TRUE(archive.ok());
     const std::vector<float> x = TestInput(in);
@@ -125,12 +128,21 @@ TEST(NpzPolicy, ExportThenImportActsIdentically) {
   ASSERT_TRUE(npz.ok()) << npz.status().message();
   EXPECT_NEAR(*npz->lcf_mean, 0.37, 1e-6);
   EXPECT_NEAR(*npz->lcf_std, 0.09, 1e-6);
-  // Marked as trained with MetaDrive 0.2.5's encoding (the default); PGDrive 2021's when
-  // the trial had it.
+  // Marked as trained in MetaDrive 0.2.5's world (the default); each part of pgdrive's of
+  // 2021 when the trial had it.
   ASSERT_TRUE(npz->pgdrive_2021_state_encoding.has_value());
-  EXPECT_FALSE(UsesPgdrive2021Encoding(npz.value()));
-  ASSERT_TRUE(WritePolicyNpz(*algo.value(), path, true).ok());
-  EXPECT_TRUE(UsesPgdrive2021Encoding(ReadPolicyNpz(path).value()));
+  const proto::EnvConfig world = TrainedWorld(npz.value());
+  EXPECT_FALSE(world.pgdrive_2021_state_encoding());
+  EXPECT_FALSE(world.pgdrive_2021_vehicle());
+  EXPECT_TRUE(world.toll_flag_shared_counter());
+  proto::EnvConfig trained;
+  trained.set_pgdrive_2021_vehicle(true);
+  trained.set_toll_flag_shared_counter(false);
+  ASSERT_TRUE(WritePolicyNpz(*algo.value(), path, trained).ok());
+  const proto::EnvConfig back_world = TrainedWorld(ReadPolicyNpz(path).value());
+  EXPECT_FALSE(back_world.pgdrive_2021_state_encoding());
+  EXPECT_TRUE(back_world.pgdrive_2021_vehicle());
+  EXPECT_FALSE(back_world.toll_flag_shared_counter());
   auto back = AlgorithmFromNpz(npz.value(), 91, path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back.value()->config().name(), "copo");
