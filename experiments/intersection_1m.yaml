@@ -40,6 +40,7 @@ profiles:
     set:
       env.pgdrive_2021_vehicle: true
       env.pgdrive_2021_state_encoding: true
+      env.toll_flag_shared_counter: false
     algorithms: [ipo, copo]
     scenarios: [intersection]
     seeds: [0, 1, 2]
