@@ -114,11 +114,16 @@ std::string EvalPath(const TrainOptions& t, const ExperimentTest& test, const ch
 }
 
 // A test result is current when it is newer than the population it tested.
+// A result newer than the trial's latest checkpoint; or, once the trial has finished and its
+// checkpoints were removed (an archived trial: progress.csv, settings and test results
+// kept), the result it has.
 bool TestIsCurrent(const TrainOptions& t, const ExperimentTest& test) {
   std::error_code ec;
   const auto result = fs::last_write_time(EvalPath(t, test, ".json"), ec);
   if (ec) return false;
-  const auto ckpt = fs::last_write_time(fs::path(t.out) / "checkpoints" / "latest", ec);
+  const fs::path checkpoints = fs::path(t.out) / "checkpoints";
+  if (!fs::exists(checkpoints, ec) && StepsDone(t.out) >= t.steps) return true;
+  const auto ckpt = fs::last_write_time(checkpoints / "latest", ec);
   return !ec && result >= ckpt;
 }
 

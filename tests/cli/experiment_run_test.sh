@@ -67,6 +67,15 @@ done
 [ "$(grep -c "already done" "$work/run2.log")" -eq 2 ] && [ "$(grep -c "tested already" "$work/run2.log")" -eq 8 ] \
   && ok "a second run trains and tests nothing" || bad "second run: $(cat "$work/run2.log")"
 
+# An archived trial (finished, its checkpoints removed, its tests kept) keeps its results;
+# the report is made again from them.
+cp -r "$out/parkinglot/ipo/seed_0" "$work/ipo_kept"
+rm -rf "$out/parkinglot/ipo/seed_0/checkpoints"
+"$copo" experiment "$work/tiny.yaml" > "$work/run3.log" 2>&1 \
+  && [ "$(grep -c "tested already" "$work/run3.log")" -eq 8 ] && grep -q "^| ipo | " "$out/report_tiny.md" \
+  && ok "an archived trial keeps its tests" || bad "archived trial: $(cat "$work/run3.log")"
+rm -rf "$out/parkinglot/ipo/seed_0" && mv "$work/ipo_kept" "$out/parkinglot/ipo/seed_0"
+
 # The trained population's pictures.
 t="$out/parkinglot/copo/seed_0"
 if "$copo" render --checkpoint "$t" --seed 3 --max-steps 120 --out "$work/traj.png" \
