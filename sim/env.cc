@@ -120,17 +120,20 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
                        (layout.navigation ? kNavFeatures : 0);
   env->obs_dim_ = env->lidar_offset_ + config.lidar_beams() + env->map_->extra_obs;
   RaycastVehicleParams body;
-  env->lidar_height_ = kLidarHeight;
+  double lidar_height = kLidarHeight;
   if (config.pgdrive_2021_vehicle()) {
     body = Pgdrive2021Vehicle();
+    // The same body for crashes, lines, lidar, the kinematic model and the heuristic driver.
     env->params_.length = 2 * body.half_length;
     env->params_.width = 2 * body.half_width;
     env->params_.height = 2 * body.half_height;
-    env->lidar_height_ = kPgdrive2021LidarHeight;
+    env->params_.mass = body.mass;
+    env->params_.engine_force_per_wheel = body.max_engine_force;
+    lidar_height = kPgdrive2021LidarHeight;
   }
   // Lidar rays miss a chassis whose box bottom is above them (a car still falling after its
   // spawn).
-  env->hidden_above_ = env->lidar_height_ - (body.box_z - body.half_height);
+  env->hidden_above_ = lidar_height - (body.box_z - body.half_height);
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
   if (config.dynamics() == proto::EnvConfig::RAYCAST)

@@ -184,8 +184,7 @@ class MultiAgentEnv {
   proto::EnvConfig config_;
   std::shared_ptr<const ScenarioMap> map_;  // shared by every env of the process
   VehicleParams params_;
-  double lidar_height_ = 0;  // lidar rays above the road, m
-  double hidden_above_ = 0;  // a chassis origin higher than this is under no lidar ray
+  double hidden_above_ = 0;  // a chassis origin higher than this is under no lidar ray, m
   std::unique_ptr<class CollisionWorld> collision_;
   std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model
   Rng rng_;

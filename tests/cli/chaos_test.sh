@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Chaos: a 2-worker trial during which the learner or a worker is killed -9 ten times, at
-# random (a fixed schedule seed, printed), and the supervisor gets one SIGTERM and is
-# resumed. The trial must end with every iteration in progress.csv exactly once and the
+# random progress rows (a fixed schedule seed, printed), and the supervisor gets one SIGTERM
+# and is resumed. The trial must end with every iteration in progress.csv exactly once and the
 # final policy of an uninterrupted run of the same seed.
 set -u
 copo="$1"
@@ -17,9 +17,15 @@ iterations=160
 
 start() { "$copo" train "${trial[@]}" --workers 2 --out "$work/c" "$@" >> "$work/c.log" 2>&1 & sup=$!; }
 start
+# Each kill waits for a progress row of its own (random, 7 - 21 rows after the previous
+# one's, the last by row 138 of 160), so that all ten land inside the trial however fast the
+# machine runs it.
+targets=(); row=5
+for k in $(seq 0 9); do targets+=($((row + RANDOM % 8))); row=$((row + 14)); done
 kills=0; learner_kills=0
 while [ $kills -lt 10 ] && kill -0 "$sup" 2>/dev/null; do
-  sleep "$((RANDOM % 20 / 10 + 1)).$((RANDOM % 10))"
+  sleep 0.2
+  [ "$(rows "$work/c")" -ge "${targets[$kills]}" ] || continue
   if [ $kills -eq 3 ] && [ -z "${termed:-}" ]; then
     termed=1
     kill -TERM "$sup"; wait "$sup"; rc=$?

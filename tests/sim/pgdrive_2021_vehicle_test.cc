@@ -78,6 +78,8 @@ TEST(Pgdrive2021Vehicle, SmallerBoxForCrashesAndLidar) {
     ASSERT_TRUE(env->ResetWith(1, placed).ok());
     EXPECT_DOUBLE_EQ(env->vehicle_params().width, old_vehicle ? 1.5 : 1.852);
     EXPECT_DOUBLE_EQ(env->vehicle_params().length, old_vehicle ? 4.0 : 4.51);
+    EXPECT_DOUBLE_EQ(env->vehicle_params().mass, old_vehicle ? 800 : 1100);
+    EXPECT_DOUBLE_EQ(env->vehicle_params().engine_force_per_wheel, old_vehicle ? 1000 : 800);
     // Beam 18 (right) of the first car meets the second car's left side: 1.8 m less half
     // a width, over the 40 m range.
     const double half_width = old_vehicle ? 0.75 : 0.926;
