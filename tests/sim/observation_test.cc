@@ -215,18 +215,23 @@ TEST(Observation, LidarBeam18SeesACarOnTheRight) {
 
 TEST(Observation, VehiclesFallingAfterTheirSpawnAreUnseenByTheLidar) {
   // MetaDrive spawns 1.595 m up; its lidar rays run at 1.2 m, under a body still falling.
-  auto env = MakeEnv("roundabout", 40, /*respawn=*/false, proto::EnvConfig::RAYCAST);
-  env->Reset(3);
-  const int lidar = env->lidar_offset();
-  auto min_beam = [&](std::span<const float> obs) {
-    float m = 1;
-    for (size_t a = 0; a < env->agent_ids().size(); ++a)
-      for (int k = 0; k < 72; ++k) m = std::min(m, obs[a * env->obs_dim() + lidar + k]);
-    return m;
-  };
-  EXPECT_EQ(min_beam(env->observations()), 1.0f);
-  for (int t = 0; t < 10; ++t) env->Step(std::vector<float>(env->agent_ids().size() * 2, 0.0f));
-  EXPECT_LT(min_beam(env->observations()), 0.5f);  // landed: 40 cars on 48 slots see others
+  // pgdrive of 2021 (env.pgdrive_2021_vehicle) placed the chassis 1 m up, its box 0.1 m
+  // above the origin, and cast the rays at 0.5 m: unseen until the origin is below 0.4 m.
+  for (const bool pgdrive_2021 : {false, true}) {
+    auto env =
+        MakeEnv("roundabout", 40, /*respawn=*/false, proto::EnvConfig::RAYCAST, pgdrive_2021);
+    env->Reset(3);
+    const int lidar = env->lidar_offset();
+    auto min_beam = [&](std::span<const float> obs) {
+      float m = 1;
+      for (size_t a = 0; a < env->agent_ids().size(); ++a)
+        for (int k = 0; k < 72; ++k) m = std::min(m, obs[a * env->obs_dim() + lidar + k]);
+      return m;
+    };
+    EXPECT_EQ(min_beam(env->observations()), 1.0f) << pgdrive_2021;
+    for (int t = 0; t < 10; ++t) env->Step(std::vector<float>(env->agent_ids().size() * 2, 0.0f));
+    EXPECT_LT(min_beam(env->observations()), 0.5f) << pgdrive_2021;  // landed: 40 cars see others
+  }
 }
 
 }  // namespace

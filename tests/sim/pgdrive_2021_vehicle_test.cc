@@ -4,9 +4,7 @@
 // an 800 kg body, 0.25 m tyres, 40 cm / 30 suspension, 4 x 1000 N, friction 0.8).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include "sim/raycast_vehicle.h"
 #include "tests/sim/test_util.h"
@@ -20,19 +18,6 @@ using testing::RoadByName;
 void EnvStep(RaycastFleet& f, double steer, double throttle) {
   f.SetControls(0, steer, throttle, false);
   for (int k = 0; k < 5; ++k) f.Step(0.02);
-}
-
-std::unique_ptr<MultiAgentEnv> MakeEnv2021(const std::string& scenario, int agents,
-                                           proto::EnvConfig::Dynamics dynamics) {
-  proto::EnvConfig c;
-  c.set_scenario(scenario);
-  c.set_num_agents(agents);
-  c.set_respawn(false);
-  c.set_dynamics(dynamics);
-  c.set_pgdrive_2021_vehicle(true);
-  auto env = MultiAgentEnv::Create(c);
-  EXPECT_TRUE(env.ok()) << env.status().message();
-  return env.ok() ? std::move(env.value()) : nullptr;
 }
 
 TEST(Pgdrive2021Vehicle, SettlesLowerAfterItsDropFromOneMetre) {
@@ -61,15 +46,9 @@ TEST(Pgdrive2021Vehicle, ReachesEightyInFourAndAHalfSeconds) {
 
 TEST(Pgdrive2021Vehicle, SmallerBoxForCrashesAndLidar) {
   for (const bool old_vehicle : {false, true}) {
-    proto::EnvConfig c;
-    c.set_scenario("roundabout");
-    c.set_num_agents(2);
-    c.set_respawn(false);
-    c.set_dynamics(proto::EnvConfig::KINEMATIC);
-    c.set_pgdrive_2021_vehicle(old_vehicle);
-    auto created = MultiAgentEnv::Create(c);
-    ASSERT_TRUE(created.ok()) << created.status().message();
-    MultiAgentEnv* env = created.value().get();
+    auto env = testing::MakeEnv("roundabout", 2, /*respawn=*/false, proto::EnvConfig::KINEMATIC,
+                                old_vehicle);
+    ASSERT_TRUE(env);
     const int dest = RoadByName(*env, "arm2_out");
     // Side by side, each 0.85 m off its lane centre towards the other (d grows to the left
     // here, lane 1 is on the right): centres 1.8 m apart.
@@ -90,23 +69,6 @@ TEST(Pgdrive2021Vehicle, SmallerBoxForCrashesAndLidar) {
     EXPECT_EQ(b.info[0].event, old_vehicle ? Event::kNone : Event::kCrashVehicle);
     EXPECT_EQ(b.info[1].event, old_vehicle ? Event::kNone : Event::kCrashVehicle);
   }
-}
-
-TEST(Pgdrive2021Vehicle, FallingCarsAreUnseenByTheLowerLidar) {
-  // pgdrive's lidar ran 0.5 m above the road and the box bottom is 0.1 m above the body
-  // origin: a car dropped from 1 m is unseen until its origin is below 0.4 m.
-  auto env = MakeEnv2021("roundabout", 40, proto::EnvConfig::RAYCAST);
-  env->Reset(3);
-  const int lidar = env->lidar_offset();
-  auto min_beam = [&](std::span<const float> obs) {
-    float m = 1;
-    for (size_t a = 0; a < env->agent_ids().size(); ++a)
-      for (int k = 0; k < 72; ++k) m = std::min(m, obs[a * env->obs_dim() + lidar + k]);
-    return m;
-  };
-  EXPECT_EQ(min_beam(env->observations()), 1.0f);
-  for (int t = 0; t < 10; ++t) env->Step(std::vector<float>(env->agent_ids().size() * 2, 0.0f));
-  EXPECT_LT(min_beam(env->observations()), 0.5f);
 }
 
 }  // namespace

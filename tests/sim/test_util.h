@@ -15,12 +15,14 @@ namespace copo::sim::testing {
 // its own tests (vehicle_dynamics_test.cc) and the golden trajectories.
 inline std::unique_ptr<MultiAgentEnv> MakeEnv(
     const std::string& scenario, int agents = 0, bool respawn = true,
-    proto::EnvConfig::Dynamics dynamics = proto::EnvConfig::KINEMATIC) {
+    proto::EnvConfig::Dynamics dynamics = proto::EnvConfig::KINEMATIC,
+    bool pgdrive_2021_vehicle = false) {
   proto::EnvConfig c;
   c.set_scenario(scenario);
   c.set_num_agents(agents);
   c.set_respawn(respawn);
   c.set_dynamics(dynamics);
+  c.set_pgdrive_2021_vehicle(pgdrive_2021_vehicle);
   auto env = MultiAgentEnv::Create(c);
   EXPECT_TRUE(env.ok()) << env.status().message();
   return env.ok() ? std::move(env.value()) : nullptr;
