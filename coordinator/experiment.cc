@@ -113,10 +113,9 @@ std::string EvalPath(const TrainOptions& t, const ExperimentTest& test, const ch
   return (fs::path(t.out) / "eval" / (test.name + ext)).string();
 }
 
-// A test result is current when it is newer than the population it tested.
-// A result newer than the trial's latest checkpoint; or, once the trial has finished and its
-// checkpoints were removed (an archived trial: progress.csv, settings and test results
-// kept), the result it has.
+// A test result is current when it is newer than the population it tested (the trial's
+// latest checkpoint); or, once the trial has finished and its checkpoints were removed (an
+// archived trial: progress.csv, settings and test results kept), whatever result it has.
 bool TestIsCurrent(const TrainOptions& t, const ExperimentTest& test) {
   std::error_code ec;
   const auto result = fs::last_write_time(EvalPath(t, test, ".json"), ec);

@@ -14,6 +14,7 @@
 
 #include "common/config/profiles.h"
 #include "common/config/trial_settings.h"
+#include "common/strings.h"
 #include "coordinator/process.h"
 #include "learner/algorithm.h"
 #include "sim/scenario.h"
@@ -255,11 +256,8 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     for (const std::string& d : differ.value()) list += (list.empty() ? "" : ", ") + d;
     std::printf("  settings %s: %s\n", name.c_str(), list.empty() ? "the defaults" : list.c_str());
   }
-  if (!plan->fixed_sets.empty()) {
-    std::string list;
-    for (const std::string& s : plan->fixed_sets) list += (list.empty() ? "" : ", ") + s;
-    std::printf("  set in every trial: %s\n", list.c_str());
-  }
+  if (!plan->fixed_sets.empty())
+    std::printf("  set in every trial: %s\n", JoinNames(plan->fixed_sets).c_str());
   if (dry_run) return Status::Ok();
 
   // A signal stops the running trials (each `copo train` stops its learner and workers and
