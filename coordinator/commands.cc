@@ -100,7 +100,7 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   const auto versions = WorldVersionNames();
   for (const auto& [flag, value] :
        {std::pair{"--world", &src.world}, std::pair{"--obs-encoding", &src.obs_encoding},
-        std::pair{"--vehicle", &src.vehicle}})
+        std::pair{"--vehicle", &src.vehicle}, std::pair{"--rules", &src.rules}})
     if (std::find(versions.begin(), versions.end(), *value) == versions.end())
       return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
                              "'; valid: " + JoinNames(versions));
@@ -109,6 +109,7 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     w.set_pgdrive_2021_state_encoding(pgdrive_2021);
     w.set_pgdrive_2021_vehicle(pgdrive_2021);
     w.set_toll_flag_shared_counter(!pgdrive_2021);
+    w.set_pgdrive_2021_rules(pgdrive_2021);
   };
   set_world(false);
   if (src.world != "auto") {
@@ -122,10 +123,12 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     w.set_pgdrive_2021_state_encoding(trial.pgdrive_2021_state_encoding());
     w.set_pgdrive_2021_vehicle(trial.pgdrive_2021_vehicle());
     w.set_toll_flag_shared_counter(trial.toll_flag_shared_counter());
+    w.set_pgdrive_2021_rules(trial.pgdrive_2021_rules());
   }
   if (src.obs_encoding != "auto")
     w.set_pgdrive_2021_state_encoding(src.obs_encoding == "pgdrive2021");
   if (src.vehicle != "auto") w.set_pgdrive_2021_vehicle(src.vehicle == "pgdrive2021");
+  if (src.rules != "auto") w.set_pgdrive_2021_rules(src.rules == "pgdrive2021");
   return w;
 }
 

@@ -27,16 +27,18 @@ struct PopulationSource {
   // population trained in (a .npz's markers, the authors' files having none; a
   // checkpoint's trial settings; else MetaDrive's).
   std::string world = "auto";
-  // Parts of it, when not "auto": the ego-state encoding (env.pgdrive_2021_state_encoding)
-  // and the vehicle (env.pgdrive_2021_vehicle), "metadrive" or "pgdrive2021".
+  // Parts of it, when not "auto": the ego-state encoding (env.pgdrive_2021_state_encoding),
+  // the vehicle (env.pgdrive_2021_vehicle) and the rules (env.pgdrive_2021_rules),
+  // "metadrive" or "pgdrive2021".
   std::string obs_encoding = "auto";
   std::string vehicle = "auto";
+  std::string rules = "auto";
 };
 
 // The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
 std::vector<std::string> WorldVersionNames();
-// The world settings of src (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle and
-// toll_flag_shared_counter; nothing else set). Errors: an unknown name, an unreadable .npz.
+// The world settings of src (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,
+// toll_flag_shared_counter and pgdrive_2021_rules; nothing else set). Errors: an unknown name, an unreadable .npz.
 StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src);
 // The env settings of the trial of a checkpoint (a results folder, its checkpoints/ or a
 // file in it); the defaults (MetaDrive 0.2.5's world) when its params.txtpb is not found.

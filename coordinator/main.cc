@@ -125,8 +125,8 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
   cmd->add_option("--world", src->world,
                   "metadrive (0.2.5), pgdrive2021 (pgdrive's multi-agent envs of mid 2021, where "
-                  "the CoPO authors' populations learned: its ego-state encoding, vehicle and "
-                  "per-agent toll counter), or auto (a .npz's markers, else pgdrive2021; a "
+                  "the CoPO authors' populations learned: its ego-state encoding, vehicle, "
+                  "per-agent toll counter and rules), or auto (a .npz's markers, else pgdrive2021; a "
                   "checkpoint's trial settings)")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--obs-encoding", src->obs_encoding,
@@ -136,6 +136,11 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
   cmd->add_option("--vehicle", src->vehicle,
                   "only the vehicle: metadrive (0.2.5) or pgdrive2021, over --world; auto: the "
                   "world's")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  cmd->add_option("--rules", src->rules,
+                  "only the rules (env.pgdrive_2021_rules: speed reward, slot jitter, lane "
+                  "heading test, line width): metadrive (0.2.5) or pgdrive2021, over --world; "
+                  "auto: the world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }
 
@@ -381,6 +386,8 @@ int main(int argc, char** argv) {
                    "only the ego-state encoding, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   transplant_cmd->add_option("--vehicle", transplant.vehicle, "only the vehicle, as for eval")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd->add_option("--rules", transplant.rules, "only the rules, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 
   std::string sweep_file;

@@ -17,6 +17,7 @@ struct TransplantOptions {
   uint64_t seed = 0;
   std::string obs_encoding = "auto";  // as copo eval's --obs-encoding
   std::string vehicle = "auto";       // as copo eval's --vehicle
+  std::string rules = "auto";         // as copo eval's --rules
   std::string world = "auto";         // as copo eval's --world
 };
 Status RunTransplant(const TransplantOptions& opt);

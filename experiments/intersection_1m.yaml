@@ -6,8 +6,10 @@
 # (CoPO 79.47 %, IPO 71.91 %); `paper` with the paper's text (profiles/paper.txtpb, copo's
 # defaults; paper Table 1: CoPO 78.97 %, IPO 60.47 %). `pgdrive2021` trains with the
 # reference settings in the world the paper's numbers and the authors' published populations
-# come from (pgdrive's multi-agent envs of mid 2021: its smaller vehicle and ego-state
-# encoding, docs/simulator.md). Each profile is 6 trials of 25 - 50 min each on this 2-core
+# come from (pgdrive's multi-agent envs of mid 2021: its smaller vehicle, ego-state encoding,
+# per-agent toll counter and rules, among them a speed reward of 0.5 instead of 0.1;
+# docs/simulator.md); `pgdrive2021_car` the same without the 2021 rules (MetaDrive 0.2.5's
+# rewards, slots, on-lane test and lines). Each profile is 6 trials of 25 - 50 min each on this 2-core
 # machine, one at a time; `copo experiment` resumes across sessions.
 title: "Intersection, 1M env steps: IPO and CoPO"
 episodes: 20
@@ -41,6 +43,7 @@ profiles:
       env.pgdrive_2021_vehicle: true
       env.pgdrive_2021_state_encoding: true
       env.toll_flag_shared_counter: false
+      env.pgdrive_2021_rules: true
     algorithms: [ipo, copo]
     scenarios: [intersection]
     seeds: [0, 1, 2]
@@ -48,3 +51,16 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/intersection-1m-pgdrive2021
+  pgdrive2021_car:
+    settings: reference
+    set:
+      env.pgdrive_2021_vehicle: true
+      env.pgdrive_2021_state_encoding: true
+      env.toll_flag_shared_counter: false
+    algorithms: [ipo, copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-pgdrive2021-car

@@ -166,6 +166,7 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
   p.pgdrive_2021_state_encoding = flag("copo/pgdrive_2021_state_encoding");
   p.pgdrive_2021_vehicle = flag("copo/pgdrive_2021_vehicle");
   p.toll_flag_shared_counter = flag("copo/toll_flag_shared_counter");
+  p.pgdrive_2021_rules = flag("copo/pgdrive_2021_rules");
   return p;
 }
 
@@ -178,6 +179,7 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
   w.set_pgdrive_2021_vehicle(npz.pgdrive_2021_vehicle.value_or(authors));
   w.set_toll_flag_shared_counter(npz.toll_flag_shared_counter.value_or(
       authors ? false : metadrive.toll_flag_shared_counter()));
+  w.set_pgdrive_2021_rules(npz.pgdrive_2021_rules.value_or(authors));
   return w;
 }
 
@@ -209,6 +211,7 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
   a["copo/pgdrive_2021_state_encoding"] = flag(trained_env.pgdrive_2021_state_encoding());
   a["copo/pgdrive_2021_vehicle"] = flag(trained_env.pgdrive_2021_vehicle());
   a["copo/toll_flag_shared_counter"] = flag(trained_env.toll_flag_shared_counter());
+  a["copo/pgdrive_2021_rules"] = flag(trained_env.pgdrive_2021_rules());
   return nn::WriteNpz(path, a);
 }
 

@@ -10,8 +10,8 @@
 // log-std throttle), as our Mlp does. A CoPO file may also hold copo/lcf_mean and
 // copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
 // exports also mark the world the population was trained in, as 0 or 1 under the names of
-// its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle and
-// copo/toll_flag_shared_counter. The authors' files have no such arrays; their populations
+// its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle,
+// copo/toll_flag_shared_counter and copo/pgdrive_2021_rules. The authors' files have no such arrays; their populations
 // learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
 #pragma once
 
@@ -34,13 +34,14 @@ struct NpzPolicy {
   NpzLayout layout = NpzLayout::kTensorFlow;
   std::optional<double> lcf_mean, lcf_std;
   // copo's world markers; all absent in the authors' files, the later ones in older exports.
-  std::optional<bool> pgdrive_2021_state_encoding, pgdrive_2021_vehicle, toll_flag_shared_counter;
+  std::optional<bool> pgdrive_2021_state_encoding, pgdrive_2021_vehicle, toll_flag_shared_counter,
+      pgdrive_2021_rules;
 };
 
 // The world a policy file was trained in, as the env settings pgdrive_2021_state_encoding,
-// pgdrive_2021_vehicle and toll_flag_shared_counter (the rest left unset): its markers; for
-// the authors' files, which have none, pgdrive's multi-agent envs of mid 2021 (that
-// encoding and vehicle, every agent its own toll counter); MetaDrive 0.2.5's value for a
+// pgdrive_2021_vehicle, toll_flag_shared_counter and pgdrive_2021_rules (the rest left
+// unset): its markers; for the authors' files, which have none, pgdrive's multi-agent envs
+// of mid 2021 (that encoding, vehicle and rules, every agent its own toll counter); MetaDrive 0.2.5's value for a
 // marker an older export lacks (copo trained in no other world before it had the marker).
 proto::EnvConfig TrainedWorld(const NpzPolicy& npz);
 

@@ -18,6 +18,7 @@ constexpr double kStepDt = kSubsteps * kSubstepDt;
 constexpr double kSlotSpacing = 8.0;  // docs/spec.md 1.5
 constexpr double kFirstSlot = 4.0;
 constexpr double kLineWidth = 0.075;             // MetaDrive's lane-line ghost boxes
+constexpr double kPgdrive2021LineWidth = 0.15;   // pgdrive's Block.LANE_LINE_WIDTH of 2021
 constexpr double kLineSegment = 4.0;             // DrivableAreaProperty.LANE_SEGMENT_LENGTH
 constexpr double kStripe = 1.5;                  // DrivableAreaProperty.STRIPE_LENGTH
 constexpr double kLidarHeight = 1.2;             // Lidar.DEFAULT_HEIGHT
@@ -134,6 +135,10 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   // Lidar rays miss a chassis whose box bottom is above them (a car still falling after its
   // spawn).
   env->hidden_above_ = lidar_height - (body.box_z - body.half_height);
+  // PGDriveEnvV2's speed_reward 0.5 until 2021-08-18 (commit 9360547a); the Tollgate's is 0.
+  env->speed_reward_ = config.pgdrive_2021_rules() && env->map_->rules.speed_reward > 0
+                           ? 0.5
+                           : env->map_->rules.speed_reward;
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
   if (config.dynamics() == proto::EnvConfig::RAYCAST)
@@ -195,19 +200,20 @@ void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool
   // MetaDrive's lane-line ghost boxes (component/lane/abs_lane.py): continuous lines as
   // pieces of 4 m (chords on arcs, so a bend's line lies a little inside its arc), broken
   // lines as 1.5 m dashes every 3 m from the lane's start, the last one ending 1.5 m before
-  // its end; all 0.075 m wide. The detectors see them all; a line that is a limit is also
-  // a body the vehicles touch.
+  // its end; all 0.075 m wide (pgdrive of 2021: 0.15 m). The detectors see them all; a line
+  // that is a limit is also a body the vehicles touch.
   if (type == LineType::kNone) return;
+  const double width = config_.pgdrive_2021_rules() ? kPgdrive2021LineWidth : kLineWidth;
   const LaneShape& sh = lane.shape;
   auto add = [&](double s0, double s1, bool is_continuous) {
     const Vec2 a = sh.Position(s0, d), b = sh.Position(s1, d);
     const Vec2 ab = b - a;
     const double heading = std::atan2(ab.y, ab.x);
-    const Box2 box{(a + b) * 0.5, heading, ab.Norm() / 2, kLineWidth / 2};
+    const Box2 box{(a + b) * 0.5, heading, ab.Norm() / 2, width / 2};
     all->push_back(box);
     if (is_continuous) continuous->push_back(box);
     if (limit)
-      collision_->AddStaticBox(BodyKind::kLine, box.center, heading, ab.Norm(), kLineWidth, 0.1);
+      collision_->AddStaticBox(BodyKind::kLine, box.center, heading, ab.Norm(), width, 0.1);
   };
   if (IsContinuous(type)) {
     const int pieces = std::max(1, static_cast<int>(sh.length() / kLineSegment));
@@ -317,7 +323,12 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   const LaneShape& sh = map_->net.lane(lane_id).shape;
   double s = kFirstSlot + kSlotSpacing * slot.k;
   double d = 0;
-  if (jitter) {
+  if (config_.pgdrive_2021_rules()) {
+    // pgdrive's SpawnManager._randomize_position_in_slot of 2021, at reset and at respawn:
+    // anywhere a 4 x 1.5 m car fits in the 8 x 3 m slot.
+    s += rng_.Uniform(-2.0, 2.0);
+    d = rng_.Uniform(-0.75, 0.75);
+  } else if (jitter) {
     s += rng_.Uniform(-1.0, 1.0);
     d = rng_.Uniform(-0.25, 0.25);
   }
@@ -751,7 +762,10 @@ void MultiAgentEnv::ScoreAgents() {
     const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
     const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&
                          std::fabs(v.ref_d) <= lane.width / 2;
-    const bool off_surface = rules.off_surface_is_limit && !net.OnSurface(v.state.pos);
+    const bool off_surface =
+        rules.off_surface_is_limit &&
+        !net.OnSurface(v.state.pos, config_.pgdrive_2021_rules() ? std::optional<double>(v.state.heading)
+                                                                 : std::nullopt);
     const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
     Event e = Event::kNone;
@@ -780,7 +794,7 @@ void MultiAgentEnv::ScoreAgents() {
     } else {
       double drive = progress;
       if (in_toll && v_kmh > rules.toll_speed_kmh) drive = -rules.toll_speed_penalty * v_kmh / 80.0;
-      r = drive + rules.speed_reward * v_kmh / 80.0;
+      r = drive + speed_reward_ * v_kmh / 80.0;
     }
     v.event = e;
     batch_.ids[a] = v.id;

@@ -185,6 +185,7 @@ class MultiAgentEnv {
   std::shared_ptr<const ScenarioMap> map_;  // shared by every env of the process
   VehicleParams params_;
   double hidden_above_ = 0;  // a chassis origin higher than this is under no lidar ray, m
+  double speed_reward_ = 0;  // the speed term of the step reward, per km/h / 80
   std::unique_ptr<class CollisionWorld> collision_;
   std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model
   Rng rng_;

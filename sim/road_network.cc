@@ -112,14 +112,15 @@ void RoadNetwork::LanesAt(Vec2 p, std::vector<LanePoint>* out) const {
   }
 }
 
-bool RoadNetwork::OnSurface(Vec2 p) const {
+bool RoadNetwork::OnSurface(Vec2 p, std::optional<double> heading) const {
   const int c = CellOf(p.x, p.y);
   if (c < 0) return false;
   for (int id : grid_[c]) {
     const Lane& l = lanes_[id];
     double s, d;
     l.shape.LocalCoordinates(p, &s, &d);
-    if (s >= -0.05 && s <= l.shape.length() + 0.05 && std::fabs(d) <= l.width / 2 + kSurfaceMargin)
+    if (s >= -0.05 && s <= l.shape.length() + 0.05 && std::fabs(d) <= l.width / 2 + kSurfaceMargin &&
+        (!heading || std::cos(l.shape.HeadingAt(s) - *heading) > 0))
       return true;
   }
   return false;

@@ -3,6 +3,7 @@
 // an episode reset never rebuilds it (STYLE convention 2).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,8 +90,9 @@ class RoadNetwork {
   // Every lane whose surface contains p (|d| <= width/2, 0 <= s <= length).
   void LanesAt(Vec2 p, std::vector<LanePoint>* out) const;
   // MetaDrive's on_lane: p lies on some lane's drivable surface, which is wider than the
-  // lane by kSurfaceMargin on each side.
-  bool OnSurface(Vec2 p) const;
+  // lane by kSurfaceMargin on each side. With a heading, pgdrive's of 2021: only a surface
+  // whose lane points within 90 deg of it counts (scene_utils.py ray_localization).
+  bool OnSurface(Vec2 p, std::optional<double> heading = std::nullopt) const;
   // The lane of `road` nearest to p laterally, with p's coordinates on it.
   LanePoint NearestLaneOfRoad(int road, Vec2 p) const;
 

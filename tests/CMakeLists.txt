@@ -14,6 +14,7 @@ add_executable(sim_test
   sim/observation_test.cc
   sim/vehicle_dynamics_test.cc
   sim/pgdrive_2021_vehicle_test.cc
+  sim/pgdrive_2021_rules_test.cc
 )
 target_link_libraries(sim_test PRIVATE copo_sim GTest::gtest_main)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)

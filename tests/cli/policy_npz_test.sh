@@ -35,6 +35,7 @@ assert d["default/fc_2_1/kernel"].dtype == numpy.float32
 assert -1 < float(d["copo/lcf_mean"]) < 1 and float(d["copo/lcf_std"]) > 0
 assert float(d["copo/pgdrive_2021_state_encoding"]) == 0  # trained with MetaDrive 0.2.5's
 assert float(d["copo/pgdrive_2021_vehicle"]) == 0  # and its vehicle
+assert float(d["copo/pgdrive_2021_rules"]) == 0  # and its rules
 PY
 lcf=$(/usr/bin/python3 -c "import numpy,sys; print(float(numpy.load(sys.argv[1])['copo/lcf_mean']))" "$work/p.npz")
 h1=$("$copo" eval --checkpoint "$work/t" --lcf "$(/usr/bin/python3 -c "print($lcf*90)")" --agents 4 \
@@ -74,11 +75,17 @@ h5=$("$copo" eval --env intersection --policy-npz "$work/p.npz" --agents 4 --epi
 
 # 2d. --world sets every part at once; a part's own flag goes over it.
 hw=$(enc_hash --world pgdrive2021); hwm=$(enc_hash --world metadrive)
-hparts=$(enc_hash --obs-encoding metadrive --vehicle metadrive)
+hparts=$(enc_hash --obs-encoding metadrive --vehicle metadrive --rules metadrive)
 hmix=$(enc_hash --world metadrive --vehicle pgdrive2021)
 [ "$hw" = "$ha" ] && [ "$hwm" = "$hparts" ] && [ "$hwm" != "$ha" ] && [ "$hmix" != "$hwm" ] \
   && [ "$hmix" != "$ha" ] && ok "--world pgdrive2021 is the authors' default, --world metadrive its parts" \
   || bad "worlds: auto $ha, pgdrive2021 $hw, metadrive $hwm, parts $hparts, mixed $hmix"
+
+# 2e. And pgdrive's rules of 2021 (speed reward, slot jitter, lane-heading test, line width).
+hrm=$(enc_hash --rules metadrive); hrp=$(enc_hash --rules pgdrive2021)
+[ -n "$hrm" ] && [ "$hrp" = "$ha" ] && [ "$hrm" != "$ha" ] \
+  && ok "an authors' file plays by pgdrive's rules of 2021 unless told otherwise" \
+  || bad "rules: auto $ha, pgdrive2021 $hrp, metadrive $hrm"
 
 # 3. The transplant table over a folder of populations.
 mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \

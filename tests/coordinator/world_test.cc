@@ -1,5 +1,5 @@
 // Which world a tested population drives in (copo eval / render / transplant --world,
-// --obs-encoding, --vehicle): the CoPO authors' files get pgdrive's multi-agent envs of mid
+// --obs-encoding, --vehicle, --rules): the CoPO authors' files get pgdrive's multi-agent envs of mid
 // 2021, a checkpoint its trial's settings, and the flags override either.
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@ namespace {
 const std::string kAuthorsFile = COPO_TEST_DATA_DIR "/published/ippo_inter.npz";
 
 struct Parts {
-  bool encoding_2021, vehicle_2021, toll_shared;
+  bool encoding_2021, vehicle_2021, toll_shared, rules_2021;
   bool operator==(const Parts&) const = default;
 };
 
@@ -23,41 +23,46 @@ Parts Of(const PopulationSource& src) {
   EXPECT_TRUE(w.ok()) << w.status().message();
   if (!w.ok()) return {};
   return {w->pgdrive_2021_state_encoding(), w->pgdrive_2021_vehicle(),
-          w->toll_flag_shared_counter()};
+          w->toll_flag_shared_counter(), w->pgdrive_2021_rules()};
 }
 
 TEST(PopulationWorld, AuthorsFilesLearnedInPgdrive2021) {
   PopulationSource src;
   src.policy_npz = kAuthorsFile;
-  EXPECT_EQ(Of(src), (Parts{true, true, false}));  // its encoding, vehicle, own toll counters
+  // Its encoding, vehicle, own toll counters and rules.
+  EXPECT_EQ(Of(src), (Parts{true, true, false, true}));
   src.world = "metadrive";
-  EXPECT_EQ(Of(src), (Parts{false, false, true}));
+  EXPECT_EQ(Of(src), (Parts{false, false, true, false}));
   src.vehicle = "pgdrive2021";  // a part over the world
-  EXPECT_EQ(Of(src), (Parts{false, true, true}));
+  EXPECT_EQ(Of(src), (Parts{false, true, true, false}));
   src.world = "auto";
   src.vehicle = "auto";
   src.obs_encoding = "metadrive";
-  EXPECT_EQ(Of(src), (Parts{false, true, false}));
+  EXPECT_EQ(Of(src), (Parts{false, true, false, true}));
+  src.obs_encoding = "auto";
+  src.rules = "metadrive";
+  EXPECT_EQ(Of(src), (Parts{true, true, false, false}));
 }
 
 TEST(PopulationWorld, BuiltInPoliciesDriveMetaDrive) {
   PopulationSource src;
   src.policy = "heuristic";
-  EXPECT_EQ(Of(src), (Parts{false, false, true}));
+  EXPECT_EQ(Of(src), (Parts{false, false, true, false}));
   src.world = "pgdrive2021";
-  EXPECT_EQ(Of(src), (Parts{true, true, false}));
+  EXPECT_EQ(Of(src), (Parts{true, true, false, true}));
 }
 
 TEST(PopulationWorld, ACheckpointKeepsItsTrialsWorld) {
   const auto dir = std::filesystem::temp_directory_path() / "copo_world_test";
   std::filesystem::create_directories(dir / "checkpoints");
   std::ofstream(dir / "params.txtpb")
-      << "env { pgdrive_2021_vehicle: true toll_flag_shared_counter: false }\n";
+      << "env { pgdrive_2021_vehicle: true toll_flag_shared_counter: false "
+         "pgdrive_2021_rules: true }\n";
   PopulationSource src;
   src.checkpoint = (dir / "checkpoints").string();
-  EXPECT_EQ(Of(src), (Parts{false, true, false}));
+  EXPECT_EQ(Of(src), (Parts{false, true, false, true}));
   src.world = "metadrive";
-  EXPECT_EQ(Of(src), (Parts{false, false, true}));
+  EXPECT_EQ(Of(src), (Parts{false, false, true, false}));
   std::filesystem::remove_all(dir);
 }
 

@@ -65,6 +65,7 @@ TEST(NpzPolicy, PublishedTensorFlowFilesGiveTheirNetworks) {
     EXPECT_TRUE(world.pgdrive_2021_state_encoding());
     EXPECT_TRUE(world.pgdrive_2021_vehicle());
     EXPECT_FALSE(world.toll_flag_shared_counter());
+    EXPECT_TRUE(world.pgdrive_2021_rules());
     const auto archive = nn::ReadNpz(kData + file);
     ASSERT_TRUE(archive.ok());
     const std::vector<float> x = TestInput(in);
@@ -135,14 +136,17 @@ TEST(NpzPolicy, ExportThenImportActsIdentically) {
   EXPECT_FALSE(world.pgdrive_2021_state_encoding());
   EXPECT_FALSE(world.pgdrive_2021_vehicle());
   EXPECT_TRUE(world.toll_flag_shared_counter());
+  EXPECT_FALSE(world.pgdrive_2021_rules());
   proto::EnvConfig trained;
   trained.set_pgdrive_2021_vehicle(true);
   trained.set_toll_flag_shared_counter(false);
+  trained.set_pgdrive_2021_rules(true);
   ASSERT_TRUE(WritePolicyNpz(*algo.value(), path, trained).ok());
   const proto::EnvConfig back_world = TrainedWorld(ReadPolicyNpz(path).value());
   EXPECT_FALSE(back_world.pgdrive_2021_state_encoding());
   EXPECT_TRUE(back_world.pgdrive_2021_vehicle());
   EXPECT_FALSE(back_world.toll_flag_shared_counter());
+  EXPECT_TRUE(back_world.pgdrive_2021_rules());
   auto back = AlgorithmFromNpz(npz.value(), 91, path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back.value()->config().name(), "copo");

@@ -1,0 +1,132 @@
+// The rules of pgdrive's multi-agent envs of mid 2021 (env.pgdrive_2021_rules), each against
+// MetaDrive 0.2.5's on the same hand-placed vehicles: the speed reward, the placement within
+// a spawn slot, the 90-degree lane test of on_lane and the width of the lane lines.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "tests/sim/test_util.h"
+
+namespace copo::sim {
+namespace {
+
+using testing::HoldSpeedThrottle;
+using testing::LaneOf;
+using testing::RoadByName;
+
+std::unique_ptr<MultiAgentEnv> MakeEnv(const std::string& scenario, int agents, bool rules,
+                                       bool respawn = false) {
+  proto::EnvConfig c;
+  c.set_scenario(scenario);
+  c.set_num_agents(agents);
+  c.set_respawn(respawn);
+  c.set_dynamics(proto::EnvConfig::KINEMATIC);  // holds placed speeds exactly
+  c.set_pgdrive_2021_rules(rules);
+  auto env = MultiAgentEnv::Create(c);
+  EXPECT_TRUE(env.ok()) << env.status().message();
+  return env.ok() ? std::move(env.value()) : nullptr;
+}
+
+// The event of the single placed agent after one step with `steer` and a throttle holding
+// its speed.
+Event OneStep(MultiAgentEnv& env, const PlacedVehicle& p, float* reward = nullptr) {
+  EXPECT_TRUE(env.ResetWith(1, {&p, 1}).ok());
+  const float a[2] = {0.0f, HoldSpeedThrottle(env.vehicle_params(), p.speed)};
+  const StepBatch& b = env.Step(a);
+  EXPECT_EQ(b.ids.size(), 1u);
+  if (reward) *reward = b.reward[0];
+  return b.info[0].event;
+}
+
+TEST(Pgdrive2021Rules, SpeedRewardIsHalfAPointPerEightyKmh) {
+  for (bool rules : {false, true}) {
+    auto env = MakeEnv("roundabout", 1, rules);
+    PlacedVehicle p{LaneOf(*env, "arm0_in", 0), 5.0, 0.0, 10.0, 0.0, RoadByName(*env, "arm2_out")};
+    float reward = 0;
+    EXPECT_EQ(OneStep(*env, p, &reward), Event::kNone);
+    // 1 m of progress in 0.1 s at 36 km/h, plus 0.5 (2021) or 0.1 (0.2.5) x 36 / 80.
+    EXPECT_NEAR(reward, 1.0 + (rules ? 0.5 : 0.1) * 36.0 / 80.0, 1e-5) << "rules " << rules;
+  }
+}
+
+TEST(Pgdrive2021Rules, CarsStandAnywhereInTheirSlotAtResetAndRespawn) {
+  auto env = MakeEnv("roundabout", 48, /*rules=*/true, /*respawn=*/true);  // every slot taken
+  ASSERT_EQ(env->vehicles().size(), 48u);
+  double max_along = 0, max_across = 0;
+  for (const Vehicle& v : env->vehicles()) {
+    const int k = static_cast<int>(std::lround((v.ref_s - 4) / 8));
+    const double along = std::fabs(v.ref_s - (4 + 8 * k));
+    EXPECT_LE(along, 2.0 + 1e-9);
+    EXPECT_LE(std::fabs(v.ref_d), 0.75 + 1e-9);
+    max_along = std::max(max_along, along);
+    max_across = std::max(max_across, std::fabs(v.ref_d));
+  }
+  // Beyond MetaDrive 0.2.5's +-1 m / +-0.25 m: 48 uniform draws all inside those have
+  // probability 0.5^48 and (1/3)^48.
+  EXPECT_GT(max_along, 1.0);
+  EXPECT_GT(max_across, 0.25);
+
+  // Respawned cars, placed at the slot centre in 0.2.5, are jittered too.
+  auto fresh = MakeEnv("roundabout", 8, /*rules=*/true, /*respawn=*/true);
+  ASSERT_TRUE(fresh->ResetWith(3, {}).ok());
+  int respawned = 0, off_centre = 0;
+  for (int t = 0; t < 8; ++t) {
+    std::vector<float> actions(fresh->agent_ids().size() * 2, 0.0f);
+    for (size_t i = 0; i < fresh->agent_ids().size(); ++i) actions[2 * i + 1] = -1;  // stay put
+    fresh->Step(actions);
+    for (const Vehicle& v : fresh->vehicles()) {
+      if (v.steps != 0) continue;
+      ++respawned;
+      EXPECT_LE(std::fabs(v.ref_s - 4.0), 2.0 + 1e-9);
+      EXPECT_LE(std::fabs(v.ref_d), 0.75 + 1e-9);
+      if (std::fabs(v.ref_s - 4.0) > 1e-6 && std::fabs(v.ref_d) > 1e-6) ++off_centre;
+    }
+  }
+  EXPECT_EQ(respawned, 8);
+  EXPECT_EQ(off_centre, respawned);
+}
+
+TEST(Pgdrive2021Rules, ACarFacingAgainstEveryLaneUnderItIsOutOfRoad) {
+  for (bool rules : {false, true}) {
+    auto env = MakeEnv("roundabout", 1, rules);
+    // The middle of the outer entry lane, turned round; no lane of the other direction is
+    // within 0.6 m of it.
+    PlacedVehicle back{LaneOf(*env, "arm0_in", 1), 10.0, 0.0, 0.0, M_PI,
+                       RoadByName(*env, "arm2_out")};
+    EXPECT_EQ(OneStep(*env, back, nullptr), rules ? Event::kOutOfRoad : Event::kNone)
+        << "rules " << rules;
+  }
+}
+
+TEST(Pgdrive2021Rules, OnLaneAcceptsHeadingsWithinNinetyDegrees) {
+  auto env = MakeEnv("roundabout", 1, /*rules=*/true);
+  const RoadNetwork& net = env->map().net;
+  const LaneShape& lane = net.lane(LaneOf(*env, "arm0_in", 1)).shape;
+  const Vec2 p = lane.Position(10.0, 0.0);
+  const double h = lane.HeadingAt(10.0);
+  EXPECT_TRUE(net.OnSurface(p));
+  EXPECT_TRUE(net.OnSurface(p, h));
+  EXPECT_TRUE(net.OnSurface(p, h + 89.0 * M_PI / 180.0));
+  EXPECT_TRUE(net.OnSurface(p, h - 89.0 * M_PI / 180.0));
+  EXPECT_FALSE(net.OnSurface(p, h + 91.0 * M_PI / 180.0));
+  EXPECT_FALSE(net.OnSurface(p, h + M_PI));
+}
+
+TEST(Pgdrive2021Rules, LaneLinesAreFifteenCentimetresWide) {
+  for (bool rules : {false, true}) {
+    auto env = MakeEnv("roundabout", 1, rules);
+    const int lane = LaneOf(*env, "arm0_in", 1);
+    const double half_lane = env->map().net.lane(lane).width / 2;
+    // The car's right side 5 cm inside the centre of the continuous edge line: within half
+    // of a 0.15 m line, outside half of a 0.075 m one.
+    const double d = half_lane - 0.05 - env->vehicle_params().width / 2;
+    PlacedVehicle p{lane, 10.0, -d, 0.0, 0.0, RoadByName(*env, "arm2_out")};
+    EXPECT_EQ(OneStep(*env, p, nullptr), rules ? Event::kOutOfRoad : Event::kNone)
+        << "rules " << rules;
+  }
+}
+
+}  // namespace
+}  // namespace copo::sim
