@@ -139,7 +139,7 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--rules", src->rules,
                   "only the rules (env.pgdrive_2021_rules: speed reward, slot jitter, lane "
-                  "heading test, line width): metadrive (0.2.5) or pgdrive2021, over --world; "
+                  "heading test, line width, parking spaces): metadrive (0.2.5) or pgdrive2021, over --world; "
                   "auto: the world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }

@@ -298,7 +298,9 @@ bool MultiAgentEnv::PickDestination(int spawn_road_index, int* dest) {
   std::vector<int> choices;
   for (int d : sr.destinations)
     if (space_of_road_[d] < 0 || space_owner_[space_of_road_[d]] == -1) choices.push_back(d);
-  if (choices.empty()) choices = sr.fallback_destinations;
+  // pgdrive of 2021 (_respawn_single_vehicle) spawned no road-end car when every space was
+  // taken, where we send it to another exit.
+  if (choices.empty() && !config_.pgdrive_2021_rules()) choices = sr.fallback_destinations;
   if (choices.empty()) return false;
   *dest = choices[rng_.Below(choices.size())];
   return true;
@@ -347,7 +349,9 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   v.ref_d = d;
   if (sr.space >= 0) {
     v.spawn_space = sr.space;
-    space_owner_[sr.space] = v.id;
+    // A car waiting in a space holds it, so nobody is sent into it; pgdrive of 2021 (and
+    // MetaDrive 0.2.5) reserved a space only as a destination.
+    if (!config_.pgdrive_2021_rules()) space_owner_[sr.space] = v.id;
   }
   if (assign_destination) SetDestination(&v, slot.road_index, dest);
   collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
@@ -859,6 +863,10 @@ bool MultiAgentEnv::Respawn() {
   for (size_t i = 0; i < order.size(); ++i) {
     const size_t j = i + rng_.Below(order.size() - i);
     std::swap(order[i], order[j]);
+    // pgdrive's respawn filter of 2021 never matched a parking space (it compared a
+    // space's exit road with the spaces' entry roads): respawns came at road ends only.
+    if (config_.pgdrive_2021_rules() && map_->spawn_roads[slots_[order[i]].road_index].space >= 0)
+      continue;
     if (SlotFree(slots_[order[i]]) &&
         SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
       shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation

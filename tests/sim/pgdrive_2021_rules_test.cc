@@ -1,10 +1,12 @@
 // The rules of pgdrive's multi-agent envs of mid 2021 (env.pgdrive_2021_rules), each against
 // MetaDrive 0.2.5's on the same hand-placed vehicles: the speed reward, the placement within
-// a spawn slot, the 90-degree lane test of on_lane and the width of the lane lines.
+// a spawn slot, the 90-degree lane test of on_lane, the width of the lane lines and the
+// Parking Lot's spaces.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "tests/sim/test_util.h"
@@ -125,6 +127,52 @@ TEST(Pgdrive2021Rules, LaneLinesAreFifteenCentimetresWide) {
     PlacedVehicle p{lane, 10.0, -d, 0.0, 0.0, RoadByName(*env, "arm2_out")};
     EXPECT_EQ(OneStep(*env, p, nullptr), rules ? Event::kOutOfRoad : Event::kNone)
         << "rules " << rules;
+  }
+}
+
+TEST(Pgdrive2021Rules, ParkingLotArrivalsMayBeSentIntoAnOccupiedSpace) {
+  // In 2021 only a destination reserved a space: a road-end car could be sent to one a car
+  // started in. Each space is still the destination of one car at most.
+  for (bool rules : {false, true}) {
+    auto env = MakeEnv("parkinglot", 10, rules);
+    int into_occupied = 0;
+    for (uint64_t seed = 0; seed < 30; ++seed) {
+      env->Reset(seed);
+      std::set<int> started_in, destinations;
+      for (const Vehicle& v : env->vehicles())
+        if (v.spawn_space >= 0) started_in.insert(v.spawn_space);
+      for (const Vehicle& v : env->vehicles()) {
+        if (v.space < 0) continue;
+        EXPECT_TRUE(destinations.insert(v.space).second) << "seed " << seed;
+        into_occupied += started_in.count(v.space);
+      }
+    }
+    if (rules)
+      EXPECT_GT(into_occupied, 0);
+    else
+      EXPECT_EQ(into_occupied, 0);
+  }
+}
+
+TEST(Pgdrive2021Rules, ParkingLotRespawnsAtRoadEndsOnly) {
+  for (bool rules : {false, true}) {
+    auto env = MakeEnv("parkinglot", 10, rules, /*respawn=*/true);
+    ASSERT_TRUE(env->ResetWith(1, {}).ok());
+    for (int t = 0; t < 12; ++t) {
+      std::vector<float> actions(env->agent_ids().size() * 2, 0.0f);  // stand still
+      env->Step(actions);
+    }
+    int in_spaces = 0;
+    for (const Vehicle& v : env->vehicles()) in_spaces += v.spawn_space >= 0;
+    if (rules) {
+      // One car at each of the 3 road ends, then their slots are taken.
+      EXPECT_EQ(env->vehicles().size(), 3u);
+      EXPECT_EQ(in_spaces, 0);
+    } else {
+      // Then into the spaces nobody is sent to.
+      EXPECT_GT(env->vehicles().size(), 3u);
+      EXPECT_EQ(in_spaces, static_cast<int>(env->vehicles().size()) - 3);
+    }
   }
 }
 
