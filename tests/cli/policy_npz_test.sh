@@ -96,7 +96,7 @@ mkdir -p "$work/pop" && cp "$data/ippo_inter.npz" "$work/p.npz" "$work/pop/" \
   && ok "copo transplant writes the table" || bad "transplant: $(cat "$work/tr.log")"
 
 # 3b. Fidelity: in its world of 2021 the authors' copo_inter drives as their tests of such
-#     checkpoints did (65 - 85 %; 81.1 % over 20 episodes here). 5 episodes, at least 74 %.
+#     checkpoints did (65 - 85 %; 77.8 % over 20 episodes here). 5 episodes, at least 74 %.
 sr=$("$copo" eval --env intersection --policy-npz "$data/copo_inter.npz" --lcf-mean 0.3682 \
   --episodes 5 2>&1 | tail -1 | sed -n 's/.*success rate \([0-9.]*\).*/\1/p')
 [ -n "$sr" ] && /usr/bin/python3 -c "import sys; sys.exit(0 if float('$sr') >= 0.74 else 1)" \
