@@ -38,7 +38,8 @@ struct PopulationSource {
 // The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
 std::vector<std::string> WorldVersionNames();
 // The world settings of src (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,
-// toll_flag_shared_counter and pgdrive_2021_rules; nothing else set). Errors: an unknown name, an unreadable .npz.
+// toll_flag_shared_counter and pgdrive_2021_rules; nothing else set). Errors: an unknown name, an
+// unreadable .npz.
 StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src);
 // The env settings of the trial of a checkpoint (a results folder, its checkpoints/ or a
 // file in it); the defaults (MetaDrive 0.2.5's world) when its params.txtpb is not found.

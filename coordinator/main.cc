@@ -123,11 +123,12 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "file's copo/lcf_mean, else 0)");
   cmd->add_option("--lcf-std", src->lcf_std,
                   "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
-  cmd->add_option("--world", src->world,
-                  "metadrive (0.2.5), pgdrive2021 (pgdrive's multi-agent envs of mid 2021, where "
-                  "the CoPO authors' populations learned: its ego-state encoding, vehicle, "
-                  "per-agent toll counter and rules), or auto (a .npz's markers, else pgdrive2021; a "
-                  "checkpoint's trial settings)")
+  cmd->add_option(
+         "--world", src->world,
+         "metadrive (0.2.5), pgdrive2021 (pgdrive's multi-agent envs of mid 2021, where "
+         "the CoPO authors' populations learned: its ego-state encoding, vehicle, "
+         "per-agent toll counter and rules), or auto (a .npz's markers, else pgdrive2021; a "
+         "checkpoint's trial settings)")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--obs-encoding", src->obs_encoding,
                   "only the ego-state encoding: metadrive (0.2.5) or pgdrive2021, over --world; "
@@ -139,8 +140,8 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   cmd->add_option("--rules", src->rules,
                   "only the rules (env.pgdrive_2021_rules: speed reward, slot jitter, lane "
-                  "heading test, line width, parking spaces): metadrive (0.2.5) or pgdrive2021, over --world; "
-                  "auto: the world's")
+                  "heading test, line width, parking spaces): metadrive (0.2.5) or pgdrive2021, "
+                  "over --world; auto: the world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }
 

@@ -11,8 +11,8 @@
 // copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
 // exports also mark the world the population was trained in, as 0 or 1 under the names of
 // its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle,
-// copo/toll_flag_shared_counter and copo/pgdrive_2021_rules. The authors' files have no such arrays; their populations
-// learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
+// copo/toll_flag_shared_counter and copo/pgdrive_2021_rules. The authors' files have no such
+// arrays; their populations learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
 #pragma once
 
 #include <optional>
@@ -41,8 +41,9 @@ struct NpzPolicy {
 // The world a policy file was trained in, as the env settings pgdrive_2021_state_encoding,
 // pgdrive_2021_vehicle, toll_flag_shared_counter and pgdrive_2021_rules (the rest left
 // unset): its markers; for the authors' files, which have none, pgdrive's multi-agent envs
-// of mid 2021 (that encoding, vehicle and rules, every agent its own toll counter); MetaDrive 0.2.5's value for a
-// marker an older export lacks (copo trained in no other world before it had the marker).
+// of mid 2021 (that encoding, vehicle and rules, every agent its own toll counter); MetaDrive
+// 0.2.5's value for a marker an older export lacks (copo trained in no other world before it had
+// the marker).
 proto::EnvConfig TrainedWorld(const NpzPolicy& npz);
 
 // Reads and checks a policy file: consistent layer shapes, tanh MLP with 4 outputs. An

@@ -768,8 +768,9 @@ void MultiAgentEnv::ScoreAgents() {
                          std::fabs(v.ref_d) <= lane.width / 2;
     const bool off_surface =
         rules.off_surface_is_limit &&
-        !net.OnSurface(v.state.pos, config_.pgdrive_2021_rules() ? std::optional<double>(v.state.heading)
-                                                                 : std::nullopt);
+        !net.OnSurface(v.state.pos, config_.pgdrive_2021_rules()
+                                        ? std::optional<double>(v.state.heading)
+                                        : std::nullopt);
     const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
     Event e = Event::kNone;

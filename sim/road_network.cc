@@ -119,7 +119,8 @@ bool RoadNetwork::OnSurface(Vec2 p, std::optional<double> heading) const {
     const Lane& l = lanes_[id];
     double s, d;
     l.shape.LocalCoordinates(p, &s, &d);
-    if (s >= -0.05 && s <= l.shape.length() + 0.05 && std::fabs(d) <= l.width / 2 + kSurfaceMargin &&
+    if (s >= -0.05 && s <= l.shape.length() + 0.05 &&
+        std::fabs(d) <= l.width / 2 + kSurfaceMargin &&
         (!heading || std::cos(l.shape.HeadingAt(s) - *heading) > 0))
       return true;
   }

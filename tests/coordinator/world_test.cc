@@ -1,6 +1,6 @@
 // Which world a tested population drives in (copo eval / render / transplant --world,
-// --obs-encoding, --vehicle, --rules): the CoPO authors' files get pgdrive's multi-agent envs of mid
-// 2021, a checkpoint its trial's settings, and the flags override either.
+// --obs-encoding, --vehicle, --rules): the CoPO authors' files get pgdrive's multi-agent envs of
+// mid 2021, a checkpoint its trial's settings, and the flags override either.
 #include <gtest/gtest.h>
 
 #include <filesystem>

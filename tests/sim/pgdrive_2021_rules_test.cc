@@ -95,7 +95,7 @@ TEST(Pgdrive2021Rules, ACarFacingAgainstEveryLaneUnderItIsOutOfRoad) {
     auto env = MakeEnv("roundabout", 1, rules);
     // The middle of the outer entry lane, turned round; no lane of the other direction is
     // within 0.6 m of it.
-    PlacedVehicle back{LaneOf(*env, "arm0_in", 1), 10.0, 0.0, 0.0, M_PI,
+    PlacedVehicle back{LaneOf(*env, "arm0_in", 1),  10.0, 0.0, 0.0, M_PI,
                        RoadByName(*env, "arm2_out")};
     EXPECT_EQ(OneStep(*env, back, nullptr), rules ? Event::kOutOfRoad : Event::kNone)
         << "rules " << rules;
