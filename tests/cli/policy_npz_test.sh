@@ -128,5 +128,8 @@ expect_error "vehicle" eval --env intersection --policy-npz "$data/ippo_inter.np
   --vehicle pgdrive --episodes 1
 expect_error "world" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
   --world 2021 --episodes 1
+expect_error "rules" eval --env intersection --policy-npz "$data/ippo_inter.npz" \
+  --rules 2021 --episodes 1
+expect_error "rules" transplant "$work/pop" --rules pgdrive --episodes 1
 echo "$passes passed, $failures failed"
 [ $failures -eq 0 ]
