@@ -327,9 +327,11 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   double d = 0;
   if (config_.pgdrive_2021_rules()) {
     // pgdrive's SpawnManager._randomize_position_in_slot of 2021, at reset and at respawn:
-    // anywhere a 4 x 1.5 m car fits in the 8 x 3 m slot.
-    s += rng_.Uniform(-2.0, 2.0);
-    d = rng_.Uniform(-0.75, 0.75);
+    // anywhere the car fits in the 8 x 3 m slot (+-2 m / +-0.75 m for its 4 x 1.5 m car).
+    const double along = std::max(0.0, (kSlotSpacing - params_.length) / 2);
+    const double across = std::max(0.0, (3.0 - params_.width) / 2);
+    s += rng_.Uniform(-along, along);
+    d = rng_.Uniform(-across, across);
   } else if (jitter) {
     s += rng_.Uniform(-1.0, 1.0);
     d = rng_.Uniform(-0.25, 0.25);
@@ -408,7 +410,8 @@ void MultiAgentEnv::Reset(uint64_t seed) {
       ++i;
     } else {
       ReleaseVehicle(static_cast<int>(i));
-      if (vehicles_[i].spawn_space >= 0) space_owner_[vehicles_[i].spawn_space] = -1;
+      const int space = vehicles_[i].spawn_space;
+      if (space >= 0 && space_owner_[space] == vehicles_[i].id) space_owner_[space] = -1;
       vehicles_.erase(vehicles_.begin() + i);
     }
   }
@@ -761,7 +764,7 @@ void MultiAgentEnv::ScoreAgents() {
     if (is_toll_road_[road_before] && !in_toll && v.toll_steps < rules.toll_min_steps)
       v.toll_left_early = true;
 
-    const double v_kmh = v.state.speed * 3.6;
+    const double v_kmh = std::fabs(v.state.speed) * 3.6;  // MetaDrive's speed: a magnitude
     const Lane& lane = net.lane(v.ref_lane);
     const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
     const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&

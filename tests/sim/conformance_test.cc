@@ -95,8 +95,8 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x667aafbab52b8430ULL}, {"intersection", 0x905fd7b987f0e093ULL},
-    {"parkinglot", 0x2cdf499542001190ULL}, {"roundabout", 0x79080f7b098e2d85ULL},
+    {"bottleneck", 0x0e8bdb703028f819ULL}, {"intersection", 0xfb22f8696c495506ULL},
+    {"parkinglot", 0xbc7c6377e76fe503ULL}, {"roundabout", 0xb796844d1a6b4753ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
 };
 
