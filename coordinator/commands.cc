@@ -104,26 +104,14 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     if (std::find(versions.begin(), versions.end(), *value) == versions.end())
       return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
                              "'; valid: " + JoinNames(versions));
-  proto::EnvConfig w;  // MetaDrive 0.2.5's world: the settings' defaults
-  auto set_world = [&w](bool pgdrive_2021) {
-    w.set_pgdrive_2021_state_encoding(pgdrive_2021);
-    w.set_pgdrive_2021_vehicle(pgdrive_2021);
-    w.set_toll_flag_shared_counter(!pgdrive_2021);
-    w.set_pgdrive_2021_rules(pgdrive_2021);
-  };
-  set_world(false);
-  if (src.world != "auto") {
-    set_world(src.world == "pgdrive2021");
-  } else if (!src.policy_npz.empty()) {
+  // "auto" is the world the population trained in; built-in policies drive MetaDrive's.
+  proto::EnvConfig w = learner::WorldSettings(src.world == "pgdrive2021");
+  if (src.world == "auto" && !src.policy_npz.empty()) {
     auto npz = learner::ReadPolicyNpz(src.policy_npz);
     if (!npz.ok()) return npz.status();
     w = learner::TrainedWorld(npz.value());
-  } else if (!src.checkpoint.empty()) {
-    const proto::EnvConfig trial = TrialEnvConfig(src.checkpoint);
-    w.set_pgdrive_2021_state_encoding(trial.pgdrive_2021_state_encoding());
-    w.set_pgdrive_2021_vehicle(trial.pgdrive_2021_vehicle());
-    w.set_toll_flag_shared_counter(trial.toll_flag_shared_counter());
-    w.set_pgdrive_2021_rules(trial.pgdrive_2021_rules());
+  } else if (src.world == "auto" && !src.checkpoint.empty()) {
+    w = learner::WorldSettingsOf(TrialEnvConfig(src.checkpoint));
   }
   if (src.obs_encoding != "auto")
     w.set_pgdrive_2021_state_encoding(src.obs_encoding == "pgdrive2021");

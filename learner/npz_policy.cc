@@ -170,16 +170,34 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
   return p;
 }
 
-proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
-  // The first marker copo wrote; without it the file is the authors'.
-  const bool authors = !npz.pgdrive_2021_state_encoding.has_value();
-  const proto::EnvConfig metadrive;
+proto::EnvConfig WorldSettings(bool pgdrive_2021) {
   proto::EnvConfig w;
-  w.set_pgdrive_2021_state_encoding(npz.pgdrive_2021_state_encoding.value_or(true));
-  w.set_pgdrive_2021_vehicle(npz.pgdrive_2021_vehicle.value_or(authors));
-  w.set_toll_flag_shared_counter(npz.toll_flag_shared_counter.value_or(
-      authors ? false : metadrive.toll_flag_shared_counter()));
-  w.set_pgdrive_2021_rules(npz.pgdrive_2021_rules.value_or(authors));
+  w.set_pgdrive_2021_state_encoding(pgdrive_2021);
+  w.set_pgdrive_2021_vehicle(pgdrive_2021);
+  w.set_toll_flag_shared_counter(!pgdrive_2021);
+  w.set_pgdrive_2021_rules(pgdrive_2021);
+  return w;
+}
+
+proto::EnvConfig WorldSettingsOf(const proto::EnvConfig& env) {
+  proto::EnvConfig w;
+  w.set_pgdrive_2021_state_encoding(env.pgdrive_2021_state_encoding());
+  w.set_pgdrive_2021_vehicle(env.pgdrive_2021_vehicle());
+  w.set_toll_flag_shared_counter(env.toll_flag_shared_counter());
+  w.set_pgdrive_2021_rules(env.pgdrive_2021_rules());
+  return w;
+}
+
+proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
+  // The first marker copo wrote; without it the file is the authors'. A marker an older
+  // export lacks keeps MetaDrive 0.2.5's value.
+  const bool authors = !npz.pgdrive_2021_state_encoding.has_value();
+  proto::EnvConfig w = WorldSettings(authors);
+  if (npz.pgdrive_2021_state_encoding)
+    w.set_pgdrive_2021_state_encoding(*npz.pgdrive_2021_state_encoding);
+  if (npz.pgdrive_2021_vehicle) w.set_pgdrive_2021_vehicle(*npz.pgdrive_2021_vehicle);
+  if (npz.toll_flag_shared_counter) w.set_toll_flag_shared_counter(*npz.toll_flag_shared_counter);
+  if (npz.pgdrive_2021_rules) w.set_pgdrive_2021_rules(*npz.pgdrive_2021_rules);
   return w;
 }
 

@@ -38,6 +38,12 @@ struct NpzPolicy {
       pgdrive_2021_rules;
 };
 
+// The world settings (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,
+// toll_flag_shared_counter, pgdrive_2021_rules; nothing else set) of pgdrive's multi-agent
+// envs of mid 2021, or of MetaDrive 0.2.5; and those of a trial's env settings.
+proto::EnvConfig WorldSettings(bool pgdrive_2021);
+proto::EnvConfig WorldSettingsOf(const proto::EnvConfig& env);
+
 // The world a policy file was trained in, as the env settings pgdrive_2021_state_encoding,
 // pgdrive_2021_vehicle, toll_flag_shared_counter and pgdrive_2021_rules (the rest left
 // unset): its markers; for the authors' files, which have none, pgdrive's multi-agent envs

@@ -325,16 +325,15 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   const LaneShape& sh = map_->net.lane(lane_id).shape;
   double s = kFirstSlot + kSlotSpacing * slot.k;
   double d = 0;
-  if (config_.pgdrive_2021_rules()) {
-    // pgdrive's SpawnManager._randomize_position_in_slot of 2021, at reset and at respawn:
-    // anywhere the car fits in the 8 x 3 m slot (+-2 m / +-0.75 m for its 4 x 1.5 m car).
-    const double along = std::max(0.0, (kSlotSpacing - params_.length) / 2);
-    const double across = std::max(0.0, (3.0 - params_.width) / 2);
+  if (jitter) {
+    // MetaDrive 0.2.5: +-1 m along, +-0.25 m across. pgdrive of 2021
+    // (SpawnManager._randomize_position_in_slot): anywhere the car fits in the 8 x 3 m slot,
+    // +-2 m / +-0.75 m for its 4 x 1.5 m car.
+    const bool fit = config_.pgdrive_2021_rules();
+    const double along = fit ? std::max(0.0, (kSlotSpacing - params_.length) / 2) : 1.0;
+    const double across = fit ? std::max(0.0, (3.0 - params_.width) / 2) : 0.25;
     s += rng_.Uniform(-along, along);
     d = rng_.Uniform(-across, across);
-  } else if (jitter) {
-    s += rng_.Uniform(-1.0, 1.0);
-    d = rng_.Uniform(-0.25, 0.25);
   }
   Vehicle v;
   v.id = next_id_++;
@@ -863,6 +862,9 @@ bool MultiAgentEnv::Respawn() {
   if (!config_.respawn() || step_ >= config_.respawn_until_step() || hard_cap ||
       static_cast<int>(vehicles_.size()) >= num_agents_)
     return false;
+  // MetaDrive 0.2.5 respawns at the slot centre (random_traffic false); pgdrive of 2021
+  // jittered respawns too (random_traffic true).
+  const bool jitter = config_.pgdrive_2021_rules();
   std::vector<int> order = first_slots_;
   for (size_t i = 0; i < order.size(); ++i) {
     const size_t j = i + rng_.Below(order.size() - i);
@@ -872,7 +874,7 @@ bool MultiAgentEnv::Respawn() {
     if (config_.pgdrive_2021_rules() && map_->spawn_roads[slots_[order[i]].road_index].space >= 0)
       continue;
     if (SlotFree(slots_[order[i]]) &&
-        SpawnAt(slots_[order[i]], /*jitter=*/false, /*assign_destination=*/true)) {
+        SpawnAt(slots_[order[i]], jitter, /*assign_destination=*/true)) {
       shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation
       return true;
     }
