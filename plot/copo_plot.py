@@ -7,6 +7,8 @@ keeps in each trial's eval/ folder, and writes PNG figures with matplotlib:
 
   learning_curves.png  success rate over env steps, mean and std over seeds, per algorithm
   lcf.png              the LCF distribution's mean and std over training (CoPO family)
+  entropy.png          the policy's entropy over training, one line per seed: a policy whose
+                       entropy climbs back while its success falls is losing its signal
   radar.png            success / efficiency / safety per scenario (paper Fig. 4): with two or
                        more algorithms normalised over them (the worst at 0.2, the best at 1);
                        with one, its raw values on the fixed ranges of RADAR_RANGES
@@ -241,6 +243,28 @@ def plot_lcf(trials, out):
                         label=f"{a} LCF std")
         label_panel(ax, scenario, "env steps", "degrees")
     return save(fig, out, "Local coordination factor during training (mean over seeds)")
+
+
+def plot_entropy(trials, out):
+    ts = [t for t in trials if "entropy" in t["progress"].columns]
+    if not ts:
+        return None
+    scenarios, algorithms = groups(ts)
+    colors = color_of(algorithms)
+    fig, axes = subplots(len(scenarios))
+    for ax, scenario in zip(axes, scenarios):
+        sts = [t for t in ts if t["scenario"] == scenario]
+        grid = np.linspace(0, max_steps(sts), 200)
+        for a in algorithms:
+            # Per seed, not a band: a mean hides the seed whose entropy turns back up.
+            curves = seed_curves([t for t in sts if t["algorithm"] == a], "entropy", grid)
+            for i, row in enumerate(curves):
+                row = pd.Series(row).rolling(10, min_periods=1).mean().to_numpy()
+                ax.plot(grid, row, color=colors[a], alpha=0.8, lw=1.2,
+                        label=f"{a} ({len(curves)} seed{'' if len(curves) == 1 else 's'})"
+                        if i == 0 else None)
+        label_panel(ax, scenario, "env steps", "entropy per action (nats)")
+    return save(fig, out, "Policy entropy during training (one line per seed)")
 
 
 def final_metrics(t):
@@ -492,6 +516,7 @@ def main():
         written = [
             plot_learning_curves(trials, os.path.join(out, "learning_curves.png")),
             plot_lcf(trials, os.path.join(out, "lcf.png")),
+            plot_entropy(trials, os.path.join(out, "entropy.png")),
             plot_radar(trials, os.path.join(out, "radar.png")),
             plot_test_curve(trials, "agents", "agents at test time",
                             "Success rate with a different number of agents",

@@ -111,7 +111,7 @@ if "$copo" plot "$data" --out "$work/fig" --report "$work/report.md" > "$work/pl
 else
   bad "plot: $(tail -3 "$work/plot.log")"
 fi
-for f in learning_curves lcf radar varying_agents generalisation lcf_sweep; do
+for f in learning_curves lcf entropy radar varying_agents generalisation lcf_sweep; do
   [ "$(head -c 8 "$work/fig/$f.png" 2>/dev/null | od -An -tx1 | tr -d ' ')" = "89504e470d0a1a0a" ] \
     && [ "$(stat -c %s "$work/fig/$f.png")" -gt 10000 ] && ok "$f.png drawn" || bad "$f.png missing or empty"
 done
