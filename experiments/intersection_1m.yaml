@@ -9,7 +9,10 @@
 # come from (pgdrive's multi-agent envs of mid 2021: its smaller vehicle, ego-state encoding,
 # per-agent toll counter and rules, among them a speed reward of 0.5 instead of 0.1;
 # docs/simulator.md); `pgdrive2021_car` the same without the 2021 rules (MetaDrive 0.2.5's
-# rewards, slots, on-lane test and lines). Each profile is 6 trials of 25 - 50 min each on this 2-core
+# rewards, slots, on-lane test and lines). `reference_lcf_per_sample` and `reference_radius10`
+# train CoPO alone with the reference settings and one of the paper's changed: its per-sample
+# LCF estimator, or its 10 m neighbourhood (the paper's CoPO learns an LCF of 70 - 90 degrees,
+# the reference one about 30: which change does it?). Each profile is 6 trials of 25 - 50 min each on this 2-core
 # machine, one at a time; `copo experiment` resumes across sessions.
 title: "Intersection, 1M env steps: IPO and CoPO"
 episodes: 20
@@ -64,3 +67,25 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/intersection-1m-pgdrive2021-car
+  reference_lcf_per_sample:
+    settings: reference
+    set:
+      algorithm.lcf_per_sample: true
+    algorithms: [copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-reference-lcf-per-sample
+  reference_radius10:
+    settings: reference
+    set:
+      env.neighbour_radius_m: 10
+    algorithms: [copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-reference-radius10

@@ -38,6 +38,8 @@ lcf_sweep full 8 56
 lcf_sweep reduced 3 21
 intersection_1m reference 6 12
 intersection_1m paper 6 12
+intersection_1m reference_lcf_per_sample 3 6
+intersection_1m reference_radius10 3 6
 TABLE
 # The grids are the intended ones: the paper's algorithms, scenarios, seeds and steps.
 "$copo" experiment table1 --profile full --dry-run > "$work/t1.log" 2>&1
@@ -58,6 +60,15 @@ grep -q "lcf=0, lcf=15, lcf=30, lcf=45, lcf=60, lcf=75, lcf=90" <("$copo" experi
 grep -q "tests of every population, 20 episodes each: default, checkpoint=best$" \
   <("$copo" experiment intersection_1m --dry-run --profile reference 2>&1) \
   && ok "intersection_1m tests the final and the best checkpoint" || bad "intersection_1m tests"
+# The one-change profiles change exactly the setting they name, on top of the reference's.
+"$copo" experiment intersection_1m --dry-run --profile reference_lcf_per_sample > "$work/ps.log" 2>&1
+grep -q "settings reference: .*algorithm.lcf_per_sample=false" "$work/ps.log" \
+  && grep -q "set in every trial: algorithm.lcf_per_sample=true$" "$work/ps.log" \
+  && ok "reference_lcf_per_sample: the reference settings with the per-sample estimator" \
+  || bad "reference_lcf_per_sample: $(cat "$work/ps.log")"
+grep -q "set in every trial: env.neighbour_radius_m=10$" \
+  <("$copo" experiment intersection_1m --dry-run --profile reference_radius10 2>&1) \
+  && ok "reference_radius10: the reference settings with a 10 m neighbourhood" || bad "reference_radius10"
 # Restricting the grid, as the README's run does.
 n=$("$copo" experiment table1 --dry-run --algorithms ipo,copo --scenarios intersection | grep -c " steps, ")
 [ "$n" -eq 6 ] && ok "--algorithms ipo,copo --scenarios intersection: 6 trials" || bad "restricted: $n"
