@@ -228,5 +228,38 @@ TEST(Losses, LcfObjectiveMatchesFiniteDifferencesInPAndQ) {
   }
 }
 
+TEST(Losses, LcfEstimatorsDifferByTheCovarianceOfCAndTheAdvantageSlope) {
+  // docs/spec.md 2.3: the paper's dJ/dmu is mean(c d), the reference's mean(c) mean(d), with
+  // d_j = dA_Phi(j)/dpsi_j pi/2; their difference is cov(c, d). When c and the neighbours'
+  // gain A_N - A_I go together the paper's estimator pushes the LCF up, the reference's not.
+  Rng rng(4);
+  const int n = 256;
+  std::vector<float> c(n), ai(n), an(n);
+  std::vector<double> noise(n);
+  for (int j = 0; j < n; ++j) {
+    c[j] = static_cast<float>(rng.Normal());
+    ai[j] = static_cast<float>(rng.Normal() - 0.3 * c[j]);
+    an[j] = static_cast<float>(rng.Normal() + 0.8 * c[j]);
+    noise[j] = rng.Normal();
+  }
+  const double p = std::atanh(0.3), q = std::log(0.1), m = 0.2, s = 1.5;
+  const double mu = std::tanh(p), sigma = std::exp(q);
+  double c_mean = 0, d_mean = 0, cd_mean = 0;
+  for (int j = 0; j < n; ++j) {
+    const double psi = (mu + sigma * noise[j]) * M_PI / 2;
+    const double d = (-std::sin(psi) * ai[j] + std::cos(psi) * an[j]) / s * (M_PI / 2);
+    c_mean += c[j] / n;
+    d_mean += d / n;
+    cd_mean += c[j] * d / n;
+  }
+  const double cov = cd_mean - c_mean * d_mean;
+  const double paper = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, true).d_p;
+  const double reference = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, false).d_p;
+  EXPECT_NEAR(paper - reference, cov * (1 - mu * mu), 1e-6);
+  EXPECT_NEAR(reference, c_mean * d_mean * (1 - mu * mu), 1e-6);
+  EXPECT_GT(paper, 0.3);                 // the covariance pushes mu up ...
+  EXPECT_LT(std::fabs(reference), 0.1);  // ... the product of means hardly moves it
+}
+
 }  // namespace
 }  // namespace copo::learner
