@@ -442,7 +442,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   std::vector<double> noise(mb);
   std::vector<float> c_mb(mb), ai_mb(mb), an_mb(mb);
   VectorF c;
-  double objective_sum = 0;
+  double objective_sum = 0, means_sum = 0, covariance_sum = 0;
   int steps = 0;
   for (int epoch = 0; epoch < config_.lcf_epochs(); ++epoch) {
     for (int i = n - 1; i > 0; --i) std::swap(order[i], order[lcf_rng_.Below(i + 1)]);
@@ -468,10 +468,14 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
       lcf_.q = pq[1];
       lcf_.ClipQ();
       objective_sum += objective;
+      means_sum += lo.d_mu_means;
+      covariance_sum += lo.d_mu_covariance;
       ++steps;
     }
   }
   stats->lcf_objective = steps ? objective_sum / steps : 0.0;
+  stats->lcf_grad_means = steps ? means_sum / steps : 0.0;
+  stats->lcf_grad_covariance = steps ? covariance_sum / steps : 0.0;
   stats->flops += meta.flops();
 }
 

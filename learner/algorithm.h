@@ -51,6 +51,8 @@ struct UpdateStats {
   double policy_loss = 0, kl = 0, kl_coeff = 0, entropy = 0;
   double value_loss[3] = {0, 0, 0};  // individual, neighbourhood, global
   double lcf_mu = 0, lcf_sigma = 0, lcf_objective = 0;
+  // Means over the LCF steps of LcfObjective's two parts of dJ / dmu.
+  double lcf_grad_means = 0, lcf_grad_covariance = 0;
   double seconds = 0;
   double flops = 0;  // floating-point operations of the update's matrix products
 };

@@ -76,6 +76,15 @@ LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float
     d_sigma += weight * d_psi * (M_PI / 2) * noise[j] / n;
   }
   if (!per_sample) out.objective = c_mean * a_mean;
+  double d_mean = 0, cd_mean = 0;
+  for (int j = 0; j < n; ++j) {
+    const double psi = (mu + sigma * noise[j]) * M_PI / 2;
+    const double d = (-std::sin(psi) * adv_i[j] + std::cos(psi) * adv_n[j]) / s * (M_PI / 2);
+    d_mean += d / n;
+    cd_mean += c[j] * d / n;
+  }
+  out.d_mu_means = c_mean * d_mean;
+  out.d_mu_covariance = cd_mean - c_mean * d_mean;
   out.d_p = d_mu * (1 - mu * mu);
   out.d_q = d_sigma * sigma;
   return out;

@@ -32,6 +32,10 @@ ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
 struct LcfObjective {
   double objective = 0;     // J_LCF
   double d_p = 0, d_q = 0;  // dJ / dp, dJ / dq with mu = tanh(p), sigma = exp(q)
+  // dJ / dmu of either estimator in two parts, whichever one is used: mean(c) mean(d)
+  // (the reference's whole gradient) and cov(c, d) (what the paper's adds), with
+  // d_j = dA_Phi(j) / dmu. They say which of the two moves the LCF.
+  double d_mu_means = 0, d_mu_covariance = 0;
 };
 // docs/spec.md 2.3: J = mean_i c_i A_Phi(i), A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,
 // psi_i = (mu + sigma noise_i) pi / 2; per_sample false: mean(c) * mean(A_Phi) (the

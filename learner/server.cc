@@ -659,6 +659,8 @@ Status LearnerServer::Run() {
       row.set_value_loss_neighbour(stats->value_loss[1]);
       row.set_value_loss_global(stats->value_loss[2]);
       row.set_entropy(stats->entropy);
+      row.set_lcf_grad_means(stats->lcf_grad_means);
+      row.set_lcf_grad_covariance(stats->lcf_grad_covariance);
     }
     row.set_stale_fragments(m.stale);
     row.set_dropped_messages(m.pull->dropped() + m.refused + m.dropped);

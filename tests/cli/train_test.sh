@@ -191,6 +191,13 @@ n=$("$copo" sweep "$work/grid.yaml" --dry-run | grep -c "steps, 1 workers")
 [ "$n" -eq 4 ] && ok "the dry run lists 4 trials" || bad "dry run listed $n"
 "$copo" sweep "$work/grid.yaml" > "$work/s.log" 2>&1 && [ -s "$work/grid/bottleneck/copo/seed_1/progress.csv" ] \
   && ok "a sweep of 4 trials completes" || bad "sweep: $(tail -3 "$work/s.log")"
+# CoPO's rows carry the two parts of its LCF gradient; IPO, without an LCF update, zeros.
+g="$work/grid/bottleneck/copo/seed_1"
+awk -v v="$(col "$g" lcf_grad_means)" -v w="$(col "$g" lcf_grad_covariance)" \
+  'BEGIN { exit !(v != "" && w != "" && v + 0 != 0 && w + 0 != 0) }' \
+  && [ "$(col "$work/grid/bottleneck/ipo/seed_1" lcf_grad_covariance)" = "0" ] \
+  && ok "progress.csv: CoPO's LCF gradient parts, zero for IPO" \
+  || bad "lcf_grad columns: $(col "$g" lcf_grad_means) $(col "$g" lcf_grad_covariance)"
 "$copo" sweep "$work/grid.yaml" --resume > "$work/s2.log" 2>&1 && [ "$(grep -c "already done" "$work/s2.log")" -eq 4 ] \
   && ok "a resumed sweep skips finished trials" || bad "sweep resume: $(tail -3 "$work/s2.log")"
 printf 'algorithms: [ipo]\nscenarios: [bottleneck]\nseeds: [0]\nout: x\nstepz: 5\n' > "$work/bad.yaml"

@@ -253,10 +253,18 @@ TEST(Losses, LcfEstimatorsDifferByTheCovarianceOfCAndTheAdvantageSlope) {
     cd_mean += c[j] * d / n;
   }
   const double cov = cd_mean - c_mean * d_mean;
-  const double paper = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, true).d_p;
-  const double reference = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, false).d_p;
+  const LcfObjective per_sample = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, true);
+  const LcfObjective means = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, false);
+  const double paper = per_sample.d_p, reference = means.d_p;
   EXPECT_NEAR(paper - reference, cov * (1 - mu * mu), 1e-6);
   EXPECT_NEAR(reference, c_mean * d_mean * (1 - mu * mu), 1e-6);
+  // The two parts it reports (progress.csv lcf_grad_means, lcf_grad_covariance), the same
+  // whichever estimator runs.
+  for (const LcfObjective& lo : {per_sample, means}) {
+    EXPECT_NEAR(lo.d_mu_means, c_mean * d_mean, 1e-9);
+    EXPECT_NEAR(lo.d_mu_covariance, cov, 1e-9);
+  }
+  EXPECT_NEAR((per_sample.d_mu_means + per_sample.d_mu_covariance) * (1 - mu * mu), paper, 1e-6);
   EXPECT_GT(paper, 0.3);                 // the covariance pushes mu up ...
   EXPECT_LT(std::fabs(reference), 0.1);  // ... the product of means hardly moves it
 }

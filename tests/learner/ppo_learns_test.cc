@@ -192,6 +192,8 @@ TEST(PpoLearns, CopoReachesTheGoals) {
   EXPECT_GT(std::fabs(r.lcf_mu) + std::fabs(r.lcf_sigma - 0.1), 1e-3);
   EXPECT_EQ(r.last_stats.lcf_mu, r.lcf_mu);
   EXPECT_NE(r.last_stats.lcf_objective, 0.0);
+  EXPECT_NE(r.last_stats.lcf_grad_means, 0.0);
+  EXPECT_NE(r.last_stats.lcf_grad_covariance, 0.0);
   for (int k = 0; k < 3; ++k) {
     EXPECT_LT(r.critic_mse[k], 0.5 * r.fresh_mse[k]) << "critic " << k;
     EXPECT_GT(r.last_stats.value_loss[k], 0.0) << "critic " << k;
