@@ -4,6 +4,7 @@
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -226,24 +227,63 @@ std::string TrialId(const proto::TrialConfig& trial) {
   return id;
 }
 
+// The cells of one CSV line as written, quotes kept: commas inside quotes do not split.
+std::vector<std::string> CsvCells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) {
+      cells.emplace_back();
+      continue;
+    }
+    cells.back() += c;
+  }
+  return cells;
+}
+
+std::string JoinCells(const std::vector<std::string>& cells) {
+  std::string out;
+  for (size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + cells[i];
+  return out;
+}
+
 // Keeps the header and the rows of iterations <= `iteration` of a progress.csv or
 // result.json, so that rows after a checkpoint are written once, by the run that resumes.
+// A progress.csv of an older copo, with other columns, is carried over to today's by name
+// (a column it lacks left empty), so that the rows the resumed run appends line up.
 Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
   std::ifstream in(path);
   if (!in) return Status::Ok();
   std::vector<std::string> kept;
   std::string line;
   bool header = csv;
+  const std::vector<std::string>& columns = ProgressColumns();
+  std::vector<int> source;  // per column of today's, its index in the file's; empty: same
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     if (header) {
-      kept.push_back(line);
+      const std::vector<std::string> old = CsvCells(line);
+      if (old != columns) {
+        for (const std::string& c : columns) {
+          const auto at = std::find(old.begin(), old.end(), c);
+          source.push_back(at == old.end() ? -1 : static_cast<int>(at - old.begin()));
+        }
+      }
+      kept.push_back(JoinCells(columns));
       header = false;
       continue;
     }
     int64_t it = -1;
     if (csv) {
       it = std::strtoll(line.c_str(), nullptr, 10);
+      if (!source.empty()) {
+        const std::vector<std::string> cells = CsvCells(line);
+        std::vector<std::string> mapped;
+        for (int k : source)
+          mapped.push_back(k >= 0 && k < static_cast<int>(cells.size()) ? cells[k] : "");
+        line = JoinCells(mapped);
+      }
     } else {
       proto::IterationMetrics row;
       google::protobuf::util::JsonParseOptions jopt;

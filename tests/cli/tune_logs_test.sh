@@ -89,5 +89,35 @@ sleep 1  # a new second: a new events file
   && ok "the new file marks a restart after the checkpoint's 1024 steps" || bad "no restart mark"
 check "$work/a" 6 4,6 && ok "the logs of 6 iterations agree" || bad "the logs of 6 iterations"
 
+# A progress.csv from an older copo (here: without the two LCF-gradient columns, with a
+# column copo no longer writes) is carried over to today's columns by name on resume, so
+# that the appended rows line up with the header.
+cp -r "$work/a" "$work/o"
+"$py" - "$work/o/progress.csv" <<'PY'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+drop = {rows[0].index("lcf_grad_means"), rows[0].index("lcf_grad_covariance")}
+out = [[c for i, c in enumerate(r) if i not in drop] + [name] for r, name in
+       zip(rows, ["retired_column"] + ["x"] * (len(rows) - 1))]
+csv.writer(open(sys.argv[1], "w", newline=""), lineterminator="\n").writerows(out)
+PY
+"$copo" train "${trial[@]}" --steps 2048 --resume --out "$work/o" > "$work/o.log" 2>&1 \
+  && ok "a trial with an older progress.csv resumes" || bad "old resume: $(tail -3 "$work/o.log")"
+"$py" - "$work/o/progress.csv" "$work/a/progress.csv" <<'PY' && ok "its old rows moved to today's columns by name" || bad "old progress.csv"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+header = next(csv.reader(open(sys.argv[1])))
+today = next(csv.reader(open(sys.argv[2])))
+raw = [len(r) for r in csv.reader(open(sys.argv[1]))]
+before = list(csv.DictReader(open(sys.argv[2])))
+ok = (header == today and len(rows) == 8 and set(raw) == {len(today)}
+      and [r["iteration"] for r in rows] == [str(i) for i in range(1, 9)]
+      and all(r["lcf_grad_means"] == "" and r["env_steps"] == b["env_steps"]
+              and r["success_rate"] == b["success_rate"] for r, b in zip(rows[:6], before))
+      and all(r["lcf_grad_means"] == "0" for r in rows[6:]))
+print(header[-3:], raw, [r["lcf_grad_means"] for r in rows])
+sys.exit(0 if ok else 1)
+PY
+
 echo "passed $passed, failed $failed"
 [ "$failed" -eq 0 ]
