@@ -206,13 +206,21 @@ def max_steps(trials):
     return max(float(t["progress"]["env_steps"].max()) for t in trials)
 
 
-def plot_learning_curves(trials, out):
+def scenario_panels(trials):
+    """A figure with one panel per scenario: the figure, the algorithms, their colours and,
+    per panel, (axes, scenario, the scenario's trials, an env-steps grid to 200 points)."""
     scenarios, algorithms = groups(trials)
-    colors = color_of(algorithms)
     fig, axes = subplots(len(scenarios))
+    panels = []
     for ax, scenario in zip(axes, scenarios):
-        ts = [t for t in trials if t["scenario"] == scenario]
-        grid = np.linspace(0, max_steps(ts), 200)
+        sts = [t for t in trials if t["scenario"] == scenario]
+        panels.append((ax, scenario, sts, np.linspace(0, max_steps(sts), 200)))
+    return fig, algorithms, color_of(algorithms), panels
+
+
+def plot_learning_curves(trials, out):
+    fig, algorithms, colors, panels = scenario_panels(trials)
+    for ax, scenario, ts, grid in panels:
         for a in algorithms:
             # A moving mean over ~5 % of training: progress rows are noisy test windows.
             curves = seed_curves([t for t in ts if t["algorithm"] == a], "success_rate", grid)
@@ -228,12 +236,8 @@ def plot_lcf(trials, out):
           and "lcf_mu_deg" in t["progress"].columns]
     if not ts:
         return None
-    scenarios, algorithms = groups(ts)
-    colors = color_of(algorithms)
-    fig, axes = subplots(len(scenarios))
-    for ax, scenario in zip(axes, scenarios):
-        sts = [t for t in ts if t["scenario"] == scenario]
-        grid = np.linspace(0, max_steps(sts), 200)
+    fig, algorithms, colors, panels = scenario_panels(ts)
+    for ax, scenario, sts, grid in panels:
         for a in algorithms:
             at = [t for t in sts if t["algorithm"] == a]
             band(ax, grid, seed_curves(at, "lcf_mu_deg", grid), f"{a} LCF mean", colors[a])
@@ -249,12 +253,8 @@ def plot_entropy(trials, out):
     ts = [t for t in trials if "entropy" in t["progress"].columns]
     if not ts:
         return None
-    scenarios, algorithms = groups(ts)
-    colors = color_of(algorithms)
-    fig, axes = subplots(len(scenarios))
-    for ax, scenario in zip(axes, scenarios):
-        sts = [t for t in ts if t["scenario"] == scenario]
-        grid = np.linspace(0, max_steps(sts), 200)
+    fig, algorithms, colors, panels = scenario_panels(ts)
+    for ax, scenario, sts, grid in panels:
         for a in algorithms:
             # Per seed, not a band: a mean hides the seed whose entropy turns back up.
             curves = seed_curves([t for t in sts if t["algorithm"] == a], "entropy", grid)
