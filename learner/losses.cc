@@ -63,7 +63,7 @@ LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float
   const int n = static_cast<int>(c.size());
   const double mu = std::tanh(p), sigma = std::exp(q);
   LcfObjective out;
-  double c_mean = 0, a_mean = 0, d_mu = 0, d_sigma = 0;
+  double c_mean = 0, a_mean = 0, d_mu = 0, d_sigma = 0, d_mean = 0, cd_mean = 0;
   for (int j = 0; j < n; ++j) c_mean += c[j] / n;
   for (int j = 0; j < n; ++j) {
     const double psi = (mu + sigma * noise[j]) * M_PI / 2;
@@ -74,15 +74,10 @@ LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float
     a_mean += a_phi / n;
     d_mu += weight * d_psi * (M_PI / 2) / n;
     d_sigma += weight * d_psi * (M_PI / 2) * noise[j] / n;
+    d_mean += d_psi * (M_PI / 2) / n;  // d_j = dA_Phi(j) / dmu
+    cd_mean += c[j] * d_psi * (M_PI / 2) / n;
   }
   if (!per_sample) out.objective = c_mean * a_mean;
-  double d_mean = 0, cd_mean = 0;
-  for (int j = 0; j < n; ++j) {
-    const double psi = (mu + sigma * noise[j]) * M_PI / 2;
-    const double d = (-std::sin(psi) * adv_i[j] + std::cos(psi) * adv_n[j]) / s * (M_PI / 2);
-    d_mean += d / n;
-    cd_mean += c[j] * d / n;
-  }
   out.d_mu_means = c_mean * d_mean;
   out.d_mu_covariance = cd_mean - c_mean * d_mean;
   out.d_p = d_mu * (1 - mu * mu);
