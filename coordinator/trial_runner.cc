@@ -41,12 +41,9 @@ std::vector<std::pair<std::string, std::string>> LastProgressRow(const std::stri
     if (!line.empty()) last = line;
   std::vector<std::pair<std::string, std::string>> row;
   if (last.empty()) return row;
-  std::stringstream hs(header), ls(last);
-  std::string h, v;
-  while (std::getline(hs, h, ',')) {
-    if (!std::getline(ls, v, ',')) v.clear();
-    row.push_back({h, v});
-  }
+  const std::vector<std::string> names = learner::CsvCells(header), cells = learner::CsvCells(last);
+  for (size_t i = 0; i < names.size(); ++i)
+    row.push_back({names[i], i < cells.size() ? cells[i] : ""});
   return row;
 }
 

@@ -227,21 +227,6 @@ std::string TrialId(const proto::TrialConfig& trial) {
   return id;
 }
 
-// The cells of one CSV line as written, quotes kept: commas inside quotes do not split.
-std::vector<std::string> CsvCells(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    if (c == ',' && !quoted) {
-      cells.emplace_back();
-      continue;
-    }
-    cells.back() += c;
-  }
-  return cells;
-}
-
 std::string JoinCells(const std::vector<std::string>& cells) {
   std::string out;
   for (size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + cells[i];
@@ -320,6 +305,20 @@ uint64_t FreshGeneration() {
 }
 
 }  // namespace
+
+std::vector<std::string> CsvCells(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) {
+      cells.emplace_back();
+      continue;
+    }
+    cells.back() += c;
+  }
+  return cells;
+}
 
 const std::vector<std::string>& ProgressColumns() {
   static const auto* columns = [] {
