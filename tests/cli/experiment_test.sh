@@ -40,6 +40,8 @@ intersection_1m reference 6 12
 intersection_1m paper 6 12
 intersection_1m reference_lcf_per_sample 3 6
 intersection_1m reference_radius10 3 6
+roundabout_1m reference 6 12
+roundabout_1m paper 6 12
 TABLE
 # The grids are the intended ones: the paper's algorithms, scenarios, seeds and steps.
 "$copo" experiment table1 --profile full --dry-run > "$work/t1.log" 2>&1
@@ -80,7 +82,7 @@ expect_error() {  # expect_error PATTERN ARGS...: fails with one "copo: error:" 
   grep -q "copo: error: .*$pattern" "$work/err.log" && ok "refused ($pattern): $*" \
     || bad "message for $*: $(cat "$work/err.log")"
 }
-expect_error "unknown experiment 'table9' (no experiments/table9.yaml); valid: generalisation, intersection_1m, lcf_sweep, table1, table2, varying_agents" \
+expect_error "unknown experiment 'table9' (no experiments/table9.yaml); valid: generalisation, intersection_1m, lcf_sweep, roundabout_1m, table1, table2, varying_agents" \
   experiment table9 --dry-run
 expect_error "experiments/table1.yaml: no profile 'huge'; valid: full, reduced" experiment table1 --profile huge
 expect_error "--scenarios tollgate is not in this profile" experiment table1 --scenarios tollgate --dry-run
