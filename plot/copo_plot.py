@@ -273,12 +273,25 @@ def final_metrics(t):
     e = t["eval"].get("default")
     if e:
         return e["success_rate_mean"], e["efficiency_mean"], e["safety_mean"], "test"
-    p = t["progress"].dropna(subset=["success_rate"])
-    if p.empty:
+    tail = training_tail(t)
+    if tail.empty:
         return math.nan, math.nan, math.nan, "training"
-    tail = p.tail(max(1, len(p) // 10))
     return (tail["success_rate"].mean(), tail["efficiency"].mean(), tail["safety"].mean(),
             "training")
+
+
+def training_tail(t):
+    """The last 10 % of a trial's progress rows that have a success rate: the populations
+    as training ended (about the last 100k env steps of a 1M-step trial)."""
+    p = t["progress"].dropna(subset=["success_rate"])
+    return p.tail(max(1, len(p) // 10))
+
+
+def end_of_training_success(t):
+    """Mean training success over training_tail: where the learning curve ends, averaged
+    over more episodes than a test of the final population."""
+    tail = training_tail(t)
+    return math.nan if tail.empty else float(tail["success_rate"].mean())
 
 
 def best_training_success(t):
@@ -441,8 +454,8 @@ def write_report(trials, path, title):
         lines += ["", f"## {s}", "",
                   "| Algorithm | Seeds | Success rate (%) | Efficiency (per 1000 steps) | "
                   "Safety (failures / episode) | Best training success (%) | "
-                  "Env steps trained |",
-                  "|---|---|---|---|---|---|---|"]
+                  "End of training success (%) | Env steps trained |",
+                  "|---|---|---|---|---|---|---|---|"]
         for a in algorithms:
             ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
             if not ts:
@@ -451,7 +464,8 @@ def write_report(trials, path, title):
             steps = int(np.mean([t["progress"]["env_steps"].max() for t in ts]))
             lines.append(f"| {a} | {len(ts)} | {pm([x[0] for x in m], 100)} | "
                          f"{pm([x[1] for x in m], 1000, 2)} | {pm([x[2] for x in m])} | "
-                         f"{pm([best_training_success(t) for t in ts], 100)} | {steps} |")
+                         f"{pm([best_training_success(t) for t in ts], 100)} | "
+                         f"{pm([end_of_training_success(t) for t in ts], 100)} | {steps} |")
     best = [t for t in trials if "checkpoint=best" in t["eval"]]
     if best:
         lines += ["", "## The best checkpoint (highest training success), tested", "",

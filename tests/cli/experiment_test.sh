@@ -146,7 +146,8 @@ grep -q "^| copo | 2 | [^|]* | $want |" "$work/report.md" \
 
 # The best-training-success column: each seed's highest progress.csv success (the CoPO
 # benchmark's measure), mean ± std over seeds. Seeds by hand: maxima 0.7 and 0.6, so 65.0 ±
-# 5.0; their last rows (0.5, 0.6) would give 55.0 ± 5.0.
+# 5.0; the end-of-training column is the mean of each seed's last 10 % of rows (here its last
+# row, 0.5 and 0.6: 55.0 ± 5.0).
 for s in 0 1; do mkdir -p "$work/best/roundabout/ipo/seed_$s"; done
 printf 'env_steps,success_rate,efficiency,safety\n1000,0.2,0,1\n2000,0.7,0,1\n3000,0.5,0,1\n' \
   > "$work/best/roundabout/ipo/seed_0/progress.csv"
@@ -161,6 +162,9 @@ done
 grep -q "^| ipo | 2 | [^|]* | [^|]* | [^|]* | 65.0 ± 5.0 |" "$work/best/report.md" \
   && ok "report's best training success = mean ± std of each seed's maximum" \
   || bad "best training success, want 65.0 ± 5.0: $(grep '^| ipo | 2' "$work/best/report.md")"
+grep -q "^| ipo | 2 | [^|]* | [^|]* | [^|]* | 65.0 ± 5.0 | 55.0 ± 5.0 |" "$work/best/report.md" \
+  && ok "report's end-of-training success = mean ± std of each seed's last rows" \
+  || bad "end-of-training success, want 55.0 ± 5.0: $(grep '^| ipo | 2' "$work/best/report.md")"
 grep -q "^| roundabout | ipo | 2 | 85.0 ± 5.0 |" "$work/best/report.md" \
   && ok "report's best-checkpoint table = mean ± std of the seeds' tests" \
   || bad "best-checkpoint table: $(grep -A6 'best checkpoint' "$work/best/report.md")"
