@@ -100,7 +100,8 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   const auto versions = WorldVersionNames();
   for (const auto& [flag, value] :
        {std::pair{"--world", &src.world}, std::pair{"--obs-encoding", &src.obs_encoding},
-        std::pair{"--vehicle", &src.vehicle}, std::pair{"--rules", &src.rules}})
+        std::pair{"--vehicle", &src.vehicle}, std::pair{"--rules", &src.rules},
+        std::pair{"--line-cut", &src.line_cut}})
     if (std::find(versions.begin(), versions.end(), *value) == versions.end())
       return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
                              "'; valid: " + JoinNames(versions));
@@ -117,6 +118,7 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     w.set_pgdrive_2021_state_encoding(src.obs_encoding == "pgdrive2021");
   if (src.vehicle != "auto") w.set_pgdrive_2021_vehicle(src.vehicle == "pgdrive2021");
   if (src.rules != "auto") w.set_pgdrive_2021_rules(src.rules == "pgdrive2021");
+  if (src.line_cut != "auto") w.set_pgdrive_2021_line_cut(src.line_cut == "pgdrive2021");
   return w;
 }
 

@@ -33,6 +33,9 @@ struct PopulationSource {
   std::string obs_encoding = "auto";
   std::string vehicle = "auto";
   std::string rules = "auto";
+  // The lane-line cut (env.pgdrive_2021_line_cut): "metadrive" (both worlds' default) or
+  // "pgdrive2021" (pgdrive's before 2021-07-29); "auto": the population's.
+  std::string line_cut = "auto";
 };
 
 // The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.

@@ -143,6 +143,11 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "heading test, line width, parking spaces): metadrive (0.2.5) or pgdrive2021, "
                   "over --world; auto: the world's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  cmd->add_option("--line-cut", src->line_cut,
+                  "only the lane-line boxes (env.pgdrive_2021_line_cut): pgdrive2021 (pgdrive's "
+                  "before 2021-07-29: straight broken lines unbroken) or metadrive (both "
+                  "worlds' default); auto: the population's")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -389,6 +394,9 @@ int main(int argc, char** argv) {
   transplant_cmd->add_option("--vehicle", transplant.vehicle, "only the vehicle, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
   transplant_cmd->add_option("--rules", transplant.rules, "only the rules, as for eval")
+      ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd
+      ->add_option("--line-cut", transplant.line_cut, "only the lane-line boxes, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 
   std::string sweep_file;

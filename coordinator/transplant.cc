@@ -117,6 +117,7 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.obs_encoding = opt.obs_encoding;
     eval.vehicle = opt.vehicle;
     eval.rules = opt.rules;
+    eval.line_cut = opt.line_cut;
     eval.world = opt.world;
     if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);

@@ -18,6 +18,7 @@ struct TransplantOptions {
   std::string obs_encoding = "auto";  // as copo eval's --obs-encoding
   std::string vehicle = "auto";       // as copo eval's --vehicle
   std::string rules = "auto";         // as copo eval's --rules
+  std::string line_cut = "auto";      // as copo eval's --line-cut
   std::string world = "auto";         // as copo eval's --world
 };
 Status RunTransplant(const TransplantOptions& opt);

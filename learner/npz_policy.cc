@@ -167,6 +167,7 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
   p.pgdrive_2021_vehicle = flag("copo/pgdrive_2021_vehicle");
   p.toll_flag_shared_counter = flag("copo/toll_flag_shared_counter");
   p.pgdrive_2021_rules = flag("copo/pgdrive_2021_rules");
+  p.pgdrive_2021_line_cut = flag("copo/pgdrive_2021_line_cut");
   return p;
 }
 
@@ -185,6 +186,7 @@ proto::EnvConfig WorldSettingsOf(const proto::EnvConfig& env) {
   w.set_pgdrive_2021_vehicle(env.pgdrive_2021_vehicle());
   w.set_toll_flag_shared_counter(env.toll_flag_shared_counter());
   w.set_pgdrive_2021_rules(env.pgdrive_2021_rules());
+  w.set_pgdrive_2021_line_cut(env.pgdrive_2021_line_cut());
   return w;
 }
 
@@ -198,6 +200,7 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
   if (npz.pgdrive_2021_vehicle) w.set_pgdrive_2021_vehicle(*npz.pgdrive_2021_vehicle);
   if (npz.toll_flag_shared_counter) w.set_toll_flag_shared_counter(*npz.toll_flag_shared_counter);
   if (npz.pgdrive_2021_rules) w.set_pgdrive_2021_rules(*npz.pgdrive_2021_rules);
+  if (npz.pgdrive_2021_line_cut) w.set_pgdrive_2021_line_cut(*npz.pgdrive_2021_line_cut);
   return w;
 }
 
@@ -230,6 +233,7 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
   a["copo/pgdrive_2021_vehicle"] = flag(trained_env.pgdrive_2021_vehicle());
   a["copo/toll_flag_shared_counter"] = flag(trained_env.toll_flag_shared_counter());
   a["copo/pgdrive_2021_rules"] = flag(trained_env.pgdrive_2021_rules());
+  a["copo/pgdrive_2021_line_cut"] = flag(trained_env.pgdrive_2021_line_cut());
   return nn::WriteNpz(path, a);
 }
 

@@ -11,7 +11,8 @@
 // copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
 // exports also mark the world the population was trained in, as 0 or 1 under the names of
 // its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle,
-// copo/toll_flag_shared_counter and copo/pgdrive_2021_rules. The authors' files have no such
+// copo/toll_flag_shared_counter, copo/pgdrive_2021_rules and copo/pgdrive_2021_line_cut. The
+// authors' files have no such
 // arrays; their populations learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
 #pragma once
 
@@ -35,7 +36,7 @@ struct NpzPolicy {
   std::optional<double> lcf_mean, lcf_std;
   // copo's world markers; all absent in the authors' files, the later ones in older exports.
   std::optional<bool> pgdrive_2021_state_encoding, pgdrive_2021_vehicle, toll_flag_shared_counter,
-      pgdrive_2021_rules;
+      pgdrive_2021_rules, pgdrive_2021_line_cut;
 };
 
 // The world settings (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,

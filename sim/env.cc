@@ -200,30 +200,60 @@ void MultiAgentEnv::AddLineBoxes(const Lane& lane, double d, LineType type, bool
   // MetaDrive's lane-line ghost boxes (component/lane/abs_lane.py): continuous lines as
   // pieces of 4 m (chords on arcs, so a bend's line lies a little inside its arc), broken
   // lines as 1.5 m dashes every 3 m from the lane's start, the last one ending 1.5 m before
-  // its end; all 0.075 m wide (pgdrive of 2021: 0.15 m). The detectors see them all; a line
-  // that is a limit is also a body the vehicles touch.
+  // its end; all 0.075 m wide (pgdrive of 2021: 0.15 m). env.pgdrive_2021_line_cut cuts
+  // them as pgdrive did until 2021-07-29.
+  // The detectors see them all; a line that is a limit is also a body the vehicles touch.
   if (type == LineType::kNone) return;
   const double width = config_.pgdrive_2021_rules() ? kPgdrive2021LineWidth : kLineWidth;
+  const bool is_continuous = IsContinuous(type);
   const LaneShape& sh = lane.shape;
-  auto add = [&](double s0, double s1, bool is_continuous) {
+  // A box of the given full length along `heading`.
+  auto box = [&](Vec2 center, double heading, double length) {
+    const Box2 b{center, heading, length / 2, width / 2};
+    all->push_back(b);
+    if (is_continuous) continuous->push_back(b);
+    if (limit) collision_->AddStaticBox(BodyKind::kLine, center, heading, length, width, 0.1);
+  };
+  // The chord from s0 to s1, as long as its ends are apart (`stretch` 2: twice as long).
+  auto chord = [&](double s0, double s1, double stretch = 1.0, const Vec2* center = nullptr) {
     const Vec2 a = sh.Position(s0, d), b = sh.Position(s1, d);
     const Vec2 ab = b - a;
-    const double heading = std::atan2(ab.y, ab.x);
-    const Box2 box{(a + b) * 0.5, heading, ab.Norm() / 2, width / 2};
-    all->push_back(box);
-    if (is_continuous) continuous->push_back(box);
-    if (limit)
-      collision_->AddStaticBox(BodyKind::kLine, box.center, heading, ab.Norm(), width, 0.1);
+    if (ab.Norm() <= 0) return;
+    box(center ? *center : (a + b) * 0.5, std::atan2(ab.y, ab.x), stretch * ab.Norm());
   };
-  if (IsContinuous(type)) {
+  if (config_.pgdrive_2021_line_cut()) {
+    // pgdrive of mid 2021 (scene_creator/blocks/block.py Block._add_lane, at commit
+    // 4a18f564): a straight lane's line, continuous or broken, is one box over the whole
+    // lane, so the lane-line detector saw broken lines there as unbroken. On an arc a
+    // continuous line is 4 m chords plus the remainder as a short last one; a broken line
+    // is its 1.5 m dashes every 3 m, each box twice its dash's length (the BROKEN branch of
+    // _add_lane_line2bullet takes the length as the half-extent) about the point 0.75 m into
+    // the dash, end to end, and a last one from the last dash's start to 1.5 m past the end
+    // (no shipped scenario has a lane-line detector and a broken line on an arc).
+    if (!sh.is_arc()) {
+      chord(0, sh.length());
+    } else if (is_continuous) {
+      const int pieces = static_cast<int>(sh.length() / kLineSegment);
+      for (int i = 0; i < pieces; ++i) chord(i * kLineSegment, (i + 1) * kLineSegment);
+      chord(pieces * kLineSegment, sh.length());
+    } else {
+      const int dashes = static_cast<int>(sh.length() / (2 * kStripe));
+      for (int i = 0; i < dashes; ++i) {
+        const Vec2 middle = sh.Position(2 * kStripe * i + kStripe / 2, d);
+        chord(2 * kStripe * i, 2 * kStripe * i + kStripe, 2.0, &middle);
+      }
+      chord(2 * kStripe * dashes, sh.length() + kStripe, 2.0);
+    }
+    return;
+  }
+  if (is_continuous) {
     const int pieces = std::max(1, static_cast<int>(sh.length() / kLineSegment));
     for (int i = 0; i < pieces; ++i)
-      add(i * kLineSegment, i + 1 == pieces ? sh.length() : (i + 1) * kLineSegment, true);
+      chord(i * kLineSegment, i + 1 == pieces ? sh.length() : (i + 1) * kLineSegment);
   } else {
     const int dashes = static_cast<int>(sh.length() / (2 * kStripe));
     for (int i = 0; i < dashes; ++i)
-      add(2 * kStripe * i, i + 1 == dashes ? sh.length() - kStripe : 2 * kStripe * i + kStripe,
-          false);
+      chord(2 * kStripe * i, i + 1 == dashes ? sh.length() - kStripe : 2 * kStripe * i + kStripe);
   }
 }
 

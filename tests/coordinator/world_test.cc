@@ -66,6 +66,33 @@ TEST(PopulationWorld, ACheckpointKeepsItsTrialsWorld) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(PopulationWorld, TheLineCutOfBefore2021July29IsAskedFor) {
+  // Neither world cuts lines as pgdrive did until 2021-07-29 unless asked; a checkpoint
+  // keeps its trial's cut.
+  PopulationSource src;
+  src.policy_npz = kAuthorsFile;
+  auto cut = [&] {
+    auto w = PopulationWorld(src);
+    EXPECT_TRUE(w.ok()) << w.status().message();
+    return w.ok() && w->pgdrive_2021_line_cut();
+  };
+  EXPECT_FALSE(cut());
+  src.line_cut = "pgdrive2021";
+  EXPECT_TRUE(cut());
+  EXPECT_EQ(Of(src), (Parts{true, true, false, true}));  // nothing else moves
+  const auto dir = std::filesystem::temp_directory_path() / "copo_world_cut_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "params.txtpb") << "env { pgdrive_2021_line_cut: true }\n";
+  src = PopulationSource();
+  src.checkpoint = dir.string();
+  EXPECT_TRUE(cut());
+  src.line_cut = "metadrive";
+  EXPECT_FALSE(cut());
+  std::filesystem::remove_all(dir);
+  src.line_cut = "2021";
+  EXPECT_FALSE(PopulationWorld(src).ok());
+}
+
 TEST(PopulationWorld, UnknownNamesAreRefused) {
   PopulationSource src;
   src.policy = "heuristic";

@@ -1,13 +1,15 @@
 // The rules of pgdrive's multi-agent envs of mid 2021 (env.pgdrive_2021_rules), each against
 // MetaDrive 0.2.5's on the same hand-placed vehicles: the speed reward, the placement within
 // a spawn slot, the 90-degree lane test of on_lane, the width of the lane lines and the
-// Parking Lot's spaces.
+// Parking Lot's spaces; and pgdrive's cut of its lane lines until 2021-07-29
+// (env.pgdrive_2021_line_cut).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "tests/sim/test_util.h"
 
@@ -19,13 +21,14 @@ using testing::LaneOf;
 using testing::RoadByName;
 
 std::unique_ptr<MultiAgentEnv> MakeEnv(const std::string& scenario, int agents, bool rules,
-                                       bool respawn = false) {
+                                       bool respawn = false, bool line_cut = false) {
   proto::EnvConfig c;
   c.set_scenario(scenario);
   c.set_num_agents(agents);
   c.set_respawn(respawn);
   c.set_dynamics(proto::EnvConfig::KINEMATIC);  // holds placed speeds exactly
   c.set_pgdrive_2021_rules(rules);
+  c.set_pgdrive_2021_line_cut(line_cut);
   auto env = MultiAgentEnv::Create(c);
   EXPECT_TRUE(env.ok()) << env.status().message();
   return env.ok() ? std::move(env.value()) : nullptr;
@@ -128,6 +131,62 @@ TEST(Pgdrive2021Rules, LaneLinesAreFifteenCentimetresWide) {
     EXPECT_EQ(OneStep(*env, p, nullptr), rules ? Event::kOutOfRoad : Event::kNone)
         << "rules " << rules;
   }
+}
+
+// The Bottleneck's observation: the side detector's 4 beams (0 .. 3), 6 ego numbers, then
+// the lane-line detector's 4 (10 .. 13); beam 0 to the right, then clockwise.
+constexpr int kSideRight = 0, kLineRight = 10, kLineLeft = 12;
+
+std::vector<float> ObservationAt(MultiAgentEnv& env, const PlacedVehicle& p) {
+  EXPECT_TRUE(env.ResetWith(1, {&p, 1}).ok());
+  const auto obs = env.observations();
+  return {obs.begin(), obs.end()};
+}
+
+TEST(Pgdrive2021LineCut, BrokenLinesOfStraightLanesLookUnbroken) {
+  // The second of the entry road's 4 lanes has broken lines on both sides, dashes on
+  // [3i, 3i + 1.5] of its 50 m. At s = 17.25 the car's side beams pass between two dashes
+  // in MetaDrive 0.2.5 (to the centre line 5.25 m to the left and the road edge 8.75 m to
+  // the right); until 2021-07-29 pgdrive made the line one box over the lane, 1.75 m away
+  // less its half-width (0.15 m lines: the cut is tested with the rules of 2021 on).
+  for (bool cut : {false, true}) {
+    auto env = MakeEnv("bottleneck", 1, /*rules=*/true, /*respawn=*/false, cut);
+    const double range = env->map().observation.lane_line_range;
+    PlacedVehicle p{LaneOf(*env, "entry_eb", 1), 17.25, 0.0, 0.0, 0.0, RoadByName(*env, "exit_eb")};
+    const auto obs = ObservationAt(*env, p);
+    if (cut) {
+      EXPECT_NEAR(obs[kLineLeft] * range, 1.75 - 0.075, 1e-3);
+      EXPECT_NEAR(obs[kLineRight] * range, 1.75 - 0.075, 1e-3);
+    } else {
+      EXPECT_NEAR(obs[kLineLeft] * range, 5.25 - 0.075, 1e-3);
+      EXPECT_NEAR(obs[kLineRight] * range, 8.75 - 0.075, 1e-3);
+    }
+    // On a dash both cuts see the line.
+    p.s = 15.75;
+    const auto on_dash = ObservationAt(*env, p);
+    EXPECT_NEAR(on_dash[kLineLeft] * range, 1.75 - 0.075, 1e-3);
+  }
+}
+
+TEST(Pgdrive2021LineCut, ContinuousLinesOnArcsEndInAShortChord) {
+  // The outer merge lane's first arc (radius 12.15 m, 11.75 m long) carries the road edge on
+  // its right, the outside of the bend. MetaDrive 0.2.5 cuts that line into chords of 4 m and
+  // 7.75 m (the remainder merged into the last), pgdrive until 2021-07-29 into 4, 4 and
+  // 3.75 m. Half
+  // way along the long chord it sags some 0.7 m towards the car; the 2021 chords meet there
+  // and lie within a few centimetres of the arc.
+  double seen[2] = {0, 0};
+  for (bool cut : {false, true}) {
+    auto env = MakeEnv("bottleneck", 1, /*rules=*/true, /*respawn=*/false, cut);
+    const double range = env->map().observation.side_detector_range;
+    const int lane = LaneOf(*env, "merge_wave3a_eb", 0);
+    const double length = env->map().net.lane(lane).shape.length();
+    ASSERT_NEAR(length, 11.75, 0.01);
+    PlacedVehicle p{lane, (4 + length) / 2, 0.0, 0.0, 0.0, RoadByName(*env, "exit_eb")};
+    seen[cut] = ObservationAt(*env, p)[kSideRight] * range;
+  }
+  EXPECT_NEAR(seen[1], 1.75 - 0.075, 0.05);
+  EXPECT_LT(seen[0], seen[1] - 0.5);
 }
 
 TEST(Pgdrive2021Rules, ParkingLotArrivalsMayBeSentIntoAnOccupiedSpace) {
