@@ -74,8 +74,9 @@ LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float
     a_mean += a_phi / n;
     d_mu += weight * d_psi * (M_PI / 2) / n;
     d_sigma += weight * d_psi * (M_PI / 2) * noise[j] / n;
-    d_mean += d_psi * (M_PI / 2) / n;  // d_j = dA_Phi(j) / dmu
-    cd_mean += c[j] * d_psi * (M_PI / 2) / n;
+    const double d = d_psi * (M_PI / 2);  // d_j = dA_Phi(j) / dmu
+    d_mean += d / n;
+    cd_mean += c[j] * d / n;
   }
   if (!per_sample) out.objective = c_mean * a_mean;
   out.d_mu_means = c_mean * d_mean;

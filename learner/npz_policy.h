@@ -12,8 +12,8 @@
 // exports also mark the world the population was trained in, as 0 or 1 under the names of
 // its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle,
 // copo/toll_flag_shared_counter, copo/pgdrive_2021_rules and copo/pgdrive_2021_line_cut. The
-// authors' files have no such
-// arrays; their populations learned in pgdrive's multi-agent envs of mid 2021 (docs/simulator.md).
+// authors' files have no such arrays; their populations learned in pgdrive's multi-agent envs
+// of mid 2021 (docs/simulator.md).
 #pragma once
 
 #include <optional>

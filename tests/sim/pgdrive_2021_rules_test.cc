@@ -172,9 +172,8 @@ TEST(Pgdrive2021LineCut, ContinuousLinesOnArcsEndInAShortChord) {
   // The outer merge lane's first arc (radius 12.15 m, 11.75 m long) carries the road edge on
   // its right, the outside of the bend. MetaDrive 0.2.5 cuts that line into chords of 4 m and
   // 7.75 m (the remainder merged into the last), pgdrive until 2021-07-29 into 4, 4 and
-  // 3.75 m. Half
-  // way along the long chord it sags some 0.7 m towards the car; the 2021 chords meet there
-  // and lie within a few centimetres of the arc.
+  // 3.75 m. Half way along the long chord it sags some 0.7 m towards the car; the 2021
+  // chords meet there and lie within a few centimetres of the arc.
   double seen[2] = {0, 0};
   for (bool cut : {false, true}) {
     auto env = MakeEnv("bottleneck", 1, /*rules=*/true, /*respawn=*/false, cut);
