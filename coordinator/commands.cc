@@ -130,7 +130,7 @@ proto::EnvConfig TrialEnvConfig(const std::string& checkpoint) {
   // DIR, DIR/checkpoints or DIR/checkpoints/<file>.
   for (int up = 0; up < 3 && !p.empty(); ++up, p = p.parent_path()) {
     if (!fs::is_regular_file(p / "params.txtpb", ec)) continue;
-    auto trial = config::ReadTrialFile((p / "params.txtpb").string());
+    auto trial = config::ReadStoredTrial((p / "params.txtpb").string());
     return trial.ok() ? trial->env() : proto::EnvConfig();
   }
   return proto::EnvConfig();

@@ -56,7 +56,7 @@ copo::Status RunKeygen(const std::string& dir, const std::vector<std::string>& c
 
 copo::Status RunReplay(const std::string& stream, const std::string& trial_path,
                        const std::string& compare) {
-  auto trial = copo::config::ReadTrialFile(trial_path);
+  auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return trial.status();
   // The live learner's BLAS threading (learner_main.cc), or the sums come out otherwise.
   copo::nn::SetBlasThreads(1);

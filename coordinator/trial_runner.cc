@@ -209,7 +209,7 @@ Status RunTrial(const TrainOptions& opt) {
   // On --resume the trial is the folder's: the command line may only add to the budget.
   StatusOr<proto::TrialConfig> resolved = Status::NotFound("");
   if (opt.resume && fs::exists(out / "params.txtpb")) {
-    auto stored = config::ReadTrialFile((out / "params.txtpb").string());
+    auto stored = config::ReadStoredTrial((out / "params.txtpb").string());
     if (!stored.ok()) return stored.status();
     resolved = ResolveResume(opt, stored.value());
   } else {

@@ -1,10 +1,10 @@
 # Issue 12 part 4: IPO against CoPO on the Intersection at the paper's budget (1M env steps
 # per trial, 3 seeds), in the MetaDrive-faithful world, once per settings profile
 # (docs/spec.md 2.5). `reference` trains with the CoPO repository's scripts' settings
-# (profiles/reference.txtpb: d_n 40 m, the minibatch-mean LCF estimator, KL coefficient 0.2,
+# (profiles/reference.txtpb, copo's defaults: d_n 40 m, the minibatch-mean LCF estimator, KL coefficient 0.2,
 # r_N over MetaDrive's agents after the step), the setup behind its MetaDrive 0.2.5 benchmark
-# (CoPO 79.47 %, IPO 71.91 %); `paper` with the paper's text (profiles/paper.txtpb, copo's
-# defaults; paper Table 1: CoPO 78.97 %, IPO 60.47 %). `pgdrive2021` trains with the
+# (CoPO 79.47 %, IPO 71.91 %); `paper` with the paper's text (profiles/paper.txtpb;
+# paper Table 1: CoPO 78.97 %, IPO 60.47 %). `pgdrive2021` trains with the
 # reference settings in the world the paper's numbers and the authors' published populations
 # come from (pgdrive's multi-agent envs of mid 2021: its smaller vehicle, ego-state encoding,
 # per-agent toll counter and rules, among them a speed reward of 0.5 instead of 0.1;
@@ -12,7 +12,10 @@
 # rewards, slots, on-lane test and lines). `reference_lcf_per_sample` and `reference_radius10`
 # train CoPO alone with the reference settings and one of the paper's changed: its per-sample
 # LCF estimator, or its 10 m neighbourhood (the paper's CoPO learns an LCF of 70 - 90 degrees,
-# the reference one about 30: which change does it?). Each profile is 6 trials of 25 - 50 min each on this 2-core
+# the reference one about 30: which change does it?). `reference_sigma_scaled` trains CoPO with
+# the reference settings but the paper's scaling of the LCF noise in the meta update
+# (algorithm.lcf_sigma_scaled: psi = (mu + sigma eps) pi/2, where the scripts' grad.py forms
+# mu pi/2 + sigma eps; docs/spec.md 2.3). Each profile is 6 trials of 25 - 50 min each on this 2-core
 # machine, one at a time; `copo experiment` resumes across sessions.
 title: "Intersection, 1M env steps: IPO and CoPO"
 episodes: 20
@@ -89,3 +92,14 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/intersection-1m-reference-radius10
+  reference_sigma_scaled:
+    settings: reference
+    set:
+      algorithm.lcf_sigma_scaled: true
+    algorithms: [copo]
+    scenarios: [intersection]
+    seeds: [0, 1, 2]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/intersection-1m-reference-sigma-scaled

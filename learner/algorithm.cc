@@ -412,7 +412,8 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   // docs/spec.md 2.3 / paper Eq. 8-11: J_LCF = mean_i c_i A_Phi(i), with
   //   g   = grad_theta_new of the clipped surrogate on the standardised A_G,
   //   c_i = g . grad_theta_old log pi_old(a_i | s_i),
-  //   A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,  psi_i = (mu + sigma eps_i) pi/2.
+  //   A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,  psi_i = mu pi/2 + sigma eps_i
+  //   (sigma eps_i pi/2 with algorithm.lcf_sigma_scaled).
   const int n = batch.size();
   std::vector<float> a_global = adv_g;
   Standardize(&a_global);
@@ -435,6 +436,7 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
   const nn::ConstMapF actions(batch.actions.data(), act_dim_, n);
   const float eps = config_.clip_epsilon();
   const int mb = std::min(config_.lcf_minibatch_size(), n);
+  const LcfForm lcf_form{config_.lcf_per_sample(), config_.lcf_sigma_scaled()};
   MetaGradient meta(policy_, old_policy, policy_in, actions, batch.behaviour_logp, a_global, eps,
                     mb, pair);
   std::vector<int> order(n);
@@ -457,8 +459,8 @@ void Algorithm::MetaUpdate(const TrainBatch& batch, const MatrixF& policy_in,
         ai_mb[j] = adv_i[idx[j]];
         an_mb[j] = adv_n[idx[j]];
       }
-      const LcfObjective lo = LcfObjectiveAndGrad(c_mb, ai_mb, an_mb, noise, m, s, lcf_.p, lcf_.q,
-                                                  config_.lcf_per_sample());
+      const LcfObjective lo =
+          LcfObjectiveAndGrad(c_mb, ai_mb, an_mb, noise, m, s, lcf_.p, lcf_.q, lcf_form);
       const double objective = lo.objective;
       // Ascent: Adam descends the negated objective.
       const float lcf_grad[2] = {static_cast<float>(-lo.d_p), static_cast<float>(-lo.d_q)};

@@ -277,7 +277,14 @@ StatusOr<proto::Checkpoint> ReadCheckpoint(const std::string& path) {
   if (fs::is_directory(p / "checkpoints", ec)) return ReadLatestCheckpoint(p.string());
   if (fs::is_directory(p, ec) && fs::exists(p / "latest", ec))
     return ReadLatestCheckpoint(p.parent_path().string());
-  if (!fs::is_regular_file(p, ec)) return Status::NotFound("no checkpoint at " + path);
+  if (!fs::is_regular_file(p, ec)) {
+    if (p.filename() == "best" && fs::is_directory(p.parent_path(), ec))
+      return Status::NotFound("no checkpoint at " + path +
+                              ": no checkpoint of this trial has a smoothed training success "
+                              "(success_rate_smoothed) yet, since no environment episode had "
+                              "finished when it was saved");
+    return Status::NotFound("no checkpoint at " + path);
+  }
   // checkpoints/latest and checkpoints/best hold the name of the file they stand for.
   const std::string leaf = p.filename().string();
   if (leaf == "latest" || leaf == "best") {

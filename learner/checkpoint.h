@@ -44,7 +44,7 @@ StatusOr<proto::Checkpoint> ReadLatestCheckpoint(const std::string& out_dir);
 // A checkpoint file, checkpoints/latest or checkpoints/best, a checkpoints/ folder or a
 // results folder (then its latest).
 StatusOr<proto::Checkpoint> ReadCheckpoint(const std::string& path);
-// checkpoints/best := the checkpoint of `iteration` (the best by training success so far;
+// checkpoints/best := the checkpoint of `iteration` (the best by success_rate_smoothed so far;
 // PruneCheckpoints keeps it).
 Status MarkBestCheckpoint(const std::string& out_dir, int64_t iteration);
 

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "copo-learner: error: %s (see --help)\n", e.what());
     return copo::ExitCode(copo::Status::Invalid(""));
   }
-  auto trial = copo::config::ReadTrialFile(trial_path);
+  auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return Fail(trial.status());
   // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.

@@ -59,21 +59,26 @@ ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
 
 LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float> adv_i,
                                  std::span<const float> adv_n, std::span<const double> noise,
-                                 double m, double s, double p, double q, bool per_sample) {
+                                 double m, double s, double p, double q, LcfForm form) {
   const int n = static_cast<int>(c.size());
+  const bool per_sample = form.per_sample;
   const double mu = std::tanh(p), sigma = std::exp(q);
+  // dpsi / dsigma = noise x this (grad.py:67-69 draws the angle with the std as radians).
+  const double sigma_scale = form.sigma_scaled ? M_PI / 2 : 1.0;
   LcfObjective out;
   double c_mean = 0, a_mean = 0, d_mu = 0, d_sigma = 0, d_mean = 0, cd_mean = 0;
   for (int j = 0; j < n; ++j) c_mean += c[j] / n;
   for (int j = 0; j < n; ++j) {
-    const double psi = (mu + sigma * noise[j]) * M_PI / 2;
+    // The scaled form keeps its original arithmetic, so that older trials resume bit-exactly.
+    const double psi =
+        form.sigma_scaled ? (mu + sigma * noise[j]) * M_PI / 2 : mu * M_PI / 2 + sigma * noise[j];
     const double a_phi = (std::cos(psi) * adv_i[j] + std::sin(psi) * adv_n[j] - m) / s;
     const double d_psi = (-std::sin(psi) * adv_i[j] + std::cos(psi) * adv_n[j]) / s;
     const double weight = per_sample ? c[j] : c_mean;
     if (per_sample) out.objective += c[j] * a_phi / n;
     a_mean += a_phi / n;
     d_mu += weight * d_psi * (M_PI / 2) / n;
-    d_sigma += weight * d_psi * (M_PI / 2) * noise[j] / n;
+    d_sigma += weight * d_psi * sigma_scale * noise[j] / n;
     const double d = d_psi * (M_PI / 2);  // d_j = dA_Phi(j) / dmu
     d_mean += d / n;
     cd_mean += c[j] * d / n;

@@ -37,11 +37,17 @@ struct LcfObjective {
   // d_j = dA_Phi(j) / dmu. They say which of the two moves the LCF.
   double d_mu_means = 0, d_mu_covariance = 0;
 };
+// Which of the LCF update's forms (docs/spec.md 2.3; algorithm.lcf_per_sample and
+// algorithm.lcf_sigma_scaled).
+struct LcfForm {
+  bool per_sample = false;    // J = mean_i c_i A_Phi(i); false: mean(c) * mean(A_Phi)
+  bool sigma_scaled = false;  // psi = (mu + sigma eps) pi/2; false: mu pi/2 + sigma eps
+};
 // docs/spec.md 2.3: J = mean_i c_i A_Phi(i), A_Phi(i) = (cos psi_i A_I + sin psi_i A_N - m) / s,
-// psi_i = (mu + sigma noise_i) pi / 2; per_sample false: mean(c) * mean(A_Phi) (the
-// reference code's estimator).
+// psi_i = mu pi/2 + sigma noise_i (pi/2 when form.sigma_scaled); form.per_sample false:
+// mean(c) * mean(A_Phi) (the reference code's estimator).
 LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float> adv_i,
                                  std::span<const float> adv_n, std::span<const double> noise,
-                                 double m, double s, double p, double q, bool per_sample);
+                                 double m, double s, double p, double q, LcfForm form);
 
 }  // namespace copo::learner

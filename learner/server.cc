@@ -20,6 +20,7 @@
 #include <thread>
 #include <unordered_set>
 
+#include "common/config/trial_file.h"
 #include "common/hash.h"
 #include "common/tfevents.h"
 #include "common/transport/stream_file.h"
@@ -205,14 +206,16 @@ std::string JsonRow(const proto::IterationMetrics& row, const std::string& confi
 }
 
 // What trial_id hashes: the settings that shape the results, not where or by how many
-// processes it runs, nor the budget (a resume may extend it).
+// processes it runs, nor the budget (a resume may extend it); a field at its stored_default
+// hashes as the trials written before it existed.
 std::string TrialId(const proto::TrialConfig& trial) {
   proto::TrialConfig t = trial;
   for (const char* name :
        {"out_dir", "total_env_steps", "workers", "learner_address", "learner_port", "keys_dir",
-        "allow_any_client", "max_message_bytes", "keep_checkpoints"})
+        "allow_any_client", "max_message_bytes", "keep_checkpoints", "smoothing_episodes"})
     if (const auto* f = t.GetDescriptor()->FindFieldByName(name))
       t.GetReflection()->ClearField(&t, f);
+  config::ClearStoredDefaults(&t);
   std::string bytes;
   {
     google::protobuf::io::StringOutputStream s(&bytes);
@@ -290,6 +293,20 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
   return Status::Ok();
 }
 
+// The mean per-episode success rate of the last `window` episodes; an episode without agents
+// has no rate and is left out, as RLlib drops NaN custom metrics. NaN when none has one.
+double SmoothedSuccess(const std::deque<proto::EpisodeMetrics>& episodes, size_t window) {
+  double sum = 0;
+  int rated = 0;
+  const size_t first = episodes.size() - std::min(window, episodes.size());
+  for (size_t i = first; i < episodes.size(); ++i) {
+    if (episodes[i].agents() <= 0) continue;
+    sum += static_cast<double>(episodes[i].successes()) / episodes[i].agents();
+    ++rated;
+  }
+  return rated ? sum / rated : std::numeric_limits<double>::quiet_NaN();
+}
+
 // Iterations behind success_rate: about the span of the 20-episode window when episodes
 // run their full 1000 steps over 2 streams of 512 steps a batch.
 constexpr size_t kSuccessWindowIterations = 10;
@@ -340,8 +357,9 @@ struct LearnerServer::Impl {
   int64_t iteration = 0, env_steps = 0, version = 0;
   uint64_t generation = 0;
   int64_t stale = 0, refused = 0, dropped = 0, rollbacks = 0;
-  double time_offset = 0;                                          // training time before a resume
-  double last_success = std::numeric_limits<double>::quiet_NaN();  // of the last row
+  double time_offset = 0;  // training time before a resume
+  // success_rate_smoothed of the last row: what picks checkpoints/best.
+  double last_success = std::numeric_limits<double>::quiet_NaN();
   std::deque<proto::EpisodeMetrics> episodes;
   std::deque<proto::EpisodeMetrics> agent_endings;  // per iteration, the success window
   int64_t episodes_total = 0;
@@ -376,12 +394,15 @@ struct LearnerServer::Impl {
     for (const auto& e : episodes) *ckpt.add_recent_episodes() = e;
     for (const auto& e : agent_endings) *ckpt.add_recent_agent_endings() = e;
     ckpt.set_episodes_total(episodes_total);
-    // The best checkpoint by training success stays, whatever keep_checkpoints prunes.
-    const bool best = std::isfinite(last_success) && (!window.has_best_success_rate() ||
-                                                      last_success >= window.best_success_rate());
-    ckpt.set_best_success_rate(best ? last_success : window.best_success_rate());
-    ckpt.set_best_iteration(best ? iteration : window.best_iteration());
-    if (!std::isfinite(ckpt.best_success_rate())) ckpt.clear_best_success_rate();
+    // The best checkpoint by success_rate_smoothed (measure M3's) stays, whatever
+    // keep_checkpoints prunes.
+    const bool best =
+        std::isfinite(last_success) &&
+        (!window.has_best_smoothed_success() || last_success >= window.best_smoothed_success());
+    if (best || window.has_best_smoothed_success()) {
+      ckpt.set_best_smoothed_success(best ? last_success : window.best_smoothed_success());
+      ckpt.set_best_smoothed_iteration(best ? iteration : window.best_smoothed_iteration());
+    }
     // The record holds everything up to a checkpoint before the checkpoint exists.
     if (recorder)
       if (Status s = recorder->Sync(); !s.ok()) return s;
@@ -645,11 +666,17 @@ Status LearnerServer::Run() {
     m.env_steps += a.env_steps;
     ++m.iteration;
     ++m.version;
-    for (auto& e : a.episodes) {
-      m.episodes.push_back(std::move(e));
-      while (static_cast<int>(m.episodes.size()) > m.trial.metrics_episodes())
-        m.episodes.pop_front();
-    }
+    const size_t finished = a.episodes.size();
+    for (auto& e : a.episodes) m.episodes.push_back(std::move(e));
+    // docs/spec.md 3.2: RLlib 1.2's CollectMetrics(min_history=metrics_smoothing_episodes)
+    // summarises this iteration's episodes, topped up with the latest earlier ones.
+    const double smoothed = SmoothedSuccess(
+        m.episodes, std::max<size_t>(finished, std::max(0, m.trial.smoothing_episodes())));
+    const size_t kept = std::max(m.trial.metrics_episodes(), m.trial.smoothing_episodes());
+    while (m.episodes.size() > kept) m.episodes.pop_front();
+    // The metrics columns below are over the last metrics_episodes of them.
+    const auto recent =
+        m.episodes.end() - std::min<ptrdiff_t>(m.episodes.size(), m.trial.metrics_episodes());
 
     proto::IterationMetrics row;
     row.set_iteration(m.iteration);
@@ -670,16 +697,18 @@ Status LearnerServer::Run() {
       row.set_success_rate(static_cast<double>(succeeded) / ended);
       row.set_success(row.success_rate());
     }
-    if (!m.episodes.empty()) {
+    if (std::isfinite(smoothed)) row.set_success_rate_smoothed(smoothed);
+    if (recent != m.episodes.end()) {
       double eff = 0, safety = 0, reward = 0, length = 0;
-      for (const auto& e : m.episodes) {
+      for (auto it = recent; it != m.episodes.end(); ++it) {
+        const proto::EpisodeMetrics& e = *it;
         const int fails = e.crash_vehicle() + e.crash_object() + e.out_of_road();
         eff += e.steps() ? double(e.successes() - fails) / e.steps() : 0.0;  // docs/spec.md 3
         safety += fails;
         reward += e.agents() ? e.reward_sum() / e.agents() : 0.0;
         length += e.steps();
       }
-      const double k = static_cast<double>(m.episodes.size());
+      const double k = static_cast<double>(m.episodes.end() - recent);
       row.set_efficiency(eff / k);
       row.set_safety(safety / k);
       row.set_episode_reward(reward / k);
@@ -687,7 +716,7 @@ Status LearnerServer::Run() {
       row.set_episode_reward_mean(row.episode_reward());
       row.set_episode_len_mean(row.episode_length());
     }
-    row.set_episodes(static_cast<int>(m.episodes.size()));
+    row.set_episodes(static_cast<int>(m.episodes.end() - recent));
     row.set_lcf_mu_deg(m.algo->lcf().mu_degrees());
     row.set_lcf_sigma_deg(m.algo->lcf().sigma_degrees());
     if (stats.ok()) {
@@ -721,7 +750,8 @@ Status LearnerServer::Run() {
     row.set_done(m.env_steps >= m.trial.total_env_steps());
     row.set_trial_id(m.trial_id);
     row.set_experiment_id(m.experiment_id);
-    if (row.has_success_rate()) m.last_success = row.success_rate();
+    m.last_success = row.has_success_rate_smoothed() ? row.success_rate_smoothed()
+                                                     : std::numeric_limits<double>::quiet_NaN();
     m.progress << CsvRow(row) << '\n' << std::flush;
     m.results << JsonRow(row, m.config_json) << '\n' << std::flush;
     if (!m.progress || !m.results)

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "copo-worker: error: %s (see --help)\n", e.what());
     return copo::ExitCode(copo::Status::Invalid(""));
   }
-  auto trial = copo::config::ReadTrialFile(trial_path);
+  auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return Fail(trial.status());
   if (!endpoints_path.empty()) {
     std::ifstream f(endpoints_path);

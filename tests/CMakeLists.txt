@@ -46,11 +46,14 @@ target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURR
 target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
 
-# Whole-update goldens under a pinned OpenBLAS kernel (Prescott runs on any x86-64).
+# Whole-update goldens, once per pinned OpenBLAS kernel (Prescott runs on any x86-64,
+# Haswell needs AVX2 and skips without it).
 add_executable(update_golden_test learner/update_golden_test.cc)
 target_link_libraries(update_golden_test PRIVATE copo_learner GTest::gtest_main)
-gtest_discover_tests(update_golden_test DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott")
+foreach(kernel Prescott Haswell)
+  gtest_discover_tests(update_golden_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "${kernel}."
+    PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=${kernel}")
+endforeach()
 
 add_executable(checkpoint_test learner/checkpoint_test.cc)
 target_link_libraries(checkpoint_test PRIVATE copo_learner copo_transport GTest::gtest_main)

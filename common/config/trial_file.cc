@@ -4,9 +4,11 @@
 #include <google/protobuf/text_format.h>
 
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "common/transport/keys.h"
+#include "proto/options.pb.h"
 
 namespace copo::config {
 namespace {
@@ -39,6 +41,66 @@ StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& path) {
   parser.RecordErrorsTo(&errors);
   if (!parser.ParseFromString(text.str(), &trial))
     return Status::Invalid(errors.error().empty() ? "cannot parse " + path : errors.error());
+  return trial;
+}
+
+namespace {
+
+void FillStoredDefaults(google::protobuf::Message* m, const std::string& prefix,
+                        std::vector<std::string>* filled) {
+  namespace pb = google::protobuf;
+  const pb::Descriptor* d = m->GetDescriptor();
+  const pb::Reflection* r = m->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->is_repeated()) continue;
+    const std::string path = prefix + f->name();
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (r->HasField(*m, f)) FillStoredDefaults(r->MutableMessage(m, f), path + ".", filled);
+      continue;
+    }
+    if (r->HasField(*m, f) || !f->options().HasExtension(proto::stored_default)) continue;
+    const std::string& value = f->options().GetExtension(proto::stored_default);
+    if (!pb::TextFormat::ParseFieldValueFromString(value, f, m))
+      continue;  // a schema error: proto/options_test checks every stored_default parses
+    filled->push_back(path);
+  }
+}
+
+}  // namespace
+
+void ClearStoredDefaults(google::protobuf::Message* m) {
+  namespace pb = google::protobuf;
+  const pb::Descriptor* d = m->GetDescriptor();
+  const pb::Reflection* r = m->GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->is_repeated() || !r->HasField(*m, f)) continue;
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      ClearStoredDefaults(r->MutableMessage(m, f));
+      continue;
+    }
+    if (!f->options().HasExtension(proto::stored_default)) continue;
+    std::unique_ptr<pb::Message> stored(m->New());
+    if (!pb::TextFormat::ParseFieldValueFromString(f->options().GetExtension(proto::stored_default),
+                                                   f, stored.get()))
+      continue;
+    std::string now, then;
+    pb::TextFormat::PrintFieldValueToString(*m, f, -1, &now);
+    pb::TextFormat::PrintFieldValueToString(*stored, f, -1, &then);
+    if (now == then) r->ClearField(m, f);
+  }
+}
+
+std::vector<std::string> FillStoredDefaults(google::protobuf::Message* m) {
+  std::vector<std::string> filled;
+  FillStoredDefaults(m, "", &filled);
+  return filled;
+}
+
+StatusOr<proto::TrialConfig> ReadStoredTrial(const std::string& path) {
+  auto trial = ReadTrialFile(path);
+  if (trial.ok()) FillStoredDefaults(&trial.value());
   return trial;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/status.h"
 #include "common/transport/channel.h"
@@ -11,6 +12,16 @@
 namespace copo::config {
 
 StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& path);
+
+// A trial that was stored (a results folder's params.txtpb): as ReadTrialFile, and a field
+// the file lacks because it was written before the field existed takes the value the trial
+// ran with (the field's stored_default option, proto/options.proto), not today's default.
+StatusOr<proto::TrialConfig> ReadStoredTrial(const std::string& path);
+// The same on a message already read; returns the paths of the fields it filled.
+std::vector<std::string> FillStoredDefaults(google::protobuf::Message* m);
+// The inverse: clears every field that holds its stored_default, so that a trial hashes
+// (learner/server.h TrialId) the same before and after such a field was added.
+void ClearStoredDefaults(google::protobuf::Message* m);
 Status WriteTrialFile(const std::string& path, const proto::TrialConfig& trial);
 
 // CURVE settings from a keys directory (common/transport/keys.h layout): the learner is

@@ -27,7 +27,7 @@ profiles:
     steps: 512
     workers: 1
     batch_steps: 256
-    episode_steps: 200
+    episode_steps: 100
     checkpoint_every: 1
     learner_threads: 1
     out: results

@@ -64,7 +64,7 @@ grep -q "tests of every population, 20 episodes each: default, checkpoint=best$"
   && ok "intersection_1m tests the final and the best checkpoint" || bad "intersection_1m tests"
 # The one-change profiles change exactly the setting they name, on top of the reference's.
 "$copo" experiment intersection_1m --dry-run --profile reference_lcf_per_sample > "$work/ps.log" 2>&1
-grep -q "settings reference: .*algorithm.lcf_per_sample=false" "$work/ps.log" \
+grep -q "settings reference: the defaults" "$work/ps.log" \
   && grep -q "set in every trial: algorithm.lcf_per_sample=true$" "$work/ps.log" \
   && ok "reference_lcf_per_sample: the reference settings with the per-sample estimator" \
   || bad "reference_lcf_per_sample: $(cat "$work/ps.log")"

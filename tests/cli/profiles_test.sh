@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Settings profiles (docs/spec.md 2.5) from the command line: `copo train --settings NAME`
 # from any working folder, --set over the profile, unknown names refused in one line with
-# exit 2, a sweep's `settings:` key, and experiments/intersection_1m.yaml's dry run listing
-# its 6 trials with the reference settings.
+# exit 2, a sweep's `settings:` key, a plain train with the reference settings (the
+# defaults), and experiments/intersection_1m.yaml's dry run listing its 6 trials.
 set -u
 copo="$(realpath "$1")"
 . "$(dirname "$0")/lib.sh"
@@ -26,7 +26,13 @@ cd "$work"
   && ok "ablation (c) trains with the reference reward" || bad "ipo_neighbour: $(tail -2 "$work/n.log")"
 "$copo" train "${tiny[@]}" --algo copo --settings paper --out "$work/p" > "$work/p.log" 2>&1 \
   && [ "$(param "$work/p" kl_coeff_initial)" = 1 ] && [ "$(param "$work/p" neighbour_radius_m)" = 10 ] \
-  && ok "--settings paper is the defaults" || bad "paper: $(tail -2 "$work/p.log")"
+  && [ "$(param "$work/p" lcf_sigma_scaled)" = true ] \
+  && ok "--settings paper reaches the trial" || bad "paper: $(tail -2 "$work/p.log")"
+# No profile: the reference settings are the defaults.
+"$copo" train "${tiny[@]}" --algo copo --out "$work/d" > "$work/d.log" 2>&1 \
+  && [ "$(param "$work/d" kl_coeff_initial)" = 0.2 ] && [ "$(param "$work/d" neighbour_radius_m)" = 40 ] \
+  && [ "$(param "$work/d" lcf_per_sample)" = false ] && [ "$(param "$work/d" lcf_sigma_scaled)" = false ] \
+  && ok "a plain copo train trains with the reference settings" || bad "defaults: $(tail -2 "$work/d.log")"
 
 out=$("$copo" train "${tiny[@]}" --settings referenc --out "$work/never" 2>&1); rc=$?
 [ $rc -eq 2 ] && [ "$(echo "$out" | grep -c .)" -eq 1 ] \
@@ -51,14 +57,13 @@ out=$("$copo" experiment intersection_1m --profile reference --dry-run 2>&1); rc
 n=$(echo "$out" | grep -c " steps, 2 workers -> .*intersection-1m-reference/.*(settings reference)$")
 [ $rc -eq 0 ] && [ "$n" -eq 6 ] && ok "intersection_1m reference: 6 trials with the reference settings" \
   || bad "intersection_1m: rc=$rc n=$n $out"
-echo "$out" | grep -q "settings reference: .*env.neighbour_radius_m=40.*env.neighbours_after_step=true" \
-  && echo "$out" | grep "settings reference:" | grep -q "algorithm.kl_coeff_initial=0.2" \
-  && ok "the dry run shows what the reference profile changes" || bad "differences: $out"
+echo "$out" | grep -q "settings reference: the defaults" \
+  && ok "the dry run says the reference profile is the defaults" || bad "differences: $out"
 for a in ipo copo; do for s in 0 1 2; do
   echo "$out" | grep -q "intersection/$a/$s .* 1000000 steps" || bad "missing intersection/$a/$s"
 done; done
 out=$("$copo" experiment intersection_1m --profile paper --dry-run 2>&1)
-echo "$out" | grep -q "settings paper: the defaults" \
+echo "$out" | grep -q "settings paper: env.neighbour_radius_m=10, env.neighbours_after_step=false, algorithm.kl_coeff_initial=1, algorithm.lcf_per_sample=true, algorithm.lcf_sigma_scaled=true" \
   && [ "$(echo "$out" | grep -c "intersection-1m-paper/.*(settings paper)$")" -eq 6 ] \
-  && ok "intersection_1m paper: 6 trials, the defaults" || bad "paper dry run: $out"
+  && ok "intersection_1m paper: 6 trials, and what the paper profile changes" || bad "paper dry run: $out"
 summary

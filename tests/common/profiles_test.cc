@@ -1,6 +1,8 @@
 // Settings profiles (common/config/profiles.h, docs/spec.md 2.5): both files parse and resolve
-// to valid trials, "paper" is exactly the defaults, every "reference" value is the CoPO
-// scripts' number, the precedence profile < --config < flags < --set, unknown names refused.
+// to valid trials, "reference" is exactly the defaults and every one of its values is the CoPO
+// scripts' number, "paper" sets the same settings and differs only where the paper's text
+// does, the precedence profile < --config < flags < --set, unknown names refused; a stored
+// trial that predates a setting is read with the value it ran with.
 #include "common/config/profiles.h"
 
 #include <google/protobuf/util/message_differencer.h>
@@ -9,6 +11,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
 #include "coordinator/trial_runner.h"
 #include "tests/temp_dir.h"
@@ -44,16 +47,40 @@ TEST(Profiles, BothParseAndResolveToValidTrials) {
     }
 }
 
-TEST(Profiles, PaperIsExactlyTheDefaults) {
+TEST(Profiles, ReferenceIsExactlyTheDefaults) {
   testing::TempDir dir;
-  auto with = ResolveTrial(Options("paper", dir.str()));
+  auto with = ResolveTrial(Options("reference", dir.str()));
   auto without = ResolveTrial(Options("", dir.str()));
   ASSERT_TRUE(with.ok() && without.ok());
   EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(with.value(), without.value()))
       << with->DebugString();
-  auto differ = config::ProfileDifferences("paper");
+  auto differ = config::ProfileDifferences("reference");
   ASSERT_TRUE(differ.ok());
   EXPECT_TRUE(differ->empty()) << differ->front();
+}
+
+// The paper's text (section 4 and the appendix) where the scripts differ from it.
+TEST(Profiles, PaperSetsWhatReferenceSetsAndDiffersWhereThePaperDoes) {
+  proto::TrialConfig paper, reference;
+  ASSERT_TRUE(config::MergeProfile("paper", &paper).ok());
+  ASSERT_TRUE(config::MergeProfile("reference", &reference).ok());
+  // The same fields set, so that neither profile moves when a default does.
+  std::vector<const google::protobuf::FieldDescriptor*> set_p, set_r;
+  for (const google::protobuf::Message* m : {&paper.algorithm(), &reference.algorithm()}) {
+    auto* out = m == &paper.algorithm() ? &set_p : &set_r;
+    m->GetReflection()->ListFields(*m, out);
+  }
+  EXPECT_EQ(set_p, set_r);
+  auto differ = config::ProfileDifferences("paper");
+  ASSERT_TRUE(differ.ok());
+  std::vector<std::string> got = differ.value();
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, (std::vector<std::string>{
+                     "algorithm.kl_coeff_initial=1", "algorithm.lcf_per_sample=true",
+                     "algorithm.lcf_sigma_scaled=true", "algorithm.neighbour_ablation_radius_m=0",
+                     "algorithm.neighbour_ablation_reference=false", "env.neighbour_radius_m=10",
+                     "env.neighbours_after_step=false"}))
+      << "sorted";
 }
 
 // The CoPO repository at 86975e9 (copo_code/copo/) and RLlib's PPO defaults.
@@ -88,6 +115,7 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_FLOAT_EQ(a.lcf_mu_initial(), 0.0f);      // algo_copo/copo.py:216
   EXPECT_FLOAT_EQ(a.lcf_sigma_initial(), 0.1f);   // train_all_copo_dist.py:45
   EXPECT_FALSE(a.lcf_per_sample());               // algo_copo/grad.py:86, 114
+  EXPECT_FALSE(a.lcf_sigma_scaled());             // algo_copo/grad.py:67-69
   EXPECT_EQ(a.mfpo_critic(), proto::AlgorithmConfig::MEAN_FIELD_ACTIONS);  // ccppo_mf.py:36-37
   EXPECT_EQ(a.mfpo_radius_m(), 10.0);                // train_all_ccppo_mf.py:38
   EXPECT_TRUE(a.neighbour_ablation_reference());     // maximize_local_reward.py:43-45
@@ -97,17 +125,6 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_FALSE(a.has_name());
   EXPECT_FALSE(a.has_seed());
   EXPECT_FALSE(t.has_total_env_steps());
-  // Exactly these differ from the defaults.
-  auto differ = config::ProfileDifferences("reference");
-  ASSERT_TRUE(differ.ok());
-  std::vector<std::string> got = differ.value();
-  std::sort(got.begin(), got.end());
-  EXPECT_EQ(got, (std::vector<std::string>{
-                     "algorithm.kl_coeff_initial=0.2", "algorithm.lcf_per_sample=false",
-                     "algorithm.neighbour_ablation_radius_m=10",
-                     "algorithm.neighbour_ablation_reference=true", "env.neighbour_radius_m=40",
-                     "env.neighbours_after_step=true"}))
-      << "sorted";
 }
 
 TEST(Profiles, PrecedenceProfileThenConfigThenSet) {
@@ -117,8 +134,8 @@ TEST(Profiles, PrecedenceProfileThenConfigThenSet) {
     EXPECT_TRUE(t.ok()) << t.status().message();
     return t.ok() ? t->env().neighbour_radius_m() : -1.0;
   };
-  TrainOptions o = Options("reference", dir.str());
-  EXPECT_EQ(radius(o), 40.0);
+  TrainOptions o = Options("paper", dir.str());
+  EXPECT_EQ(radius(o), 10.0);
   const std::string file = (dir.path() / "c.txtpb").string();
   std::ofstream(file) << "env { neighbour_radius_m: 30 }\n";
   o.config = file;
@@ -130,8 +147,36 @@ TEST(Profiles, PrecedenceProfileThenConfigThenSet) {
   // What the profile sets and the rest does not stays the profile's.
   auto t = ResolveTrial(o);
   ASSERT_TRUE(t.ok());
-  EXPECT_FLOAT_EQ(t->algorithm().kl_coeff_initial(), 0.2f);
-  EXPECT_FALSE(t->algorithm().lcf_per_sample());
+  EXPECT_FLOAT_EQ(t->algorithm().kl_coeff_initial(), 1.0f);
+  EXPECT_TRUE(t->algorithm().lcf_per_sample());
+  EXPECT_TRUE(t->algorithm().lcf_sigma_scaled());
+}
+
+// A params.txtpb written before algorithm.lcf_sigma_scaled existed ran with the scaled form:
+// read as a stored trial it keeps it (and hashes as before); read as a new config it takes
+// today's default.
+TEST(Profiles, AStoredTrialThatPredatesASettingKeepsTheValueItRanWith) {
+  testing::TempDir dir;
+  auto trial = ResolveTrial(Options("", dir.str()));
+  ASSERT_TRUE(trial.ok());
+  trial->mutable_algorithm()->clear_lcf_sigma_scaled();
+  const std::string file = (dir.path() / "params.txtpb").string();
+  ASSERT_TRUE(config::WriteTrialFile(file, trial.value()).ok());
+  auto stored = config::ReadStoredTrial(file);
+  ASSERT_TRUE(stored.ok());
+  EXPECT_TRUE(stored->algorithm().has_lcf_sigma_scaled());
+  EXPECT_TRUE(stored->algorithm().lcf_sigma_scaled());
+  auto fresh = config::ReadTrialFile(file);
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_FALSE(fresh->algorithm().lcf_sigma_scaled());
+  // Filled, then cleared again for hashing: the message of before.
+  proto::TrialConfig cleared = stored.value();
+  config::ClearStoredDefaults(&cleared);
+  EXPECT_FALSE(cleared.algorithm().has_lcf_sigma_scaled());
+  // A value other than the stored default is kept.
+  cleared.mutable_algorithm()->set_lcf_sigma_scaled(false);
+  config::ClearStoredDefaults(&cleared);
+  EXPECT_TRUE(cleared.algorithm().has_lcf_sigma_scaled());
 }
 
 TEST(Profiles, UnknownNameIsOneLineListingTheValidOnes) {

@@ -195,8 +195,20 @@ TEST(Losses, LcfObjectiveValuesByHand) {
   const std::vector<float> c = {1, 2}, ai = {1, -1}, an = {2, 1};
   const std::vector<double> noise = {0, 1};
   const double p = std::atanh(0.4), q = std::log(0.2);
-  EXPECT_NEAR(LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, true).objective, 0.231763, 1e-5);
-  EXPECT_NEAR(LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, false).objective, 0.452182, 1e-5);
+  EXPECT_NEAR(LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, {true, true}).objective, 0.231763,
+              1e-5);
+  EXPECT_NEAR(LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, {false, true}).objective,
+              0.452182, 1e-5);
+  // The scripts' angle (grad.py:67-69), sigma as radians: psi_2 = 0.2 pi + 0.2 = 0.828319,
+  //   A_Phi(2) = (cos(0.828319) (-1) + sin(0.828319) 1 - 0.5) / 2 = -0.219660;
+  // per sample (0.742294 - 2 x 0.219660) / 2 = 0.151487; mean(c) mean(A): 0.391975.
+  // dJ/dsigma per sample: c_2 noise_2 dA_Phi(2)/dpsi / 2 = (sin psi_2 + cos psi_2) / 2
+  //   = 0.706456, dJ/dq = sigma x that = 0.141291 (pi/2 times more were sigma scaled).
+  const LcfObjective scripts = LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, {true, false});
+  EXPECT_NEAR(scripts.objective, 0.151487, 1e-5);
+  EXPECT_NEAR(scripts.d_q, 0.141291, 1e-5);
+  EXPECT_NEAR(LcfObjectiveAndGrad(c, ai, an, noise, 0.5, 2, p, q, {false, false}).objective,
+              0.391975, 1e-5);
 }
 
 TEST(Losses, LcfObjectiveMatchesFiniteDifferencesInPAndQ) {
@@ -210,22 +222,23 @@ TEST(Losses, LcfObjectiveMatchesFiniteDifferencesInPAndQ) {
     an[j] = static_cast<float>(rng.Normal() + 0.5 * c[j]);
     noise[j] = rng.Normal();
   }
-  for (bool per_sample : {true, false}) {
-    const double p = 0.2, q = std::log(0.3), m = 0.1, s = 1.3;
-    const LcfObjective lo = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, per_sample);
-    const double h = 1e-5;
-    const double fd_p =
-        (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p + h, q, per_sample).objective -
-         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p - h, q, per_sample).objective) /
-        (2 * h);
-    const double fd_q =
-        (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q + h, per_sample).objective -
-         LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q - h, per_sample).objective) /
-        (2 * h);
-    EXPECT_NEAR(lo.d_p, fd_p, 1e-6 + 1e-4 * std::fabs(fd_p)) << per_sample;
-    EXPECT_NEAR(lo.d_q, fd_q, 1e-6 + 1e-4 * std::fabs(fd_q)) << per_sample;
-    EXPECT_NE(lo.d_p, 0.0);
-  }
+  for (bool per_sample : {true, false})
+    for (bool sigma_scaled : {true, false}) {
+      const LcfForm form{per_sample, sigma_scaled};
+      const double p = 0.2, q = std::log(0.3), m = 0.1, s = 1.3;
+      const LcfObjective lo = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, form);
+      const double h = 1e-5;
+      const double fd_p = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p + h, q, form).objective -
+                           LcfObjectiveAndGrad(c, ai, an, noise, m, s, p - h, q, form).objective) /
+                          (2 * h);
+      const double fd_q = (LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q + h, form).objective -
+                           LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q - h, form).objective) /
+                          (2 * h);
+      EXPECT_NEAR(lo.d_p, fd_p, 1e-6 + 1e-4 * std::fabs(fd_p)) << per_sample << sigma_scaled;
+      EXPECT_NEAR(lo.d_q, fd_q, 1e-6 + 1e-4 * std::fabs(fd_q)) << per_sample << sigma_scaled;
+      EXPECT_NE(lo.d_p, 0.0);
+      EXPECT_NE(lo.d_q, 0.0);
+    }
 }
 
 TEST(Losses, LcfEstimatorsDifferByTheCovarianceOfCAndTheAdvantageSlope) {
@@ -253,8 +266,8 @@ TEST(Losses, LcfEstimatorsDifferByTheCovarianceOfCAndTheAdvantageSlope) {
     cd_mean += c[j] * d / n;
   }
   const double cov = cd_mean - c_mean * d_mean;
-  const LcfObjective per_sample = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, true);
-  const LcfObjective means = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, false);
+  const LcfObjective per_sample = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, {true, true});
+  const LcfObjective means = LcfObjectiveAndGrad(c, ai, an, noise, m, s, p, q, {false, true});
   const double paper = per_sample.d_p, reference = means.d_p;
   EXPECT_NEAR(paper - reference, cov * (1 - mu * mu), 1e-6);
   EXPECT_NEAR(reference, c_mean * d_mean * (1 - mu * mu), 1e-6);
