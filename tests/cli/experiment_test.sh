@@ -71,7 +71,7 @@ grep -q "settings reference: .*algorithm.lcf_per_sample=false" "$work/ps.log" \
 grep -q "set in every trial: env.neighbour_radius_m=10$" \
   <("$copo" experiment intersection_1m --dry-run --profile reference_radius10 2>&1) \
   && ok "reference_radius10: the reference settings with a 10 m neighbourhood" || bad "reference_radius10"
-# Restricting the grid, as the README's run does.
+# Restricting the grid, as the runs of docs/results do.
 n=$("$copo" experiment table1 --dry-run --algorithms ipo,copo --scenarios intersection | grep -c " steps, ")
 [ "$n" -eq 6 ] && ok "--algorithms ipo,copo --scenarios intersection: 6 trials" || bad "restricted: $n"
 
