@@ -78,6 +78,8 @@ gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/links_test.py
+         ${CMAKE_SOURCE_DIR})
 add_test(NAME tools_seed_intervals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/seed_intervals_test.sh
          ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
 add_test(NAME cli_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh
