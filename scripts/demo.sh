@@ -31,11 +31,15 @@ out="${COPO_DEMO_OUT:-results}/quickstart-$(date +%Y%m%d-%H%M%S)"
 # The shipped population, tested on the same episode seeds and drawn on the episode of
 # trajectories.png (seed 1000000). Each agent draws its LCF from the population's learned
 # distribution, as the short run's test does (a copo export carries its mean and std).
-lcf_std=$(/usr/bin/python3 -c 'import sys, numpy; print(float(numpy.load(sys.argv[1])["copo/lcf_std"]))' \
-  "$trained")
-"$copo" eval --env intersection --policy-npz "$trained" --lcf-std "$lcf_std" \
+# An IPO population (COPO_DEMO_TRAINED) has no LCF.
+lcf=() algo=IPO
+std=$(/usr/bin/python3 -c 'import sys, numpy
+z = numpy.load(sys.argv[1])
+print(float(z["copo/lcf_std"]) if "copo/lcf_std" in z.files else "")' "$trained")
+[ -n "$std" ] && lcf=(--lcf-std "$std") algo=CoPO
+"$copo" eval --env intersection --policy-npz "$trained" "${lcf[@]}" \
   --episodes "$episodes" --csv "$out/eval_trained_1m.csv" | tail -2
-"$copo" render --env intersection --policy-npz "$trained" --lcf-std "$lcf_std" --seed 1000000 \
+"$copo" render --env intersection --policy-npz "$trained" "${lcf[@]}" --seed 1000000 \
   --out "$out/trained_1m.png"
 
 success() {  # "mean +- std %" of an eval CSV's success_rate column
@@ -46,8 +50,8 @@ echo
 echo "success over $episodes test episodes (mean +- std over episodes):"
 echo "  $(success "$out/eval.csv")  this run: CoPO after $steps env steps, a few minutes here" \
   "(trajectories.png)"
-echo "  $(success "$out/eval_trained_1m.csv")  shipped: CoPO after 1,000,000 env steps, about" \
-  "50 min on a 2-core machine ($trained; trained_1m.png)"
+echo "  $(success "$out/eval_trained_1m.csv")  shipped: $algo after 1,000,000 env steps, about" \
+  "$([ $algo = CoPO ] && echo 50 || echo 25) min on a 2-core machine ($trained; trained_1m.png)"
 echo "results in $out: params.txtpb, progress.csv, result.json, checkpoints/, logs/,"
 echo "  trajectories.png, learning_curves.png, lcf.png, radar.png, eval.csv,"
 echo "  trained_1m.png, eval_trained_1m.csv"
