@@ -53,5 +53,5 @@ echo "  $(success "$out/eval.csv")  this run: CoPO after $steps env steps, a few
 echo "  $(success "$out/eval_trained_1m.csv")  shipped: $algo after 1,000,000 env steps, about" \
   "$([ $algo = CoPO ] && echo 50 || echo 25) min on a 2-core machine ($trained; trained_1m.png)"
 echo "results in $out: params.txtpb, progress.csv, result.json, checkpoints/, logs/,"
-echo "  trajectories.png, learning_curves.png, lcf.png, radar.png, eval.csv,"
+echo "  trajectories.png, learning_curves.png, lcf.png, entropy.png, radar.png, eval.csv,"
 echo "  trained_1m.png, eval_trained_1m.csv"
