@@ -27,6 +27,7 @@
 #include "learner/batch_assembler.h"
 #include "learner/checkpoint.h"
 #include "learner/fragment_codec.h"
+#include "learner/training_success.h"
 
 namespace copo::learner {
 namespace {
@@ -293,20 +294,6 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
   return Status::Ok();
 }
 
-// The mean per-episode success rate of the last `window` episodes; an episode without agents
-// has no rate and is left out, as RLlib drops NaN custom metrics. NaN when none has one.
-double SmoothedSuccess(const std::deque<proto::EpisodeMetrics>& episodes, size_t window) {
-  double sum = 0;
-  int rated = 0;
-  const size_t first = episodes.size() - std::min(window, episodes.size());
-  for (size_t i = first; i < episodes.size(); ++i) {
-    if (episodes[i].agents() <= 0) continue;
-    sum += static_cast<double>(episodes[i].successes()) / episodes[i].agents();
-    ++rated;
-  }
-  return rated ? sum / rated : std::numeric_limits<double>::quiet_NaN();
-}
-
 // Iterations behind success_rate: about the span of the 20-episode window when episodes
 // run their full 1000 steps over 2 streams of 512 steps a batch.
 constexpr size_t kSuccessWindowIterations = 10;
@@ -396,13 +383,7 @@ struct LearnerServer::Impl {
     ckpt.set_episodes_total(episodes_total);
     // The best checkpoint by success_rate_smoothed (measure M3's) stays, whatever
     // keep_checkpoints prunes.
-    const bool best =
-        std::isfinite(last_success) &&
-        (!window.has_best_smoothed_success() || last_success >= window.best_smoothed_success());
-    if (best || window.has_best_smoothed_success()) {
-      ckpt.set_best_smoothed_success(best ? last_success : window.best_smoothed_success());
-      ckpt.set_best_smoothed_iteration(best ? iteration : window.best_smoothed_iteration());
-    }
+    const bool best = CarryBestCheckpoint(window, last_success, iteration, &ckpt);
     // The record holds everything up to a checkpoint before the checkpoint exists.
     if (recorder)
       if (Status s = recorder->Sync(); !s.ok()) return s;
@@ -670,13 +651,14 @@ Status LearnerServer::Run() {
     for (auto& e : a.episodes) m.episodes.push_back(std::move(e));
     // docs/spec.md 3.2: RLlib 1.2's CollectMetrics(min_history=metrics_smoothing_episodes)
     // summarises this iteration's episodes, topped up with the latest earlier ones.
-    const double smoothed = SmoothedSuccess(
-        m.episodes, std::max<size_t>(finished, std::max(0, m.trial.smoothing_episodes())));
-    const size_t kept = std::max(m.trial.metrics_episodes(), m.trial.smoothing_episodes());
+    const double smoothed = SmoothedSuccess(m.episodes, finished, m.trial.smoothing_episodes());
+    const size_t kept = static_cast<size_t>(
+        std::max({1, m.trial.metrics_episodes(), m.trial.smoothing_episodes()}));
     while (m.episodes.size() > kept) m.episodes.pop_front();
     // The metrics columns below are over the last metrics_episodes of them.
     const auto recent =
-        m.episodes.end() - std::min<ptrdiff_t>(m.episodes.size(), m.trial.metrics_episodes());
+        m.episodes.end() - std::min(static_cast<ptrdiff_t>(m.episodes.size()),
+                                    static_cast<ptrdiff_t>(m.trial.metrics_episodes()));
 
     proto::IterationMetrics row;
     row.set_iteration(m.iteration);

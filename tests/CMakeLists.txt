@@ -41,7 +41,7 @@ target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
 
 add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
-  learner/npz_policy_test.cc learner/meta_gradient_test.cc)
+  learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc)
 target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
@@ -132,7 +132,7 @@ set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN
 add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
 
-add_executable(learner_server_test learner/server_test.cc)
+add_executable(learner_server_test learner/server_test.cc learner/training_success_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)
 gtest_discover_tests(learner_server_test DISCOVERY_TIMEOUT 60)
 

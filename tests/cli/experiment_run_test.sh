@@ -47,6 +47,18 @@ for a in ipo copo; do
   grep -q "\"policy\":\"checkpoint [^\"]*/checkpoints/best\",\"test\":\"checkpoint=best\"" \
     "$t/eval/checkpoint=best.json" && ok "$a: checkpoint=best tested checkpoints/best" \
     || bad "$a checkpoint=best: $(head -c 300 "$t/eval/checkpoint=best.json")"
+  # checkpoints/best is the checkpoint (one per iteration here) of the highest
+  # success_rate_smoothed, the latest of equals (measure M3's population, docs/spec.md 3.2).
+  /usr/bin/python3 - "$t" <<'PY' && ok "$a: checkpoints/best has the highest smoothed training success" \
+    || bad "$a: checkpoints/best is not the checkpoint of the highest success_rate_smoothed"
+import csv, sys
+t = sys.argv[1]
+rows = [r for r in csv.DictReader(open(t + "/progress.csv")) if r["success_rate_smoothed"]]
+best = int(open(t + "/checkpoints/best").read().strip().split("_")[1].split(".")[0])
+top = max(float(r["success_rate_smoothed"]) for r in rows)
+want = max(int(r["iteration"]) for r in rows if float(r["success_rate_smoothed"]) == top)
+sys.exit(0 if rows and best == want else 1)
+PY
 done
 # With half the vehicles heuristic, exactly the other half counts as learned (ids 0..n-1
 # hand agent k to the heuristic when floor((k + 1) / 2) > floor(k / 2)).
