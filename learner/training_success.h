@@ -15,8 +15,8 @@ namespace copo::learner {
 // finished in this iteration. The window is RLlib's CollectMetrics(min_history =
 // smoothing_episodes): this iteration's episodes, topped up with the latest earlier ones to
 // smoothing_episodes (all of this iteration's when there are more). An episode without
-// agents has no share and is left out of the mean (RLlib drops NaN custom metrics); NaN when
-// no episode in the window has one.
+// agents has no share and is left out of the mean (as later RLlib versions drop NaN custom
+// metrics; docs/spec.md 3.2); NaN when no episode in the window has one.
 double SmoothedSuccess(const std::deque<proto::EpisodeMetrics>& episodes, size_t finished_now,
                        int smoothing_episodes);
 

@@ -16,7 +16,11 @@ keeps in each trial's eval/ folder, and writes PNG figures with matplotlib:
   generalisation.png   success rate against the share of heuristic vehicles
   lcf_sweep.png        success rate against a fixed LCF for every agent (paper Fig. 3)
 
-With --report FILE it also writes Markdown tables (mean +- std over seeds).
+With --report FILE it also writes Markdown tables (mean +- std over seeds), led by the
+three measures fixed for the paper's experiments (docs/spec.md 3.2): M1 the final
+population's test, M2 the highest smoothed training success (success_rate_smoothed), M3
+the best checkpoint's test, with every seed's value and CoPO's difference from each other
+algorithm with a Welch 95 % interval. The other columns are exploratory.
 """
 import argparse
 import json
@@ -33,6 +37,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from seed_stats import welch  # noqa: E402  (plot/seed_stats.py, beside this file)
 
 # Paper Table 1 success rates (%), docs/spec.md 4, for the reports' comparison rows.
 PAPER_SUCCESS = {
@@ -294,6 +299,74 @@ def end_of_training_success(t):
     return math.nan if tail.empty else float(tail["success_rate"].mean())
 
 
+def smoothed_training_success(t):
+    """M2 (docs/spec.md 3.2): the highest success_rate_smoothed of a trial, the CoPO
+    benchmark's measure done its way; NaN for a trial trained before the column existed."""
+    p = t["progress"]
+    if "success_rate_smoothed" not in p:
+        return math.nan
+    v = p["success_rate_smoothed"].dropna()
+    return math.nan if v.empty else float(v.max())
+
+
+def measures(t):
+    """(M1, M2, M3) of a trial, as fractions; NaN where a test or the column is missing."""
+    m1 = t["eval"].get("default", {}).get("success_rate_mean", math.nan)
+    m3 = t["eval"].get("checkpoint=best", {}).get("success_rate_mean", math.nan)
+    return float(m1), smoothed_training_success(t), float(m3)
+
+
+def finite(values):
+    return [v for v in values if not (isinstance(v, float) and math.isnan(v))]
+
+
+def with_seeds(values, scale=100.0):
+    """'mean ± std (v1, v2, ...)' over the seeds that have a value."""
+    got = finite(values)
+    if not got:
+        return "-"
+    each = ", ".join(f"{v * scale:.1f}" for v in got)
+    return f"{pm(got, scale)} ({each})"
+
+
+def difference(base, other, scale=100.0):
+    """mean(other) - mean(base) with its Welch 95 % interval, or '-' below 2 seeds each."""
+    a, b = [v * scale for v in finite(base)], [v * scale for v in finite(other)]
+    if len(a) < 2 or len(b) < 2:
+        return "-"
+    d, lo, hi, _ = welch(a, b)
+    return f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}]"
+
+
+def measures_section(trials, scenarios, algorithms):
+    lines = ["", "## Measures M1 - M3 (docs/spec.md 3.2)", "",
+             "Success rate (%), mean ± std over seeds, then every seed's value. M1: the final "
+             "population's test; M2: the highest success_rate_smoothed during training (the "
+             "CoPO benchmark's measure); M3: checkpoints/best (the saved checkpoint of the "
+             "highest success_rate_smoothed) on the same test. '-': not measured (a test not "
+             "run, or a trial trained before success_rate_smoothed was logged).", "",
+             "| Scenario | Algorithm | Seeds | M1 final test | M2 training success | "
+             "M3 best checkpoint test |", "|---|---|---|---|---|---|"]
+    per = {}
+    for s in scenarios:
+        for a in algorithms:
+            ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
+            if not ts:
+                continue
+            per[(s, a)] = list(zip(*[measures(t) for t in ts]))
+            lines.append(f"| {s} | {a} | {len(ts)} | " +
+                         " | ".join(with_seeds(v) for v in per[(s, a)]) + " |")
+    pairs = [(s, a) for (s, a) in per if a != "copo" and (s, "copo") in per]
+    if pairs:
+        lines += ["", "CoPO minus each other algorithm, in points, with the Welch 95 % interval "
+                  "(not given below 2 seeds a side):", "",
+                  "| Scenario | CoPO - | M1 | M2 | M3 |", "|---|---|---|---|---|"]
+        for s, a in pairs:
+            lines.append(f"| {s} | {a} | " + " | ".join(
+                difference(per[(s, a)][k], per[(s, "copo")][k]) for k in range(3)) + " |")
+    return lines
+
+
 def best_training_success(t):
     """The highest success_rate of a trial's progress rows: the measure of the CoPO
     repository's MetaDrive 0.2.5 benchmark (each seed's maximum training success)."""
@@ -450,6 +523,9 @@ def write_report(trials, path, title):
             cells = [("%.2f ± %.2f" % PAPER_SUCCESS[a][s]) if s in PAPER_SUCCESS[a] else "-"
                      for s in scenarios]
             lines.append(f"| {a} (paper) | " + " | ".join(cells) + " |")
+    lines += measures_section(trials, scenarios, algorithms)
+    lines += ["", "The tables below are exploratory (measures added before and after the "
+              "experiments' trials; docs/spec.md 3.2 says which back a claim)."]
     for s in scenarios:
         lines += ["", f"## {s}", "",
                   "| Algorithm | Seeds | Success rate (%) | Efficiency (per 1000 steps) | "

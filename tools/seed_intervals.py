@@ -8,44 +8,11 @@ mean +- t(0.975, n - 1) s / sqrt(n), s the sample std (dividing by n - 1). With 
 CoPO's), also B's and the interval of the difference mean(B) - mean(A) by Welch's t
 (unequal variances, Welch-Satterthwaite degrees of freedom). Standard library only.
 """
-import math
-import statistics
+import os
 import sys
 
-
-def t_cdf(x, df):
-    """P(T <= x) for Student's t with df degrees of freedom (df may be fractional), by
-    Simpson's rule on the density from 0 to |x|; ample accuracy for 2 decimals of a
-    success rate."""
-    c = math.exp(math.lgamma((df + 1) / 2) - math.lgamma(df / 2)) / math.sqrt(df * math.pi)
-    pdf = lambda u: c * (1 + u * u / df) ** (-(df + 1) / 2)
-    n, h = 2000, abs(x) / 2000
-    area = pdf(0) + pdf(abs(x)) + sum((4 if i % 2 else 2) * pdf(i * h) for i in range(1, n))
-    half = area * h / 3
-    return 0.5 + half if x >= 0 else 0.5 - half
-
-
-def t_quantile(p, df):
-    lo, hi = 0.0, 1000.0
-    for _ in range(100):
-        mid = (lo + hi) / 2
-        lo, hi = (mid, hi) if t_cdf(mid, df) < p else (lo, mid)
-    return (lo + hi) / 2
-
-
-def interval(values):
-    n = len(values)
-    m = statistics.mean(values)
-    h = t_quantile(0.975, n - 1) * statistics.stdev(values) / math.sqrt(n)
-    return m, m - h, m + h
-
-
-def welch(a, b):
-    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
-    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
-    d = statistics.mean(b) - statistics.mean(a)
-    h = t_quantile(0.975, df) * math.sqrt(va + vb)
-    return d, d - h, d + h, df
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plot"))
+from seed_stats import interval, welch  # noqa: E402
 
 
 def main(argv):

@@ -169,6 +169,34 @@ grep -q "^| roundabout | ipo | 2 | 85.0 ± 5.0 |" "$work/best/report.md" \
   && ok "report's best-checkpoint table = mean ± std of the seeds' tests" \
   || bad "best-checkpoint table: $(grep -A6 'best checkpoint' "$work/best/report.md")"
 
+# The measures M1 - M3 (docs/spec.md 3.2) with every seed's value, and CoPO's difference
+# with its Welch interval. By hand: IPO M2 maxima 0.6 / 0.7, M1 tests 0.5 / 0.6, M3 tests
+# 0.62 / 0.68; CoPO 0.8 / 0.76, 0.7 / 0.74, 0.75 / 0.81. M1 difference +17.0, its Welch
+# interval from plot/seed_stats.py (checked against scipy in tools_seed_intervals).
+m="$work/measures"
+row() { printf 'env_steps,success_rate,success_rate_smoothed\n1000,0.1,\n2000,0.2,%s\n3000,0.3,%s\n' "$1" "$2"; }
+test_json() { printf '{"summary": {"test": "%s", "success_rate_mean": %s, "efficiency_mean": 0, "safety_mean": 1, "episodes": 20}}' "$1" "$2"; }
+i=0
+for spec in "ipo 0 0.6 0.5 0.62" "ipo 1 0.7 0.6 0.68" "copo 0 0.8 0.7 0.75" "copo 1 0.76 0.74 0.81"; do
+  set -- $spec
+  d="$m/intersection/$1/seed_$2"; mkdir -p "$d/eval"
+  row 0.3 "$3" > "$d/progress.csv"
+  test_json default "$4" > "$d/eval/default.json"
+  test_json checkpoint=best "$5" > "$d/eval/best.json"
+done
+"$copo" plot "$m" --out "$m" --report "$m/report.md" > "$m/plot.log" 2>&1 || bad "measures plot: $(tail -3 "$m/plot.log")"
+grep -qF "| intersection | ipo | 2 | 55.0 ± 5.0 (50.0, 60.0) | 65.0 ± 5.0 (60.0, 70.0) | 65.0 ± 3.0 (62.0, 68.0) |" "$m/report.md" \
+  && grep -qF "| intersection | copo | 2 | 72.0 ± 2.0 (70.0, 74.0) | 78.0 ± 2.0 (80.0, 76.0) | 78.0 ± 3.0 (75.0, 81.0) |" "$m/report.md" \
+  && ok "report's measures M1 - M3: mean ± std and every seed's value" \
+  || bad "measures table: $(grep -A8 'Measures M1' "$m/report.md")"
+want=$(/usr/bin/python3 -c "
+import sys; sys.path.insert(0, '$root/plot'); from seed_stats import welch
+for a, b in (([50, 60], [70, 74]), ([60, 70], [80, 76]), ([62, 68], [75, 81])):
+    d, lo, hi, _ = welch(a, b); print(f'{d:+.1f} [{lo:+.1f}, {hi:+.1f}]', end=' | ')")
+grep -qF "| intersection | ipo | ${want% | } |" "$m/report.md" && grep -qF "+17.0 [" "$m/report.md" \
+  && ok "report's CoPO - IPO with Welch intervals ($want)" \
+  || bad "differences, want $want: $(grep -A4 'CoPO minus' "$m/report.md")"
+
 # 4. Bad plot input.
 mkdir -p "$work/empty/trial"
 expect_error "$work/empty: no progress.csv found" plot "$work/empty"
