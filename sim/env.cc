@@ -141,8 +141,10 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
                            : env->map_->rules.speed_reward;
   const VehicleParams& p = env->params_;
   env->collision_ = std::make_unique<CollisionWorld>(agents, p.length, p.width, p.height);
-  if (config.dynamics() == proto::EnvConfig::RAYCAST)
-    env->fleet_ = std::make_unique<RaycastFleet>(agents, body);
+  if (config.dynamics() == proto::EnvConfig::RAYCAST) {
+    env->physical_contacts_ = !config.freeze_on_contact();
+    env->fleet_ = std::make_unique<RaycastFleet>(agents, body, env->physical_contacts_);
+  }
   env->BuildStatics();
 
   const RoadNetwork& net = env->map_->net;
@@ -297,8 +299,11 @@ void MultiAgentEnv::BuildStatics() {
     if (lane.curb_left) AddSidewalk(lane, lane.width / 2, 1.0);
     if (lane.curb_right) AddSidewalk(lane, -lane.width / 2, -1.0);
   }
-  for (const StaticBox& b : map_->booths)
+  // A booth is MetaDrive's invisible wall, 5 m high from z = -2.5 (tollgate_building.py).
+  for (const StaticBox& b : map_->booths) {
     collision_->AddStaticBox(BodyKind::kBooth, b.center, b.heading, b.length, b.width, 2.5);
+    if (fleet_) fleet_->AddStaticBox(b.center, b.heading, b.length, b.width, 2.5);
+  }
   continuous_grid_.Build(std::move(continuous_lines));
   all_lines_grid_.Build(std::move(all_lines));
 }
@@ -661,6 +666,7 @@ const StepBatch& MultiAgentEnv::Step(std::span<const float> actions) {
   // physics (before_step, 5 substeps), scoring (done_function, reward_function), the final
   // observations, the ended agents (_after_vehicle_done), respawn, the next agent list.
   const auto t_start = Clock::now();
+  ReleaseLeaving();
   TakeActions(actions);
   RunPhysics();
   const auto t_physics = Clock::now();
@@ -715,7 +721,9 @@ void MultiAgentEnv::RunPhysics() {
     const auto t1 = timing_enabled_ ? Clock::now() : Clock::time_point();
     for (size_t a = 0; a < n; ++a) {
       Vehicle& v = vehicles_[active_index_[a]];
-      if (touched(v)) continue;  // a crashed vehicle stays where it crashed
+      // Without contact response a crashed vehicle stays where it crashed; with it, it
+      // drives and bounces on to the end of the step (MetaDrive).
+      if (!physical_contacts_ && touched(v)) continue;
       if (fleet_)
         v.state = fleet_->State(v.slot);
       else
@@ -725,27 +733,38 @@ void MultiAgentEnv::RunPhysics() {
     }
     const auto t2 = timing_enabled_ ? Clock::now() : Clock::time_point();
     collision_->Detect(&contacts_);
+    if (physical_contacts_) fleet_->Contacts(&fleet_contacts_);
     if (timing_enabled_) {
       timing_.bullet_dynamics_s += Seconds(t0, t1);
       timing_.bullet_contacts_s += Seconds(t2, Clock::now());
     }
     // Collision slots map back to vehicles.
+    auto find = [&](int slot) -> Vehicle* {
+      const int i = slot < 0 ? -1 : vehicle_of_slot_[slot];
+      return i < 0 ? nullptr : &vehicles_[i];
+    };
+    // A crash is flagged at the first contact, on both sides (collision_callback.py).
+    auto crash = [&](Vehicle* va, Vehicle* vb) {
+      if (va && !va->dead) va->hit_vehicle = true;
+      if (vb && !vb->dead) vb->hit_vehicle = true;
+    };
+    if (physical_contacts_)
+      for (const FleetContact& c : fleet_contacts_) {
+        if (c.other >= 0)
+          crash(find(c.slot), find(c.other));
+        else if (Vehicle* va = find(c.slot))
+          va->hit_booth = true;
+      }
     for (const Contact& c : contacts_) {
-      auto find = [&](int slot) -> Vehicle* {
-        const int i = vehicle_of_slot_[slot];
-        return i < 0 ? nullptr : &vehicles_[i];
-      };
       Vehicle* va = find(c.vehicle);
       if (!va) continue;
       switch (c.other_kind) {
-        case BodyKind::kVehicle: {
-          Vehicle* vb = find(c.other);
-          if (!va->dead) va->hit_vehicle = true;
-          if (vb && !vb->dead) vb->hit_vehicle = true;
+        // With contact response the Bullet world finds these (above).
+        case BodyKind::kVehicle:
+          if (!physical_contacts_) crash(va, find(c.other));
           break;
-        }
         case BodyKind::kBooth:
-          va->hit_booth = true;
+          if (!physical_contacts_) va->hit_booth = true;
           break;
         // Lines and sidewalks are tested once per env step, after its physics
         // (BaseVehicle._state_check in after_step); vehicles and booths at every substep
@@ -759,6 +778,7 @@ void MultiAgentEnv::RunPhysics() {
       }
     }
   }
+  if (physical_contacts_) return;  // a vehicle that ended turns static at its finish
   for (size_t a = 0; a < n; ++a) {
     Vehicle& v = vehicles_[active_index_[a]];
     if (!touched(v)) continue;
@@ -790,8 +810,14 @@ void MultiAgentEnv::ScoreAgents() {
     const int road_now = v.route[v.route_index];
     const bool in_toll = is_toll_road_[road_now];
     if (in_toll) ++v.toll_steps;
-    if (is_toll_road_[road_before] && !in_toll && v.toll_steps < rules.toll_min_steps)
-      v.toll_left_early = true;
+    // MetaDrive records the exit after the step and ends the agent in the next one.
+    if (v.toll_exit_pending) v.toll_left_early = true;
+    if (is_toll_road_[road_before] && !in_toll && v.toll_steps < rules.toll_min_steps) {
+      if (config_.toll_exit_ends_next_step())
+        v.toll_exit_pending = true;
+      else
+        v.toll_left_early = true;
+    }
 
     const double v_kmh = std::fabs(v.state.speed) * 3.6;  // MetaDrive's speed: a magnitude
     const Lane& lane = net.lane(v.ref_lane);
@@ -805,24 +831,34 @@ void MultiAgentEnv::ScoreAgents() {
                                         : std::nullopt);
     const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
+    // MetaDrive's done_function sets every flag of the step and its reward_function pays
+    // arrive_dest first (metadrive_env.py:144-195, 250-257); copo keeps one event per
+    // agent: the success, then the failures in the order below (env.success_before_failure
+    // false: the failures first).
+    const bool failed = v.hit_vehicle || v.hit_booth || out_of_road;
     Event e = Event::kNone;
-    if (v.hit_vehicle)
+    if (success && (!failed || config_.success_before_failure()))
+      e = Event::kSuccess;
+    else if (v.hit_vehicle)
       e = Event::kCrashVehicle;
     else if (v.hit_booth)
       e = Event::kCrashObject;
     else if (out_of_road)
       e = Event::kOutOfRoad;
-    else if (success)
-      e = Event::kSuccess;
     else if (v.steps >= config_.horizon() || hard_cap)
       e = Event::kHorizon;
 
     // The -10 replaces the step reward for crashes with vehicles and for lines, sidewalks
     // and the surface; MetaDrive gives none for a toll booth (crash_building) or for
-    // leaving the toll block too early, which keep the ordinary reward.
-    const bool penalised = e == Event::kCrashVehicle ||
-                           (e == Event::kOutOfRoad && (v.hit_line || v.hit_curb || off_surface ||
-                                                       rules.toll_left_early_penalised));
+    // leaving the toll block too early, which keep the ordinary reward. With MetaDrive's
+    // order the reward follows its chain whatever the event's name: out of road, then a
+    // crash with a vehicle (a booth crash on a line pays -10 for the line).
+    const bool road_penalty =
+        out_of_road && (v.hit_line || v.hit_curb || off_surface || rules.toll_left_early_penalised);
+    const bool penalised =
+        config_.success_before_failure()
+            ? road_penalty || v.hit_vehicle
+            : e == Event::kCrashVehicle || (e == Event::kOutOfRoad && road_penalty);
     double r;
     if (e == Event::kSuccess) {
       r = 10.0;
@@ -866,23 +902,50 @@ void MultiAgentEnv::RemoveEnded() {
     if (v.event != Event::kSuccess) {
       v.dead = true;
       v.dead_steps_left = dead_steps_ - 1;
-      if (fleet_) fleet_->Remove(v.slot);  // set_static: a frozen obstacle
+      // set_static: with contact response an obstacle where it came to rest, else frozen
+      // out of the dynamics world.
+      v.state.speed = 0;
+      if (fleet_) {
+        if (physical_contacts_)
+          fleet_->MakeStatic(v.slot);
+        else
+          fleet_->Remove(v.slot);
+      }
     }
   }
-  std::vector<int> keep;
-  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
-    const Vehicle& v = vehicles_[i];
-    const bool gone = v.event == Event::kSuccess || (v.dead && v.dead_steps_left <= 0);
-    if (gone)
-      ReleaseVehicle(i);
-    else
-      keep.push_back(i);
-  }
-  // The vehicles that remain, in their order.
+  // A dying vehicle whose time is over leaves now, or (MetaDrive) at the start of the next
+  // step, still in place for this step's respawn.
+  const bool leave_later = config_.dying_leaves_before_step();
+  for (Vehicle& v : vehicles_)
+    if (v.dead && v.dead_steps_left <= 0 && leave_later) v.leaving = true;
+  DropVehicles([](const Vehicle& v) {
+    return v.event == Event::kSuccess || (v.dead && v.dead_steps_left <= 0 && !v.leaving);
+  });
+}
+
+void MultiAgentEnv::ReleaseLeaving() {
+  DropVehicles([](const Vehicle& v) { return v.leaving; });
+}
+
+void MultiAgentEnv::DropVehicles(const std::function<bool(const Vehicle&)>& gone) {
+  std::vector<int> new_index(vehicles_.size(), -1);
   std::vector<Vehicle> remaining;
-  remaining.reserve(keep.size());
-  for (int i : keep) remaining.push_back(std::move(vehicles_[i]));
+  remaining.reserve(vehicles_.size());
+  for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
+    if (gone(vehicles_[i])) {
+      ReleaseVehicle(i);
+      continue;
+    }
+    new_index[i] = static_cast<int>(remaining.size());
+    remaining.push_back(std::move(vehicles_[i]));
+  }
+  if (remaining.size() == vehicles_.size()) {
+    vehicles_ = std::move(remaining);
+    return;
+  }
+  // The vehicles that remain, in their order; the agents keep theirs (none of them is gone).
   vehicles_ = std::move(remaining);
+  for (int& i : active_index_) i = new_index[i];
 }
 
 bool MultiAgentEnv::Respawn() {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -65,6 +66,7 @@ struct Vehicle {
   VehicleState state;
   bool dead = false;  // crashed or out of road: an obstacle until removed
   int dead_steps_left = 0;
+  bool leaving = false;  // dying time over: removed at the start of the next step
   Event event = Event::kNone;
   std::vector<int> route;  // road ids, spawn road to destination
   int route_index = 0;
@@ -78,10 +80,11 @@ struct Vehicle {
   int toll_obs_count = 0;         // observations made there (its observation flag)
   bool placed = false;            // put by ResetWith (tests), not spawned
   bool toll_left_early = false;
-  int spawn_road = -1;   // index into ScenarioMap::spawn_roads (-1: placed by hand)
-  int space = -1;        // Parking Lot: reserved destination space
-  int spawn_space = -1;  // Parking Lot: the space it started in
-  Vec2 prev_pos;         // at the start of the current step
+  bool toll_exit_pending = false;  // left the toll block too soon: ends in the next step
+  int spawn_road = -1;             // index into ScenarioMap::spawn_roads (-1: placed by hand)
+  int space = -1;                  // Parking Lot: reserved destination space
+  int spawn_space = -1;            // Parking Lot: the space it started in
+  Vec2 prev_pos;                   // at the start of the current step
   double prev_heading = 0;
   // Contacts found during the current step's substeps.
   bool hit_vehicle = false, hit_booth = false, hit_line = false, hit_curb = false;
@@ -178,6 +181,10 @@ class MultiAgentEnv {
   void RebuildBoxes();
   void ReleaseVehicle(int vehicle_index);
   void ClearEpisode(uint64_t seed);
+  // Releases the vehicles for which gone() holds, keeping the others' order and indices.
+  void DropVehicles(const std::function<bool(const Vehicle&)>& gone);
+  // The dying vehicles whose time ended in the last step (env.dying_leaves_before_step).
+  void ReleaseLeaving();
   void FinishReset();
   int RouteId(int spawn_road_index, int destination_road);
 
@@ -188,6 +195,8 @@ class MultiAgentEnv {
   double speed_reward_ = 0;  // the speed term of the step reward, per km/h / 80
   std::unique_ptr<class CollisionWorld> collision_;
   std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model
+  // The chassis collide in fleet_ (MetaDrive's contacts; not env.freeze_on_contact).
+  bool physical_contacts_ = false;
   Rng rng_;
 
   int num_agents_ = 0;
@@ -225,6 +234,7 @@ class MultiAgentEnv {
   mutable std::vector<Box2> near_lines_;      // ComputeObservation's scratch
   std::vector<int> box_owner_;                // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
+  std::vector<struct FleetContact> fleet_contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
   mutable Timing timing_;             // ComputeObservation (const) adds its lidar time
   bool timing_enabled_ = false;

@@ -24,9 +24,11 @@ class GroundRaycaster : public btVehicleRaycaster {
   }
 };
 
-// Collision groups of this world: chassis meet the ground only (car-to-car contacts are
-// CollisionWorld's business).
-constexpr int kChassisGroup = 1, kGroundGroup = 2;
+// Collision groups of this world. The chassis meet the ground, and with chassis contacts
+// each other and the static boxes (booths).
+constexpr int kChassisGroup = 1, kGroundGroup = 2, kStaticGroup = 4;
+// User indices of the bodies that are not chassis (a chassis carries its slot).
+constexpr int kGroundIndex = -1, kStaticIndex = -2;
 
 }  // namespace
 
@@ -47,16 +49,28 @@ struct RaycastFleet::Impl {
   btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   std::unique_ptr<btRigidBody> ground;
 
+  bool chassis_contacts = false;
+  int chassis_mask = kGroundGroup;  // what a chassis collides with
+
   struct Car {
     std::unique_ptr<btRigidBody> body;
     std::unique_ptr<btRaycastVehicle> vehicle;
     double steer = 0;
     bool in_world = false;
+    bool fixed = false;  // made static: in the world without its vehicle action
   };
   std::vector<Car> cars;
+  struct StaticBox {
+    std::unique_ptr<btBoxShape> shape;
+    std::unique_ptr<btRigidBody> body;
+  };
+  std::vector<StaticBox> statics;
 
-  explicit Impl(const RaycastVehicleParams& params)
-      : p(params), box(btVector3(params.half_width, params.half_length, params.half_height)) {
+  Impl(const RaycastVehicleParams& params, bool contacts)
+      : p(params),
+        box(btVector3(params.half_width, params.half_length, params.half_height)),
+        chassis_contacts(contacts),
+        chassis_mask(contacts ? kGroundGroup | kChassisGroup | kStaticGroup : kGroundGroup) {
     world = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher, &broadphase, &solver,
                                                       &collision_config);
     world->setGravity(btVector3(0, 0, -9.81f));
@@ -74,18 +88,22 @@ struct RaycastFleet::Impl {
     ground = std::make_unique<btRigidBody>(
         btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape));
     ground->setFriction(0.9f);
+    ground->setUserIndex(kGroundIndex);
     world->addRigidBody(ground.get(), kGroundGroup, kChassisGroup);
   }
   ~Impl() {
     for (Car& c : cars) Detach(c);
+    for (StaticBox& b : statics) world->removeRigidBody(b.body.get());
     world->removeRigidBody(ground.get());
   }
 
   void Detach(Car& c) {
     if (!c.in_world) return;
-    world->removeAction(c.vehicle.get());
+    if (!c.fixed) world->removeAction(c.vehicle.get());
     world->removeRigidBody(c.body.get());
     c.in_world = false;
+    c.fixed = false;
+    c.body->setCollisionFlags(c.body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
   }
 
   double PlanarSpeed(const Car& c) const {
@@ -116,14 +134,16 @@ RaycastVehicleParams Pgdrive2021Vehicle() {
   return p;
 }
 
-RaycastFleet::RaycastFleet(int slots, const RaycastVehicleParams& params)
-    : impl_(std::make_unique<Impl>(params)) {
+RaycastFleet::RaycastFleet(int slots, const RaycastVehicleParams& params, bool chassis_contacts)
+    : impl_(std::make_unique<Impl>(params, chassis_contacts)) {
   impl_->cars.resize(slots);
-  for (auto& c : impl_->cars) {
+  for (int i = 0; i < slots; ++i) {
+    auto& c = impl_->cars[i];
     btRigidBody::btRigidBodyConstructionInfo info(params.mass, nullptr, &impl_->chassis_shape,
                                                   impl_->inertia);
     c.body = std::make_unique<btRigidBody>(info);
     c.body->setActivationState(DISABLE_DEACTIVATION);
+    c.body->setUserIndex(i);
   }
 }
 
@@ -172,12 +192,46 @@ void RaycastFleet::Spawn(int slot, Vec2 pos, double heading, double speed, bool 
   c.vehicle->resetSuspension();
   for (int i = 0; i < 4; ++i) c.vehicle->updateWheelTransform(i, true);
   c.steer = 0;
-  m.world->addRigidBody(c.body.get(), kChassisGroup, kGroundGroup);  // not with other cars
+  m.world->addRigidBody(c.body.get(), kChassisGroup, m.chassis_mask);
   m.world->addAction(c.vehicle.get());
   c.in_world = true;
 }
 
 void RaycastFleet::Remove(int slot) { impl_->Detach(impl_->cars[slot]); }
+
+void RaycastFleet::MakeStatic(int slot) {
+  Impl& m = *impl_;
+  Impl::Car& c = m.cars[slot];
+  if (!c.in_world || c.fixed) return;
+  // Out and back in, so that the world files the body among its static ones.
+  m.world->removeAction(c.vehicle.get());
+  m.world->removeRigidBody(c.body.get());
+  c.body->setLinearVelocity(btVector3(0, 0, 0));
+  c.body->setAngularVelocity(btVector3(0, 0, 0));
+  c.body->clearForces();
+  c.body->setCollisionFlags(c.body->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+  m.world->addRigidBody(c.body.get(), kChassisGroup, m.chassis_mask);
+  c.fixed = true;
+}
+
+void RaycastFleet::AddStaticBox(Vec2 center, double heading, double length, double width,
+                                double half_height) {
+  Impl& m = *impl_;
+  Impl::StaticBox b;
+  b.shape = std::make_unique<btBoxShape>(btVector3(static_cast<btScalar>(length / 2),
+                                                   static_cast<btScalar>(width / 2),
+                                                   static_cast<btScalar>(half_height)));
+  b.body = std::make_unique<btRigidBody>(
+      btRigidBody::btRigidBodyConstructionInfo(0, nullptr, b.shape.get()));
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(center.x, center.y, 0));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), heading));
+  b.body->setWorldTransform(t);
+  b.body->setUserIndex(kStaticIndex);
+  m.world->addRigidBody(b.body.get(), kStaticGroup, m.chassis_contacts ? kChassisGroup : 0);
+  m.statics.push_back(std::move(b));
+}
 
 void RaycastFleet::RemoveAll() {
   for (auto& c : impl_->cars) impl_->Detach(c);
@@ -213,6 +267,22 @@ void RaycastFleet::SetControls(int slot, double steer, double throttle, bool all
 
 void RaycastFleet::Step(double dt) {
   impl_->world->stepSimulation(static_cast<btScalar>(dt), 1, static_cast<btScalar>(dt));
+}
+
+void RaycastFleet::Contacts(std::vector<FleetContact>* out) const {
+  out->clear();
+  if (!impl_->chassis_contacts) return;
+  btDispatcher* d = impl_->world->getDispatcher();
+  for (int i = 0; i < d->getNumManifolds(); ++i) {
+    const btPersistentManifold* mf = d->getManifoldByIndexInternal(i);
+    if (mf->getNumContacts() == 0) continue;
+    const int a = mf->getBody0()->getUserIndex(), b = mf->getBody1()->getUserIndex();
+    if (a == kGroundIndex || b == kGroundIndex) continue;
+    if (a >= 0)
+      out->push_back({a, b});
+    else if (b >= 0)
+      out->push_back({b, a});
+  }
 }
 
 VehicleState RaycastFleet::State(int slot) const {

@@ -3,11 +3,13 @@
 // utils/space.py STATIC_BASE_VEHICLE), set up as Panda3D's BulletVehicle does.
 //
 // Every vehicle is a rigid chassis in one Bullet dynamics world per environment, stepped at
-// the 0.02 s physics substep. The chassis do not collide with anything in this world:
-// crashes and lines are found by CollisionWorld, as before. The road is the flat plane
-// z = 0, so the wheel rays meet it analytically (GroundRaycaster) instead of through a
-// broadphase query. The world frame is this simulator's (MetaDrive's Panda3D world:
-// x, y with y to the left of x, z up).
+// the 0.02 s physics substep. With chassis contacts on (MetaDrive's rule), the chassis
+// collide with each other and with the toll booths in this world and bounce, and Contacts()
+// reports the pairs that touch; lines and sidewalks are found by CollisionWorld. With them
+// off, the chassis meet the ground only and CollisionWorld finds every crash. The road is
+// the flat plane z = 0, so the wheel rays meet it analytically (GroundRaycaster) instead of
+// through a broadphase query. The world frame is this simulator's (MetaDrive's Panda3D
+// world: x, y with y to the left of x, z up).
 #pragma once
 
 #include <memory>
@@ -54,10 +56,16 @@ struct RaycastVehicleParams {
 // 1.5, friction 0.8, 1000 N per wheel, brake 100. Same steering (40 deg) and 80 km/h limit.
 RaycastVehicleParams Pgdrive2021Vehicle();
 
+// A touch found in the last substep: two chassis, or a chassis and a booth (other < 0).
+struct FleetContact {
+  int slot = -1, other = -1;
+};
+
 // The vehicles of one environment, by collision slot.
 class RaycastFleet {
  public:
-  RaycastFleet(int slots, const RaycastVehicleParams& params = {});
+  // chassis_contacts: the chassis collide with each other and with the static boxes.
+  RaycastFleet(int slots, const RaycastVehicleParams& params = {}, bool chassis_contacts = false);
   ~RaycastFleet();
   RaycastFleet(const RaycastFleet&) = delete;
   RaycastFleet& operator=(const RaycastFleet&) = delete;
@@ -68,6 +76,12 @@ class RaycastFleet {
   void Spawn(int slot, Vec2 pos, double heading, double speed, bool drop);
   // Takes the vehicle out of the world (it keeps its last state, frozen).
   void Remove(int slot);
+  // A vehicle that ended: it stays in the world where it is, an immovable obstacle to the
+  // others (MetaDrive's set_static at finish), with no engine, wheels or speed.
+  void MakeStatic(int slot);
+  // A toll booth: a static box (length along heading, width across, half its height up and
+  // down from the road: MetaDrive's invisible wall, scene_utils.py:281-316).
+  void AddStaticBox(Vec2 center, double heading, double length, double width, double half_height);
   void RemoveAll();
   bool active(int slot) const;
 
@@ -78,6 +92,11 @@ class RaycastFleet {
   void SetControls(int slot, double steer, double throttle, bool allow_reverse);
   // One physics substep for every vehicle in the world.
   void Step(double dt);
+  // The chassis that touch another chassis or a static box after the last Step: every pair
+  // whose contact manifold holds a point (Bullet adds one when the shapes come within its
+  // contact threshold, as Panda3D's contact-added callback sees them). Empty without
+  // chassis contacts.
+  void Contacts(std::vector<FleetContact>* out) const;
 
   // The vehicle's state in the plane: chassis origin, heading of its forward axis, speed
   // as the planar norm of the velocity signed by its direction, steering command.

@@ -6,6 +6,7 @@ add_executable(sim_test
   sim/geometry_test.cc
   sim/lidar_test.cc
   sim/env_rules_test.cc
+  sim/metadrive_rules_test.cc
   sim/spawn_test.cc
   sim/conformance_test.cc
   sim/scenario_test.cc
@@ -16,7 +17,7 @@ add_executable(sim_test
   sim/pgdrive_2021_vehicle_test.cc
   sim/pgdrive_2021_rules_test.cc
 )
-target_link_libraries(sim_test PRIVATE copo_sim GTest::gtest_main)
+target_link_libraries(sim_test PRIVATE copo_sim copo_config GTest::gtest_main)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)
 
 add_executable(driver_test sim/heuristic_driver_test.cc)

@@ -120,7 +120,9 @@ def test_same_seed_same_observations():
             np.testing.assert_array_equal(sa[k][0], sb[k][0])
             assert sa[k][1] == sb[k][1]
     c = rollout(short_env(), 8, 60)
-    assert any(not np.array_equal(a[-1][k][0], c[-1][k][0]) for k in a[-1].keys() & c[-1].keys())
+    assert any(sa.keys() != sc.keys() or
+               any(not np.array_equal(sa[k][0], sc[k][0]) for k in sa)
+               for sa, sc in zip(a, c))
 
 
 def test_reset_without_seed_is_reproducible():

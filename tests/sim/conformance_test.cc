@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "common/config/trial_file.h"
 #include "common/rng.h"
 #include "sim/env.h"
 
@@ -14,10 +15,13 @@ namespace copo::sim {
 namespace {
 
 uint64_t RunRandom(const std::string& scenario, uint64_t seed, int steps, int horizon = 1000,
-                   bool check = false) {
+                   bool check = false, bool stored_rules = false) {
   proto::EnvConfig c;
   c.set_scenario(scenario);
   c.set_horizon(horizon);
+  // The rules a trial stored before today's settings existed runs with (their
+  // stored_default, proto/options.proto), as ReadStoredTrial fills them in.
+  if (stored_rules) config::FillStoredDefaults(&c);
   auto created = MultiAgentEnv::Create(c);
   EXPECT_TRUE(created.ok()) << created.status().message();
   MultiAgentEnv& env = *created.value();
@@ -95,6 +99,14 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
+    {"bottleneck", 0x06d6836764c2898eULL}, {"intersection", 0x561cf881f9e8965cULL},
+    {"parkinglot", 0x5a738a75cda9cd72ULL}, {"roundabout", 0x875b306c4bb4b225ULL},
+    {"tollgate", 0xa813d6dbaafede11ULL},
+};
+// The same episodes with every rule at its stored_default: the goldens of before those
+// rules were added (commit 572a467), so that a trial stored then resumes in the world it
+// learned in, bit for bit.
+constexpr Golden kStoredGolden[] = {
     {"bottleneck", 0x0e8bdb703028f819ULL}, {"intersection", 0xfb22f8696c495506ULL},
     {"parkinglot", 0xbc7c6377e76fe503ULL}, {"roundabout", 0xb796844d1a6b4753ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
@@ -104,6 +116,13 @@ TEST(Golden, TrajectoryHashPerScenario) {
   for (const Golden& g : kGolden)
     EXPECT_EQ(RunRandom(g.scenario, 5, 300), g.hash)
         << g.scenario << ": the trajectory changed; if on purpose, update kGolden";
+}
+
+TEST(Golden, StoredTrialsKeepTheirWorld) {
+  for (const Golden& g : kStoredGolden)
+    EXPECT_EQ(RunRandom(g.scenario, 5, 300, 1000, false, /*stored_rules=*/true), g.hash)
+        << g.scenario << ": a stored trial's world changed (a new rule without its "
+        << "stored_default, or an old one moved)";
 }
 
 TEST(Golden, DISABLED_PrintGoldenHashes) {
