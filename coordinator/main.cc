@@ -120,7 +120,8 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "a .npz policy (CoPO-repo TensorFlow or torch layout, or copo export)");
   cmd->add_option("--lcf-mean", src->lcf_mean,
                   "with a CoPO .npz: every agent's LCF, phi units (1 = 90 deg; default: the "
-                  "file's copo/lcf_mean, else 0)");
+                  "file's copo/lcf_mean, else the authors' published mean for their file, "
+                  "else 0)");
   cmd->add_option("--lcf-std", src->lcf_std,
                   "with a CoPO .npz: draw each agent's LCF from N(mean, std) instead");
   cmd->add_option(

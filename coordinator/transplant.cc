@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <optional>
 #include <vector>
 
@@ -19,31 +18,30 @@ namespace {
 namespace fs = std::filesystem;
 
 // What the CoPO authors published about their best populations (CoPO repository, commit
-// 86975e9), which learned in pgdrive of mid 2021 (docs/simulator.md): the LCF mean each CoPO
-// population was tested with, and success rates. `benchmark` is the repository's
+// 86975e9), which learned in pgdrive of mid 2021 (docs/simulator.md): success rates. (The LCF
+// each CoPO population is tested with is the authors' too: learner/published_lcf.h, which
+// LearnedPolicy::FromNpz applies.) `benchmark` is the repository's
 // MetaDrive-0.2.5 benchmark table (mean over 8 seeds of each seed's best training success,
 // %, other trials in the later world); `paper` the paper's Table 1 for the algorithm and
 // scenario (tests of 8 seeds' populations, %, in the world of 2021); `checkpoint` the
 // authors' own figure for the kept checkpoint where they give one.
 struct Published {
   const char* file;
-  double lcf_mean;  // phi units; NaN for IPPO
   double benchmark;
   double paper;
   const char* checkpoint;
 };
-constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 const Published kPublished[] = {
-    {"ippo_inter.npz", kNone, 71.91, 60.47, "27 - 65 (20-episode evaluations)"},
-    {"copo_inter.npz", 0.3682, 79.47, 78.97, "65 - 85 (20-episode evaluations)"},
-    {"ippo_round.npz", kNone, 66.43, 70.81, ""},
-    {"copo_round.npz", 0.2914, 72.82, 73.67, "85.8"},
-    {"ippo_bottle.npz", kNone, 24.04, 72.43, ""},
-    {"copo_bottle.npz", 0.2068, 47.39, 79.68, "86.7"},
-    {"ippo_tollgate.npz", kNone, 4.41, 82.90, ""},
-    {"copo_tollgate.npz", 0.5575, 27.19, 86.13, ""},
-    {"ippo_parking.npz", kNone, 16.98, 61.05, ""},
-    {"copo_parking.npz", 0.2107, 19.51, 65.04, ""},
+    {"ippo_inter.npz", 71.91, 60.47, "27 - 65 (20-episode evaluations)"},
+    {"copo_inter.npz", 79.47, 78.97, "65 - 85 (20-episode evaluations)"},
+    {"ippo_round.npz", 66.43, 70.81, ""},
+    {"copo_round.npz", 72.82, 73.67, "85.8"},
+    {"ippo_bottle.npz", 24.04, 72.43, ""},
+    {"copo_bottle.npz", 47.39, 79.68, "86.7"},
+    {"ippo_tollgate.npz", 4.41, 82.90, ""},
+    {"copo_tollgate.npz", 27.19, 86.13, ""},
+    {"ippo_parking.npz", 16.98, 61.05, ""},
+    {"copo_parking.npz", 19.51, 65.04, ""},
 };
 
 const Published* FindPublished(const std::string& name) {
@@ -119,7 +117,6 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.rules = opt.rules;
     eval.line_cut = opt.line_cut;
     eval.world = opt.world;
-    if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);
     if (!r.ok()) return r.status();
     int agents = 0, succ = 0, crash = 0, oor = 0, timeout = 0;

@@ -1,7 +1,7 @@
 # The learning algorithms (docs/spec.md 2): no ZeroMQ, no simulator.
 add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc synthetic_batch.cc
   fragment_codec.cc npz_policy.cc checkpoint.cc batch_assembler.cc thread_pair.cc
-  meta_gradient.cc)
+  meta_gradient.cc published_lcf.cc)
 find_package(Threads REQUIRED)
 target_link_libraries(copo_learner PUBLIC copo_common copo_proto Threads::Threads)
 

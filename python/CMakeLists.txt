@@ -25,6 +25,7 @@ set(COPO_PY_DIR ${CMAKE_BINARY_DIR}/python)
 
 pybind11_add_module(_copo src/module.cc src/frame.cc)
 target_link_libraries(_copo PRIVATE copo_worker copo_render PkgConfig::CAIRO)
+target_compile_definitions(_copo PRIVATE COPO_VERSION="${copo_VERSION}")
 set_target_properties(_copo PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${COPO_PY_DIR}/copo)
 
 # The pure-Python part, copied at build time so that edits reach the build folder.

@@ -5,11 +5,42 @@
 #include "common/nn/gaussian.h"
 #include "learner/lcf.h"
 #include "learner/npz_policy.h"
+#include "learner/published_lcf.h"
 
 namespace copo::worker {
 
 void RandomPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {
   for (float& a : actions) a = static_cast<float>(rng_.Uniform(-1.0, 1.0));
+}
+
+namespace {
+
+// The centre of a population's LCF distribution (learner/algorithm.h LcfMode).
+double LcfCentre(const learner::Algorithm& a) {
+  switch (a.traits().lcf) {
+    case learner::LcfMode::kLearned:
+      return a.lcf().mu();
+    case learner::LcfMode::kUniform:
+      return 0.5;
+    case learner::LcfMode::kFixed:
+    case learner::LcfMode::kNone:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
+    const proto::Checkpoint& ckpt) {
+  auto algo = learner::Algorithm::Create(ckpt.algorithm(), ckpt.obs_dim(), ckpt.extra_dim());
+  if (!algo.ok()) return algo.status();
+  if (Status s = algo.value()->Load(ckpt); !s.ok()) return s;
+  std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
+  p->algo_ = std::move(algo.value());
+  p->scenario_ = ckpt.scenario();
+  p->lcf_mean_ = p->takes_lcf() ? LcfCentre(*p->algo_) : 0.0;
+  return p;
 }
 
 StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
@@ -19,21 +50,16 @@ StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
                            "' has observation size " + std::to_string(ckpt.obs_dim()) +
                            ", the env '" + env.config().scenario() + "' has " +
                            std::to_string(env.obs_dim()));
-  auto algo = learner::Algorithm::Create(ckpt.algorithm(), ckpt.obs_dim(), ckpt.extra_dim());
-  if (!algo.ok()) return algo.status();
-  if (Status s = algo.value()->Load(ckpt); !s.ok()) return s;
-  std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
-  p->algo_ = std::move(algo.value());
-  return p;
+  return FromCheckpoint(ckpt);
 }
 
 StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromNpz(const std::string& path,
-                                                                const sim::MultiAgentEnv& env,
+                                                                int obs_dim,
                                                                 std::optional<double> lcf_mean,
                                                                 std::optional<double> lcf_std) {
   auto npz = learner::ReadPolicyNpz(path);
   if (!npz.ok()) return npz.status();
-  auto algo = learner::AlgorithmFromNpz(npz.value(), env.obs_dim(), path);
+  auto algo = learner::AlgorithmFromNpz(npz.value(), obs_dim, path);
   if (!algo.ok()) return algo.status();
   const bool copo = algo.value()->traits().lcf_in_obs;
   if (!copo && (lcf_mean || lcf_std))
@@ -46,12 +72,15 @@ StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromNpz(const std::strin
     return Status::Invalid("--lcf-std must be in (0, 1]");
   std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
   if (copo) {
-    const double mean = lcf_mean.value_or(npz->lcf_mean.value_or(0.0));
-    if (lcf_std)
-      algo.value()->set_lcf(
-          learner::LcfDistribution::FromMuSigma(std::clamp(mean, -0.999999, 0.999999), *lcf_std));
-    else
-      p->fixed_lcf_ = mean;
+    const auto published = learner::PublishedLcfOf(path);
+    const double mean =
+        lcf_mean.value_or(npz->lcf_mean.value_or(published ? published->mean : 0.0));
+    const double sigma = lcf_std.value_or(npz->lcf_std.value_or(published ? published->std : 0.1));
+    // The distribution DrawLcf draws from; Act draws from it only with lcf_std.
+    algo.value()->set_lcf(
+        learner::LcfDistribution::FromMuSigma(std::clamp(mean, -0.999999, 0.999999), sigma));
+    if (!lcf_std) p->fixed_lcf_ = mean;
+    p->lcf_mean_ = mean;
   }
   p->algo_ = std::move(algo.value());
   return p;
@@ -60,6 +89,22 @@ StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromNpz(const std::strin
 void LearnedPolicy::Reset(uint64_t seed) {
   rng_.Seed(seed ^ 0x1ea2edULL);
   lcf_.clear();
+}
+
+void LearnedPolicy::ActRows(std::span<const float> obs, std::span<const float> lcf, int n,
+                            bool stochastic, bool clip, std::span<float> actions) {
+  if (n == 0) return;
+  nn::MatrixF heads;  // (mean steer, mean throttle, log-std, log-std) x n
+  algo_->PolicyHeads(obs, lcf, n, &heads);
+  if (stochastic) {
+    const nn::MatrixF a = nn::GaussianSample(heads, rng_);
+    for (int i = 0; i < 2 * n; ++i) actions[i] = a.data()[i];
+  } else {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < 2; ++j) actions[2 * i + j] = heads(j, i);
+  }
+  if (clip)
+    for (int i = 0; i < 2 * n; ++i) actions[i] = std::clamp(actions[i], -1.0f, 1.0f);
 }
 
 void LearnedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {
@@ -72,10 +117,7 @@ void LearnedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions)
     if (fresh) it->second = static_cast<float>(fixed_lcf_ ? *fixed_lcf_ : algo_->DrawLcf(rng_));
     lcf[i] = it->second;
   }
-  nn::MatrixF heads;
-  algo_->PolicyHeads(env.observations(), lcf, n, &heads);
-  const nn::MatrixF a = nn::GaussianSample(heads, rng_);
-  for (int i = 0; i < 2 * n; ++i) actions[i] = std::clamp(a.data()[i], -1.0f, 1.0f);
+  ActRows(env.observations(), lcf, n, /*stochastic=*/true, /*clip=*/true, actions);
 }
 
 void MixedPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) {

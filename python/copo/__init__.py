@@ -11,7 +11,8 @@
     policy = copo.load_policy("tests/data/published/ippo_inter.npz")
 
 Settings are proto::EnvConfig's fields (proto/env_config.proto) by name; copo.SETTINGS lists
-them. The C++ core is copo._copo.
+them (all but those only training reads, which are refused). The C++ core is copo._copo.
+docs/python.md is the user guide.
 """
 
 from ._copo import Env as _Env
@@ -21,10 +22,12 @@ from ._copo import event_names as _event_names
 from ._copo import obs_dim_of as _obs_dim_of
 from ._copo import scenario_names as _scenario_names
 from ._copo import setting_names as _setting_names
+from ._copo import __version__
 from ._spaces import Box
 from ._parallel import ParallelEnv
 from ._vector import VectorEnv
 from ._policy import LoadedPolicy, load_policy
+from ._window import NoDisplayError
 
 SCENARIOS = tuple(_scenario_names())
 SETTINGS = tuple(_setting_names())
@@ -35,9 +38,11 @@ __all__ = [
     "Box",
     "EVENTS",
     "LoadedPolicy",
+    "NoDisplayError",
     "ParallelEnv",
     "SCENARIOS",
     "SETTINGS",
     "VectorEnv",
     "load_policy",
+    "__version__",
 ]

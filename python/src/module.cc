@@ -8,20 +8,24 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <limits>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <unordered_map>
 #include <vector>
 
-#include "common/nn/gaussian.h"
 #include "common/rng.h"
-#include "learner/algorithm.h"
 #include "learner/checkpoint.h"
 #include "learner/npz_policy.h"
 #include "python/src/frame.h"
+#include "rollout_worker/policy.h"
 #include "sim/env.h"
 #include "sim/scenario.h"
 
@@ -66,11 +70,20 @@ std::string Lower(std::string s) {
 
 // ---- settings: keyword arguments onto proto::EnvConfig fields by name ----
 
+// EnvConfig fields that only training reads (the rollout sampler's neighbourhood reward,
+// rollout_worker/sampler.cc): an env here never looks at them, so they are refused.
+bool TrainingOnly(const std::string& field) {
+  return field == "neighbour_radius_m" || field == "neighbours_after_step";
+}
+
+// The fields a Python env takes: every EnvConfig field but the scenario and the above.
+bool PythonSetting(const std::string& field) { return field != "scenario" && !TrainingOnly(field); }
+
 std::vector<std::string> SettingNames() {
   std::vector<std::string> names;
   const auto* d = proto::EnvConfig::descriptor();
   for (int i = 0; i < d->field_count(); ++i)
-    if (d->field(i)->name() != "scenario") names.push_back(d->field(i)->name());
+    if (PythonSetting(d->field(i)->name())) names.push_back(d->field(i)->name());
   return names;
 }
 
@@ -89,6 +102,11 @@ proto::EnvConfig MakeConfig(const std::string& scenario, const py::dict& setting
   for (const auto& [k, v] : settings) {
     const std::string key = py::str(k);
     const FieldDescriptor* f = d->FindFieldByName(key);
+    if (f && TrainingOnly(key))
+      throw py::value_error("setting '" + key +
+                            "' does nothing in a Python env: only training reads it (CoPO's "
+                            "neighbourhood reward); set it in a trial (env." +
+                            key + ")");
     if (!f || key == "scenario")
       throw py::type_error("unknown setting '" + key + "'; valid: " + Join(SettingNames()));
     const bool is_bool = py::isinstance<py::bool_>(v);
@@ -146,6 +164,7 @@ py::dict ConfigDict(const proto::EnvConfig& c) {
   const auto* r = c.GetReflection();
   for (int i = 0; i < d->field_count(); ++i) {
     const FieldDescriptor* f = d->field(i);
+    if (TrainingOnly(f->name())) continue;
     const char* name = f->name().c_str();
     switch (f->cpp_type()) {
       case FieldDescriptor::CPPTYPE_INT32:
@@ -192,8 +211,8 @@ std::vector<std::string> EventNames() {
 
 class Env {
  public:
-  Env(const std::string& scenario, const py::dict& settings)
-      : env_(CreateEnv(MakeConfig(scenario, settings))) {}
+  Env(const std::string& scenario, const py::dict& settings, bool zero_non_finite)
+      : env_(CreateEnv(MakeConfig(scenario, settings))), zero_non_finite_(zero_non_finite) {}
 
   void Reset(uint64_t seed) {
     {
@@ -227,10 +246,26 @@ class Env {
     if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != 2)
       throw py::value_error("actions must have shape (" + std::to_string(n) +
                             ", 2), one (steer, throttle) per live agent, got " + ShapeOf(actions));
+    // A non-finite action would reach the vehicle's state and every observation after it.
+    actions_.assign(actions.data(), actions.data() + 2 * n);
+    const auto live = env_->agent_ids();
+    replaced_.clear();
+    for (py::ssize_t a = 0; a < n; ++a) {
+      float& x = actions_[2 * a];
+      float& y = actions_[2 * a + 1];
+      if (std::isfinite(x) && std::isfinite(y)) continue;
+      if (!zero_non_finite_)
+        throw py::value_error("the action of agent" + std::to_string(live[a]) +
+                              " is not finite: (" + std::to_string(x) + ", " + std::to_string(y) +
+                              ")");
+      x = y = 0.0f;
+      replaced_.push_back(live[a]);
+    }
+    non_finite_replaced_ += static_cast<int64_t>(replaced_.size());
     const sim::StepBatch* b;
     {
       py::gil_scoped_release release;
-      b = &env_->Step({actions.data(), static_cast<size_t>(2 * n)});
+      b = &env_->Step(actions_);
       log_.Record(*env_);
     }
     const py::ssize_t m = static_cast<py::ssize_t>(b->ids.size());
@@ -269,6 +304,9 @@ class Env {
     out["pos"] = pos;
     out["heading"] = heading;
     out["speed"] = speed;
+    py::list replaced;
+    for (sim::AgentId id : replaced_) replaced.append(id);
+    out["non_finite_replaced"] = replaced;
     return out;
   }
 
@@ -286,220 +324,429 @@ class Env {
   }
 
   const sim::MultiAgentEnv& env() const { return *env_; }
+  int64_t non_finite_actions() const { return non_finite_replaced_; }
 
  private:
   std::unique_ptr<sim::MultiAgentEnv> env_;
+  bool zero_non_finite_ = false;
+  int64_t non_finite_replaced_ = 0;
+  std::vector<float> actions_;
+  std::vector<sim::AgentId> replaced_;
   LiveLog log_;
   uint64_t seed_ = 0;
   bool reset_ = false;
 };
 
-// ---- VectorEnv: num_envs envs, each agent in a fixed row ("slot") while it lives ----
+// ---- VectorEnv: num_envs envs on a pool of worker threads, EnvPool-style ----
 //
-// Arrays are (num_envs, max_agents, ...), max_agents = the config's num_agents (the cap on
-// live vehicles). A new agent takes a free slot, preferring one not freed in this very step;
+// Arrays are (k, max_agents, ...) for the k envs a call returns, max_agents = the config's
+// num_agents (the cap on live vehicles). Each env has one row ("slot") per agent while the
+// agent lives. A new agent takes a free slot, preferring one not freed in this very step;
 // when it must reuse one (a success removed and a respawn in the same step), the step's
 // reward / terminated / truncated / final_obs in that slot are the old agent's, and obs,
 // mask and agent_id the new one's, like a gymnasium vector env's autoreset.
+//
+// Work goes to the worker threads as tasks (reset or step one env); an env is idle, busy
+// (a task queued or running) or ready (its result waits for recv). The threads never take
+// the GIL, so they step envs while Python runs; every env is stepped by one thread at a
+// time and depends on nothing else, so results do not depend on the number of threads.
 class VectorEnv {
  public:
-  VectorEnv(const std::string& scenario, int num_envs, int num_threads, const py::dict& settings) {
+  VectorEnv(const std::string& scenario, int num_envs, int num_threads, int batch_size,
+            bool zero_non_finite, bool render, const py::dict& settings)
+      : zero_non_finite_(zero_non_finite), render_(render) {
     if (num_envs < 1) throw py::value_error("num_envs must be >= 1");
     if (num_threads < 1) throw py::value_error("num_threads must be >= 1");
+    if (batch_size < 1 || batch_size > num_envs)
+      throw py::value_error("batch_size must be in [1, num_envs] = [1, " +
+                            std::to_string(num_envs) + "], got " + std::to_string(batch_size));
     const proto::EnvConfig config = MakeConfig(scenario, settings);
     for (int i = 0; i < num_envs; ++i) envs_.push_back(CreateEnv(config));
-    num_threads_ = std::min(num_threads, num_envs);
+    batch_size_ = batch_size;
+    base_seed_.resize(num_envs);
+    for (int e = 0; e < num_envs; ++e) base_seed_[e] = static_cast<uint64_t>(e);
     max_agents_ = envs_[0]->num_agents();
     obs_dim_ = envs_[0]->obs_dim();
+    const size_t m = max_agents_, d = obs_dim_;
     slots_.resize(num_envs);
-    for (Slots& s : slots_) s.agent.assign(max_agents_, -1);
-    seeds_.assign(num_envs, 0);
+    outs_.resize(num_envs);
+    for (int e = 0; e < num_envs; ++e) {
+      slots_[e].agent.assign(m, -1);
+      slots_[e].actions_in.assign(2 * m, 0.0f);
+      EnvOut& o = outs_[e];
+      o.obs.assign(m * d, 0.0f);
+      o.final_obs.assign(m * d, 0.0f);
+      o.reward.assign(m, 0.0f);
+      o.mask.assign(m, 0);
+      o.acted.assign(m, 0);
+      o.term.assign(m, 0);
+      o.trunc.assign(m, 0);
+      o.agent_id.assign(m, -1);
+      o.event.assign(m, 0);
+    }
+    if (render_) logs_.resize(num_envs);
     episodes_.assign(num_envs, 0);
+    seeds_.assign(num_envs, 0);
+    was_reset_.assign(num_envs, 0);
+    state_.assign(num_envs, kIdle);
+    const int threads = std::min(num_threads, num_envs);
+    for (int t = 0; t < threads; ++t) pool_.emplace_back([this] { WorkerLoop(); });
   }
+
+  ~VectorEnv() {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      stop_ = true;
+    }
+    task_cv_.notify_all();
+    for (std::thread& t : pool_) t.join();
+  }
+
+  VectorEnv(const VectorEnv&) = delete;
+  VectorEnv& operator=(const VectorEnv&) = delete;
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
+  int num_threads() const { return static_cast<int>(pool_.size()); }
+  int batch_size() const { return batch_size_; }
   int max_agents() const { return max_agents_; }
   int obs_dim() const { return obs_dim_; }
+  int64_t non_finite_actions() const { return non_finite_replaced_; }
   const sim::MultiAgentEnv& env(int i) const { return *envs_.at(i); }
-
-  // -> (obs, info); env i's k-th episode has seed seed + i + k * num_envs.
-  py::tuple Reset(uint64_t seed) {
-    base_seed_ = seed;
-    std::fill(episodes_.begin(), episodes_.end(), 0);
-    Outputs o = Allocate(/*with_step=*/false);
-    {
-      py::gil_scoped_release release;
-      ForEachEnv([&](int e) {
-        ResetEnv(e);
-        o.p_done[e] = false;
-        WriteAgents(e, o);
-      });
-    }
-    was_reset_ = true;
-    return py::make_tuple(o.obs, Info(o, false));
+  py::array_t<uint64_t> Seeds() const {
+    auto out = Array<uint64_t>({num_envs()});
+    std::copy(seeds_.begin(), seeds_.end(), out.mutable_data());
+    return out;
   }
 
-  // -> (obs, reward, terminated, truncated, info).
-  py::tuple Step(const FloatIn& actions) {
-    if (!was_reset_) throw py::value_error("call reset() before step()");
-    const py::ssize_t e_n = num_envs(), m = max_agents_;
-    if (actions.ndim() != 3 || actions.shape(0) != e_n || actions.shape(1) != m ||
-        actions.shape(2) != 2)
-      throw py::value_error("actions must have shape (num_envs, max_agents, 2) = (" +
-                            std::to_string(e_n) + ", " + std::to_string(m) + ", 2), got " +
-                            ShapeOf(actions));
-    Outputs o = Allocate(/*with_step=*/true);
-    const float* a = actions.data();
+  // Resets the listed envs (None: all) and returns (obs, info) in that order.
+  py::tuple Reset(const py::object& seed, const py::object& env_id) {
+    const std::vector<int> ids = EnvIds(env_id, "reset");
+    const std::vector<std::optional<uint64_t>> seeds = SeedsFor(seed, ids);
+    RequireIdle(ids, "reset");
+    Enqueue(ids, /*reset=*/true, seeds);
+    WaitFor(ids);
+    return Collect(ids, /*with_step=*/false);
+  }
+
+  // Steps the listed envs (None: all) with actions (len(env_id), max_agents, 2).
+  py::tuple Step(const FloatIn& actions, const py::object& env_id) {
+    const std::vector<int> ids = EnvIds(env_id, "step");
+    RequireIdle(ids, "step");
+    TakeActions(actions, ids);
+    Enqueue(ids, /*reset=*/false, {});
+    WaitFor(ids);
+    return Collect(ids, /*with_step=*/true);
+  }
+
+  void AsyncReset(const py::object& seed) {
+    std::vector<int> ids(num_envs());
+    for (int e = 0; e < num_envs(); ++e) ids[e] = e;
+    const std::vector<std::optional<uint64_t>> seeds = SeedsFor(seed, ids);
+    RequireIdle(ids, "async_reset");
+    Enqueue(ids, /*reset=*/true, seeds);
+  }
+
+  void Send(const FloatIn& actions, const py::object& env_id) {
+    const std::vector<int> ids = EnvIds(env_id, "send");
+    RequireIdle(ids, "send");
+    TakeActions(actions, ids);
+    Enqueue(ids, /*reset=*/false, {});
+  }
+
+  // The first batch_size envs whose reset or step finished, in the order they finished.
+  py::tuple Recv() {
+    std::vector<int> ids;
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        int coming = static_cast<int>(ready_.size());
+        for (State s : state_) coming += s == kBusy;
+        if (coming < batch_size_)
+          throw py::value_error("recv() needs batch_size = " + std::to_string(batch_size_) +
+                                " envs with results coming, " + std::to_string(coming) +
+                                " have: send() or async_reset() first");
+        if (static_cast<int>(ready_.size()) >= batch_size_) {
+          ids.assign(ready_.begin(), ready_.begin() + batch_size_);
+          ready_.erase(ready_.begin(), ready_.begin() + batch_size_);
+          for (int e : ids) state_[e] = kIdle;
+          break;
+        }
+      }
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lk(mu_);
+      ready_cv_.wait(lk, [&] { return static_cast<int>(ready_.size()) >= batch_size_; });
+    }
+    return Collect(ids, /*with_step=*/true);
+  }
+
+  py::array_t<uint8_t> Render(int env_id, int long_side_px) {
+    if (!render_)
+      throw py::value_error("render() needs copo.VectorEnv(..., render_mode='rgb_array')");
+    CheckEnvId(env_id);
+    RequireIdle({env_id}, "render");
+    if (!logs_[env_id].started()) throw py::value_error("call reset() before render()");
+    StatusOr<RgbImage> img = Status::Invalid("");
     {
       py::gil_scoped_release release;
-      ForEachEnv([&](int e) { StepEnv(e, a + static_cast<size_t>(e) * m * 2, o); });
+      img = RenderRgb(*envs_[env_id], logs_[env_id].log(), long_side_px, seeds_[env_id]);
     }
-    return py::make_tuple(o.obs, o.reward, o.terminated, o.truncated, Info(o, true));
+    if (!img.ok()) Raise(img.status());
+    auto out = Array<uint8_t>({img->height, img->width, 3});
+    std::memcpy(out.mutable_data(), img->rgb.data(), img->rgb.size());
+    return out;
   }
 
  private:
+  enum State : uint8_t { kIdle, kBusy, kReady };
   struct Slots {
     std::vector<sim::AgentId> agent;  // per slot, -1 when free
     std::unordered_map<sim::AgentId, int> of;
-    std::vector<float> actions;  // compact, in agent_ids() order
-    std::vector<uint8_t> freed;  // slots whose agent ended in this step
+    std::vector<float> actions_in;  // per slot, as sent
+    std::vector<float> actions;     // compact, in agent_ids() order
+    std::vector<uint8_t> freed;     // slots whose agent ended in this step
   };
-  // Raw pointers into the NumPy arrays, filled without the GIL.
-  struct Outputs {
-    py::array_t<float> obs, final_obs, reward;
-    py::array_t<bool> mask, acted, terminated, truncated, env_done;
-    py::array_t<int64_t> agent_id;
-    py::array_t<int8_t> event;
-    py::array_t<int32_t> episode_step;
-    float *p_obs, *p_final = nullptr, *p_reward = nullptr;
-    bool *p_mask, *p_acted = nullptr, *p_term = nullptr, *p_trunc = nullptr, *p_done;
-    int64_t* p_id;
-    int8_t* p_event = nullptr;
-    int32_t* p_step;
+  // One env's latest result, written by a worker, read by the Python thread once ready.
+  struct EnvOut {
+    std::vector<float> obs, final_obs, reward;
+    std::vector<uint8_t> mask, acted, term, trunc;
+    std::vector<int64_t> agent_id;
+    std::vector<int8_t> event;
+    bool env_done = false;
+    int32_t episode_step = 0;
+  };
+  struct Task {
+    int env;
+    bool reset;
+    std::optional<uint64_t> seed;  // reset: the env's new base seed, or its next episode
   };
 
-  Outputs Allocate(bool with_step) {
-    const py::ssize_t e = num_envs(), m = max_agents_, d = obs_dim_;
-    Outputs o;
-    o.obs = Array<float>({e, m, d});
-    o.mask = Array<bool>({e, m});
-    o.agent_id = Array<int64_t>({e, m});
-    o.env_done = Array<bool>({e});
-    o.episode_step = Array<int32_t>({e});
-    o.p_obs = o.obs.mutable_data();
-    o.p_mask = o.mask.mutable_data();
-    o.p_id = o.agent_id.mutable_data();
-    o.p_done = o.env_done.mutable_data();
-    o.p_step = o.episode_step.mutable_data();
-    if (with_step) {
-      o.final_obs = Array<float>({e, m, d});
-      o.reward = Array<float>({e, m});
-      o.acted = Array<bool>({e, m});
-      o.terminated = Array<bool>({e, m});
-      o.truncated = Array<bool>({e, m});
-      o.event = Array<int8_t>({e, m});
-      o.p_final = o.final_obs.mutable_data();
-      o.p_reward = o.reward.mutable_data();
-      o.p_acted = o.acted.mutable_data();
-      o.p_term = o.terminated.mutable_data();
-      o.p_trunc = o.truncated.mutable_data();
-      o.p_event = o.event.mutable_data();
-    }
-    return o;
+  void CheckEnvId(long long e) const {
+    if (e < 0 || e >= num_envs())
+      throw py::value_error("env_id " + std::to_string(e) + " is out of range [0, " +
+                            std::to_string(num_envs()) + ")");
   }
 
-  py::dict Info(const Outputs& o, bool with_step) const {
-    py::dict info;
-    info["mask"] = o.mask;
-    info["agent_id"] = o.agent_id;
-    info["env_done"] = o.env_done;
-    info["episode_step"] = o.episode_step;
-    if (with_step) {
-      info["acted"] = o.acted;
-      info["final_obs"] = o.final_obs;
-      info["event"] = o.event;
+  std::vector<int> EnvIds(const py::object& env_id, const char* what) const {
+    std::vector<int> ids;
+    if (env_id.is_none()) {
+      for (int e = 0; e < num_envs(); ++e) ids.push_back(e);
+      return ids;
     }
-    return info;
+    const auto arr =
+        py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(env_id);
+    if (!arr || arr.ndim() > 1)
+      throw py::value_error(std::string(what) +
+                            "(): env_id must be an int or a 1-d sequence "
+                            "of env indices");
+    std::vector<uint8_t> seen(num_envs(), 0);
+    for (py::ssize_t i = 0; i < arr.size(); ++i) {
+      const long long e = arr.data()[i];
+      CheckEnvId(e);
+      if (seen[e]++)
+        throw py::value_error(std::string(what) + "(): env " + std::to_string(e) +
+                              " is listed twice in env_id");
+      ids.push_back(static_cast<int>(e));
+    }
+    if (ids.empty()) throw py::value_error(std::string(what) + "(): env_id is empty");
+    return ids;
   }
 
-  template <typename F>
-  void ForEachEnv(F&& f) {
-    const int n = num_envs();
-    if (num_threads_ <= 1) {
-      for (int e = 0; e < n; ++e) f(e);
-      return;
+  // None: each env's next episode; an int s: env e's base seed s + e; a sequence: one base
+  // seed per listed env. Env e's k-th episode from base b has seed b + k * num_envs.
+  std::vector<std::optional<uint64_t>> SeedsFor(const py::object& seed,
+                                                const std::vector<int>& ids) const {
+    std::vector<std::optional<uint64_t>> out(ids.size());
+    if (seed.is_none()) return out;
+    auto check = [](long long s) {
+      if (s < 0) throw py::value_error("seed must be >= 0, got " + std::to_string(s));
+      return static_cast<uint64_t>(s);
+    };
+    if (py::isinstance<py::int_>(seed) && !py::isinstance<py::bool_>(seed)) {
+      const uint64_t s = check(seed.cast<long long>());
+      for (size_t i = 0; i < ids.size(); ++i) out[i] = s + static_cast<uint64_t>(ids[i]);
+      return out;
     }
-    // Envs are independent: contiguous blocks per thread, the same result as one thread.
-    std::vector<std::thread> pool;
-    for (int t = 0; t < num_threads_; ++t)
-      pool.emplace_back([&, t] {
-        for (int e = t * n / num_threads_; e < (t + 1) * n / num_threads_; ++e) f(e);
+    const auto arr =
+        py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(seed);
+    if (!arr || arr.ndim() != 1 || arr.size() != static_cast<py::ssize_t>(ids.size()))
+      throw py::value_error("seed must be None, an int, or one int per env reset (" +
+                            std::to_string(ids.size()) + ")");
+    for (size_t i = 0; i < ids.size(); ++i) out[i] = check(arr.data()[i]);
+    return out;
+  }
+
+  void RequireIdle(const std::vector<int>& ids, const char* what) {
+    std::lock_guard<std::mutex> lk(mu_);
+    for (int e : ids)
+      if (state_[e] != kIdle)
+        throw py::value_error(
+            std::string(what) + "(): env " + std::to_string(e) +
+            (state_[e] == kBusy ? " is still stepping" : " has a result waiting") +
+            "; recv() it first");
+  }
+
+  // Checks and copies the actions of the listed (idle) envs into their slots' buffers.
+  void TakeActions(const FloatIn& actions, const std::vector<int>& ids) {
+    const py::ssize_t k = static_cast<py::ssize_t>(ids.size()), m = max_agents_;
+    if (actions.ndim() != 3 || actions.shape(0) != k || actions.shape(1) != m ||
+        actions.shape(2) != 2)
+      throw py::value_error("actions must have shape (len(env_id), max_agents, 2) = (" +
+                            std::to_string(k) + ", " + std::to_string(m) + ", 2), got " +
+                            ShapeOf(actions));
+    for (int e : ids)
+      if (!was_reset_[e]) throw py::value_error("call reset() before step()");
+    const float* a = actions.data();
+    int64_t replaced = 0;
+    for (py::ssize_t i = 0; i < k; ++i) {
+      Slots& s = slots_[ids[i]];
+      const float* row = a + i * m * 2;
+      for (py::ssize_t slot = 0; slot < m; ++slot) {
+        float x = row[2 * slot], y = row[2 * slot + 1];
+        if (s.agent[slot] >= 0 && !(std::isfinite(x) && std::isfinite(y))) {
+          if (!zero_non_finite_)
+            throw py::value_error("the action of agent" + std::to_string(s.agent[slot]) + " (env " +
+                                  std::to_string(ids[i]) + ", slot " + std::to_string(slot) +
+                                  ") is not finite: (" + std::to_string(x) + ", " +
+                                  std::to_string(y) + ")");
+          x = y = 0.0f;
+          ++replaced;
+        }
+        s.actions_in[2 * slot] = x;
+        s.actions_in[2 * slot + 1] = y;
+      }
+    }
+    non_finite_replaced_ += replaced;
+  }
+
+  void Enqueue(const std::vector<int>& ids, bool reset,
+               const std::vector<std::optional<uint64_t>>& seeds) {
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      for (size_t i = 0; i < ids.size(); ++i) {
+        state_[ids[i]] = kBusy;
+        tasks_.push_back({ids[i], reset, reset ? seeds[i] : std::nullopt});
+      }
+    }
+    task_cv_.notify_all();
+  }
+
+  // Waits (the GIL released) until every listed env is ready, then takes their results.
+  void WaitFor(const std::vector<int>& ids) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lk(mu_);
+      ready_cv_.wait(lk, [&] {
+        for (int e : ids)
+          if (state_[e] != kReady) return false;
+        return true;
       });
-    for (std::thread& th : pool) th.join();
+    }
+    // Taken with the GIL held, so no other Python thread sends to them before Collect.
+    std::lock_guard<std::mutex> lk(mu_);
+    for (int e : ids) {
+      state_[e] = kIdle;
+      ready_.erase(std::find(ready_.begin(), ready_.end(), e));
+    }
+  }
+
+  void WorkerLoop() {
+    std::unique_lock<std::mutex> lk(mu_);
+    for (;;) {
+      task_cv_.wait(lk, [&] { return stop_ || !tasks_.empty(); });
+      if (stop_) return;
+      const Task t = tasks_.front();
+      tasks_.pop_front();
+      lk.unlock();
+      if (t.reset) {
+        if (t.seed) {
+          base_seed_[t.env] = *t.seed;
+          episodes_[t.env] = 0;
+        } else if (was_reset_[t.env]) {
+          ++episodes_[t.env];
+        }
+        was_reset_[t.env] = 1;
+        ResetEnv(t.env);
+        ClearStep(t.env);
+        outs_[t.env].env_done = false;
+        WriteAgents(t.env);
+      } else {
+        StepEnv(t.env);
+      }
+      lk.lock();
+      state_[t.env] = kReady;
+      ready_.push_back(t.env);
+      ready_cv_.notify_all();
+    }
   }
 
   void ResetEnv(int e) {
-    seeds_[e] = base_seed_ + static_cast<uint64_t>(e) +
-                static_cast<uint64_t>(episodes_[e]) * static_cast<uint64_t>(num_envs());
+    seeds_[e] =
+        base_seed_[e] + static_cast<uint64_t>(episodes_[e]) * static_cast<uint64_t>(num_envs());
     envs_[e]->Reset(seeds_[e]);
+    if (render_) logs_[e].Begin(*envs_[e]);
     Slots& s = slots_[e];
     std::fill(s.agent.begin(), s.agent.end(), -1);
     s.of.clear();
   }
 
-  void StepEnv(int e, const float* actions, Outputs& o) {
+  void ClearStep(int e) {
+    EnvOut& o = outs_[e];
+    std::fill(o.final_obs.begin(), o.final_obs.end(), 0.0f);
+    std::fill(o.reward.begin(), o.reward.end(), 0.0f);
+    std::fill(o.acted.begin(), o.acted.end(), 0);
+    std::fill(o.term.begin(), o.term.end(), 0);
+    std::fill(o.trunc.begin(), o.trunc.end(), 0);
+    std::fill(o.event.begin(), o.event.end(), int8_t{0});
+  }
+
+  void StepEnv(int e) {
     sim::MultiAgentEnv& env = *envs_[e];
     Slots& s = slots_[e];
+    EnvOut& o = outs_[e];
     const size_t m = max_agents_, d = obs_dim_;
     const auto ids = env.agent_ids();
     s.actions.resize(2 * ids.size());
     for (size_t i = 0; i < ids.size(); ++i) {
       const int k = s.of.at(ids[i]);
-      s.actions[2 * i] = actions[2 * k];
-      s.actions[2 * i + 1] = actions[2 * k + 1];
+      s.actions[2 * i] = s.actions_in[2 * k];
+      s.actions[2 * i + 1] = s.actions_in[2 * k + 1];
     }
     const sim::StepBatch& b = env.Step(s.actions);
-    float* final_obs = o.p_final + e * m * d;
-    std::fill(final_obs, final_obs + m * d, 0.0f);
-    std::fill(o.p_reward + e * m, o.p_reward + (e + 1) * m, 0.0f);
-    std::fill(o.p_acted + e * m, o.p_acted + (e + 1) * m, false);
-    std::fill(o.p_term + e * m, o.p_term + (e + 1) * m, false);
-    std::fill(o.p_trunc + e * m, o.p_trunc + (e + 1) * m, false);
-    std::fill(o.p_event + e * m, o.p_event + (e + 1) * m, int8_t{0});
+    if (render_) logs_[e].Record(env);
+    ClearStep(e);
     s.freed.assign(m, 0);
     for (size_t a = 0; a < b.ids.size(); ++a) {
       const int k = s.of.at(b.ids[a]);
-      const size_t at = e * m + k;
-      o.p_acted[at] = true;
-      o.p_reward[at] = b.reward[a];
-      o.p_term[at] = b.terminated[a] != 0;
-      o.p_trunc[at] = b.truncated[a] != 0;
-      o.p_event[at] = static_cast<int8_t>(b.info[a].event);
-      std::copy(b.obs.begin() + a * d, b.obs.begin() + (a + 1) * d, final_obs + k * d);
+      o.acted[k] = 1;
+      o.reward[k] = b.reward[a];
+      o.term[k] = b.terminated[a] != 0;
+      o.trunc[k] = b.truncated[a] != 0;
+      o.event[k] = static_cast<int8_t>(b.info[a].event);
+      std::copy(b.obs.begin() + a * d, b.obs.begin() + (a + 1) * d, o.final_obs.begin() + k * d);
       if (b.terminated[a] || b.truncated[a]) {
         s.of.erase(b.ids[a]);
         s.agent[k] = -1;
         s.freed[k] = 1;
       }
     }
-    o.p_done[e] = env.done();
+    o.env_done = env.done();
     if (env.done()) {
       ++episodes_[e];
       ResetEnv(e);
     }
-    WriteAgents(e, o, env.done() ? nullptr : &s.freed);
+    WriteAgents(e, env.done() ? nullptr : &s.freed);
   }
 
   // Slots for new agents, then the observation rows of every agent that acts next.
-  void WriteAgents(int e, Outputs& o, const std::vector<uint8_t>* freed = nullptr) {
+  void WriteAgents(int e, const std::vector<uint8_t>* freed = nullptr) {
     const sim::MultiAgentEnv& env = *envs_[e];
     Slots& s = slots_[e];
-    const size_t m = max_agents_, d = obs_dim_;
-    o.p_step[e] = env.episode_step();
-    float* obs = o.p_obs + e * m * d;
-    std::fill(obs, obs + m * d, 0.0f);
-    std::fill(o.p_mask + e * m, o.p_mask + (e + 1) * m, false);
-    std::fill(o.p_id + e * m, o.p_id + (e + 1) * m, int64_t{-1});
+    EnvOut& o = outs_[e];
+    const size_t d = obs_dim_;
+    o.episode_step = env.episode_step();
+    std::fill(o.obs.begin(), o.obs.end(), 0.0f);
+    std::fill(o.mask.begin(), o.mask.end(), 0);
+    std::fill(o.agent_id.begin(), o.agent_id.end(), int64_t{-1});
     const auto ids = env.agent_ids();
     const auto src = env.observations();
     for (size_t i = 0; i < ids.size(); ++i) {
@@ -512,9 +759,9 @@ class VectorEnv {
         s.agent[k] = ids[i];
         s.of[ids[i]] = k;
       }
-      o.p_mask[e * m + k] = true;
-      o.p_id[e * m + k] = ids[i];
-      std::copy(src.begin() + i * d, src.begin() + (i + 1) * d, obs + k * d);
+      o.mask[k] = 1;
+      o.agent_id[k] = ids[i];
+      std::copy(src.begin() + i * d, src.begin() + (i + 1) * d, o.obs.begin() + k * d);
     }
   }
 
@@ -532,52 +779,108 @@ class VectorEnv {
     return reuse;
   }
 
+  // The listed envs' results as arrays, in that order (GIL held; the envs are idle).
+  py::tuple Collect(const std::vector<int>& ids, bool with_step) const {
+    const py::ssize_t k = static_cast<py::ssize_t>(ids.size()), m = max_agents_, d = obs_dim_;
+    auto obs = Array<float>({k, m, d});
+    auto mask = Array<bool>({k, m});
+    auto agent_id = Array<int64_t>({k, m});
+    auto env_done = Array<bool>({k});
+    auto episode_step = Array<int32_t>({k});
+    auto env_id = Array<int32_t>({k});
+    auto rows = [&](auto& arr, size_t i, const auto& src) {
+      using T = typename std::remove_reference_t<decltype(arr)>::value_type;
+      static_assert(sizeof(T) == sizeof(src[0]));
+      std::memcpy(arr.mutable_data() + i * src.size(), src.data(), src.size() * sizeof(T));
+    };
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const EnvOut& o = outs_[ids[i]];
+      rows(obs, i, o.obs);
+      rows(mask, i, o.mask);
+      rows(agent_id, i, o.agent_id);
+      env_done.mutable_data()[i] = o.env_done;
+      episode_step.mutable_data()[i] = o.episode_step;
+      env_id.mutable_data()[i] = ids[i];
+    }
+    py::dict info;
+    info["mask"] = mask;
+    info["agent_id"] = agent_id;
+    info["env_done"] = env_done;
+    info["episode_step"] = episode_step;
+    info["env_id"] = env_id;
+    if (!with_step) return py::make_tuple(obs, info);
+    auto final_obs = Array<float>({k, m, d});
+    auto reward = Array<float>({k, m});
+    auto acted = Array<bool>({k, m});
+    auto term = Array<bool>({k, m});
+    auto trunc = Array<bool>({k, m});
+    auto event = Array<int8_t>({k, m});
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const EnvOut& o = outs_[ids[i]];
+      rows(final_obs, i, o.final_obs);
+      rows(reward, i, o.reward);
+      rows(acted, i, o.acted);
+      rows(term, i, o.term);
+      rows(trunc, i, o.trunc);
+      rows(event, i, o.event);
+    }
+    info["acted"] = acted;
+    info["final_obs"] = final_obs;
+    info["event"] = event;
+    return py::make_tuple(obs, reward, term, trunc, info);
+  }
+
   std::vector<std::unique_ptr<sim::MultiAgentEnv>> envs_;
   std::vector<Slots> slots_;
-  std::vector<uint64_t> seeds_;
+  std::vector<EnvOut> outs_;
+  std::vector<LiveLog> logs_;
+  std::vector<uint64_t> base_seed_, seeds_;
   std::vector<int64_t> episodes_;
-  uint64_t base_seed_ = 0;
-  int num_threads_ = 1, max_agents_ = 0, obs_dim_ = 0;
-  bool was_reset_ = false;
+  std::vector<uint8_t> was_reset_;
+  int batch_size_ = 1, max_agents_ = 0, obs_dim_ = 0;
+  bool zero_non_finite_ = false, render_ = false;
+  int64_t non_finite_replaced_ = 0;
+
+  std::mutex mu_;  // guards state_, tasks_, ready_, stop_
+  std::condition_variable task_cv_, ready_cv_;
+  std::vector<State> state_;
+  std::deque<Task> tasks_;
+  std::deque<int> ready_;
+  bool stop_ = false;
+  std::vector<std::thread> pool_;
 };
 
-// ---- Policy: a trained population's shared policy, rows of observations in ----
+// ---- Policy: the rollout worker's LearnedPolicy (one loader, one LCF rule) on rows ----
 
 class Policy {
  public:
-  Policy(std::unique_ptr<learner::Algorithm> algo, std::string scenario, std::string source,
-         double default_lcf)
-      : algo_(std::move(algo)),
-        scenario_(std::move(scenario)),
-        source_(std::move(source)),
-        default_lcf_(default_lcf) {}
+  Policy(std::unique_ptr<worker::LearnedPolicy> p, std::string source)
+      : policy_(std::move(p)), source_(std::move(source)) {}
 
-  static std::unique_ptr<Policy> Load(const std::string& path, int obs_dim, uint64_t seed) {
+  // lcf_mean: for a CoPO .npz, the LCF rows get when none is given (nullopt: the rule of
+  // LearnedPolicy::FromNpz).
+  static std::unique_ptr<Policy> Load(const std::string& path, int obs_dim, uint64_t seed,
+                                      std::optional<double> lcf_mean) {
     const bool npz = path.size() > 4 && path.compare(path.size() - 4, 4, ".npz") == 0;
-    std::unique_ptr<Policy> p;
+    StatusOr<std::unique_ptr<worker::LearnedPolicy>> p = Status::Invalid("");
     if (npz) {
       auto file = learner::ReadPolicyNpz(path);
       if (!file.ok()) Raise(file.status());
       if (obs_dim <= 0) obs_dim = InferObsDim(file->policy.in_dim(), path);
-      auto algo = learner::AlgorithmFromNpz(file.value(), obs_dim, path);
-      if (!algo.ok()) Raise(algo.status());
-      // The authors' test protocol (LearnedPolicy::FromNpz): the population's mean LCF.
-      p = std::make_unique<Policy>(std::move(algo.value()), "", path, file->lcf_mean.value_or(0.0));
+      if (lcf_mean && file->policy.in_dim() == obs_dim)
+        throw py::value_error(path +
+                              ": lcf_mean applies to CoPO populations only (this "
+                              "policy takes no LCF input)");
+      p = worker::LearnedPolicy::FromNpz(path, obs_dim, lcf_mean, std::nullopt);
     } else {
+      if (lcf_mean) throw py::value_error("lcf_mean applies to a CoPO .npz only");
       auto ckpt = learner::ReadCheckpoint(path);
       if (!ckpt.ok()) Raise(ckpt.status());
-      auto algo = learner::Algorithm::Create(ckpt->algorithm(), ckpt->obs_dim(), ckpt->extra_dim());
-      if (!algo.ok()) Raise(algo.status());
-      if (Status s = algo.value()->Load(ckpt.value()); !s.ok()) Raise(s);
-      const learner::LcfMode mode = algo.value()->traits().lcf;
-      // The centre of the LCF distribution the population acts with.
-      const double lcf = mode == learner::LcfMode::kUniform ? 0.5
-                         : mode == learner::LcfMode::kNone  ? 0.0
-                                                            : algo.value()->lcf().mu();
-      p = std::make_unique<Policy>(std::move(algo.value()), ckpt->scenario(), path, lcf);
+      p = worker::LearnedPolicy::FromCheckpoint(ckpt.value());
     }
-    p->rng_.Seed(seed ^ 0x1ea2edULL);
-    return p;
+    if (!p.ok()) Raise(p.status());
+    p.value()->Reset(seed);
+    return std::make_unique<Policy>(std::move(p.value()), path);
   }
 
   // The env observation size a .npz policy's input stands for: obs_dim, or obs_dim + 1
@@ -600,17 +903,21 @@ class Policy {
                           ") nor one more (CoPO's LCF)");
   }
 
-  py::array_t<float> Act(const FloatIn& obs, std::optional<FloatIn> lcf, bool stochastic) {
-    const int d = algo_->obs_dim();
+  py::array_t<float> Act(const FloatIn& obs, std::optional<FloatIn> lcf, bool stochastic,
+                         bool clip) {
+    const int d = obs_dim();
     if (obs.ndim() != 2 || obs.shape(1) != d)
       throw py::value_error("observations must have shape (n, " + std::to_string(d) + "), got " +
                             ShapeOf(obs));
     const py::ssize_t n = obs.shape(0);
-    const bool takes_lcf = algo_->traits().lcf_in_obs;
-    std::vector<float> phi(n, static_cast<float>(default_lcf_));
+    for (py::ssize_t i = 0; i < n * d; ++i)
+      if (!std::isfinite(obs.data()[i]))
+        throw py::value_error("observation row " + std::to_string(i / d) +
+                              " holds a non-finite number");
+    std::vector<float> phi(n, static_cast<float>(policy_->lcf_mean()));
     if (lcf) {
-      if (!takes_lcf)
-        throw py::value_error("this " + algo_->traits().name +
+      if (!policy_->takes_lcf())
+        throw py::value_error("this " + policy_->algorithm().traits().name +
                               " policy takes no LCF input; call it without lcf");
       if (lcf->ndim() != 1 || lcf->shape(0) != n)
         throw py::value_error("lcf must have shape (" + std::to_string(n) + ",), got " +
@@ -626,18 +933,8 @@ class Policy {
     if (n == 0) return out;
     {
       py::gil_scoped_release release;
-      nn::MatrixF heads;
-      algo_->PolicyHeads({obs.data(), static_cast<size_t>(n * d)}, phi, static_cast<int>(n),
-                         &heads);
-      float* a = out.mutable_data();
-      if (stochastic) {
-        const nn::MatrixF s = nn::GaussianSample(heads, rng_);
-        for (py::ssize_t i = 0; i < 2 * n; ++i) a[i] = std::clamp(s.data()[i], -1.0f, 1.0f);
-      } else {
-        // heads is (mean steer, mean throttle, log-std, log-std) x n.
-        for (py::ssize_t i = 0; i < n; ++i)
-          for (int j = 0; j < 2; ++j) a[2 * i + j] = std::clamp(heads(j, i), -1.0f, 1.0f);
-      }
+      policy_->ActRows({obs.data(), static_cast<size_t>(n * d)}, phi, static_cast<int>(n),
+                       stochastic, clip, {out.mutable_data(), static_cast<size_t>(2 * n)});
     }
     return out;
   }
@@ -645,21 +942,18 @@ class Policy {
   py::array_t<float> DrawLcf(int n) {
     if (n < 0) throw py::value_error("n must be >= 0");
     auto out = Array<float>({n});
-    for (int i = 0; i < n; ++i) out.mutable_data()[i] = static_cast<float>(algo_->DrawLcf(rng_));
+    for (int i = 0; i < n; ++i) out.mutable_data()[i] = static_cast<float>(policy_->DrawLcf());
     return out;
   }
 
-  const learner::Algorithm& algo() const { return *algo_; }
-  const std::string& scenario() const { return scenario_; }
+  const worker::LearnedPolicy& policy() const { return *policy_; }
+  int obs_dim() const { return policy_->algorithm().obs_dim(); }
   const std::string& source() const { return source_; }
-  double default_lcf() const { return default_lcf_; }
-  void Seed(uint64_t seed) { rng_.Seed(seed ^ 0x1ea2edULL); }
+  void Seed(uint64_t seed) { policy_->Reset(seed); }
 
  private:
-  std::unique_ptr<learner::Algorithm> algo_;
-  std::string scenario_, source_;
-  double default_lcf_ = 0;
-  Rng rng_;
+  std::unique_ptr<worker::LearnedPolicy> policy_;
+  std::string source_;
 };
 
 int ObsDimOf(const std::string& scenario, const py::dict& settings) {
@@ -672,14 +966,15 @@ int ObsDimOf(const std::string& scenario, const py::dict& settings) {
 PYBIND11_MODULE(_copo, m) {
   using namespace copo::python;
   m.doc() = "C++ core of the copo package (use the copo package, not this module)";
+  m.attr("__version__") = COPO_VERSION;
   m.def("scenario_names", &copo::sim::ScenarioNames);
   m.def("setting_names", &SettingNames);
   m.def("event_names", &EventNames);
   m.def("obs_dim_of", &ObsDimOf, py::arg("scenario"), py::arg("settings") = py::dict());
 
   py::class_<Env>(m, "Env")
-      .def(py::init<const std::string&, const py::dict&>(), py::arg("scenario"),
-           py::arg("settings") = py::dict())
+      .def(py::init<const std::string&, const py::dict&, bool>(), py::arg("scenario"),
+           py::arg("settings") = py::dict(), py::arg("zero_non_finite") = false)
       .def("reset", &Env::Reset, py::arg("seed"))
       .def("step", &Env::Step, py::arg("actions"))
       .def("agent_ids", &Env::AgentIds)
@@ -692,35 +987,45 @@ PYBIND11_MODULE(_copo, m) {
       .def_property_readonly("agents_spawned",
                              [](const Env& e) { return e.env().agents_spawned(); })
       .def_property_readonly("lidar_offset", [](const Env& e) { return e.env().lidar_offset(); })
+      .def_property_readonly("non_finite_actions", &Env::non_finite_actions)
       .def_property_readonly("settings", [](const Env& e) { return ConfigDict(e.env().config()); });
 
   py::class_<VectorEnv>(m, "VectorEnv")
-      .def(py::init<const std::string&, int, int, const py::dict&>(), py::arg("scenario"),
-           py::arg("num_envs"), py::arg("num_threads") = 1, py::arg("settings") = py::dict())
-      .def("reset", &VectorEnv::Reset, py::arg("seed") = 0)
-      .def("step", &VectorEnv::Step, py::arg("actions"))
+      .def(py::init<const std::string&, int, int, int, bool, bool, const py::dict&>(),
+           py::arg("scenario"), py::arg("num_envs"), py::arg("num_threads"), py::arg("batch_size"),
+           py::arg("zero_non_finite"), py::arg("render"), py::arg("settings"))
+      .def("reset", &VectorEnv::Reset, py::arg("seed"), py::arg("env_id"))
+      .def("step", &VectorEnv::Step, py::arg("actions"), py::arg("env_id"))
+      .def("async_reset", &VectorEnv::AsyncReset, py::arg("seed"))
+      .def("send", &VectorEnv::Send, py::arg("actions"), py::arg("env_id"))
+      .def("recv", &VectorEnv::Recv)
+      .def("render", &VectorEnv::Render, py::arg("env_id"), py::arg("long_side_px"))
+      .def_property_readonly("seeds", &VectorEnv::Seeds)
       .def_property_readonly("num_envs", &VectorEnv::num_envs)
+      .def_property_readonly("num_threads", &VectorEnv::num_threads)
+      .def_property_readonly("batch_size", &VectorEnv::batch_size)
       .def_property_readonly("max_agents", &VectorEnv::max_agents)
       .def_property_readonly("obs_dim", &VectorEnv::obs_dim)
+      .def_property_readonly("non_finite_actions", &VectorEnv::non_finite_actions)
       .def_property_readonly("settings",
                              [](const VectorEnv& v) { return ConfigDict(v.env(0).config()); });
 
   py::class_<Policy>(m, "Policy")
       .def_static("load", &Policy::Load, py::arg("path"), py::arg("obs_dim") = 0,
-                  py::arg("seed") = 0)
+                  py::arg("seed") = 0, py::arg("lcf_mean") = py::none())
       .def("act", &Policy::Act, py::arg("obs"), py::arg("lcf") = py::none(),
-           py::arg("stochastic") = false)
+           py::arg("stochastic") = false, py::arg("clip") = true)
       .def("draw_lcf", &Policy::DrawLcf, py::arg("n"))
       .def("seed", &Policy::Seed, py::arg("seed"))
-      .def_property_readonly("algorithm", [](const Policy& p) { return p.algo().traits().name; })
-      .def_property_readonly("obs_dim", [](const Policy& p) { return p.algo().obs_dim(); })
+      .def_property_readonly("algorithm",
+                             [](const Policy& p) { return p.policy().algorithm().traits().name; })
+      .def_property_readonly("obs_dim", &Policy::obs_dim)
       .def_property_readonly("scenario",
                              [](const Policy& p) -> py::object {
-                               if (p.scenario().empty()) return py::none();
-                               return py::str(p.scenario());
+                               if (p.policy().scenario().empty()) return py::none();
+                               return py::str(p.policy().scenario());
                              })
-      .def_property_readonly("takes_lcf",
-                             [](const Policy& p) { return p.algo().traits().lcf_in_obs; })
-      .def_property_readonly("lcf_mean", &Policy::default_lcf)
+      .def_property_readonly("takes_lcf", [](const Policy& p) { return p.policy().takes_lcf(); })
+      .def_property_readonly("lcf_mean", [](const Policy& p) { return p.policy().lcf_mean(); })
       .def_property_readonly("source", &Policy::source);
 }
