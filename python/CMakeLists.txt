@@ -47,3 +47,19 @@ add_test(NAME python_pytest
 set_tests_properties(python_pytest PROPERTIES
   ENVIRONMENT "PYTHONPATH=${COPO_PY_DIR};COPO_BIN=$<TARGET_FILE:copo>;COPO_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 600)
+
+# PettingZoo's and Gymnasium's own checks (vendored under tests/third_party), one test per
+# scenario so that ctest -j spreads them.
+set(COPO_CONFORMANCE_ENV "PYTHONPATH=${COPO_PY_DIR};PYTHONDONTWRITEBYTECODE=1")
+foreach(scenario intersection roundabout tollgate bottleneck parkinglot)
+  add_test(NAME python_conformance_${scenario}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -k ${scenario}
+                   ${CMAKE_SOURCE_DIR}/tests/conformance)
+  set_tests_properties(python_conformance_${scenario} PROPERTIES
+    ENVIRONMENT "${COPO_CONFORMANCE_ENV}" TIMEOUT 600)
+endforeach()
+add_test(NAME python_conformance_spaces
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -k gymnasiums
+                 ${CMAKE_SOURCE_DIR}/tests/conformance)
+set_tests_properties(python_conformance_spaces PROPERTIES
+  ENVIRONMENT "${COPO_CONFORMANCE_ENV}" TIMEOUT 120)
