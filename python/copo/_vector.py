@@ -106,6 +106,11 @@ class VectorEnv:
         return self._core.seeds
 
     @property
+    def num_ready(self):
+        """How many envs' results wait for recv() now (polling it never blocks)."""
+        return self._core.num_ready
+
+    @property
     def non_finite_actions(self):
         """How many NaN / infinite actions non_finite_action="zero" replaced by (0, 0)."""
         return self._core.non_finite_actions

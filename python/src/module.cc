@@ -411,6 +411,10 @@ class VectorEnv {
   int max_agents() const { return max_agents_; }
   int obs_dim() const { return obs_dim_; }
   int64_t non_finite_actions() const { return non_finite_replaced_; }
+  int num_ready() {
+    std::lock_guard<std::mutex> lk(mu_);
+    return static_cast<int>(ready_.size());
+  }
   const sim::MultiAgentEnv& env(int i) const { return *envs_.at(i); }
   py::array_t<uint64_t> Seeds() const {
     auto out = Array<uint64_t>({num_envs()});
@@ -1007,6 +1011,7 @@ PYBIND11_MODULE(_copo, m) {
       .def_property_readonly("max_agents", &VectorEnv::max_agents)
       .def_property_readonly("obs_dim", &VectorEnv::obs_dim)
       .def_property_readonly("non_finite_actions", &VectorEnv::non_finite_actions)
+      .def_property_readonly("num_ready", &VectorEnv::num_ready)
       .def_property_readonly("settings",
                              [](const VectorEnv& v) { return ConfigDict(v.env(0).config()); });
 

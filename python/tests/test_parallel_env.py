@@ -181,3 +181,148 @@ def test_render_rgb():
     assert img.std() > 10  # roads and vehicles, not a blank canvas
     small = env.render(long_side_px=200)
     assert max(small.shape[:2]) < max(img.shape[:2])
+
+
+def test_reset_options():
+    env = short_env()
+    # Keys that are no setting are ignored, as PettingZoo's api tests expect of an env.
+    obs, _ = env.reset(seed=0, options={"options": 1, "anything": [1, 2]})
+    ref, _ = short_env().reset(seed=0)
+    assert set(obs) == set(ref)
+    for a in obs:
+        np.testing.assert_array_equal(obs[a], ref[a])
+    # A setting acts for that episode only.
+    env.reset(seed=0, options={"num_agents": 4, "horizon": 5})
+    assert len(env.agents) == 4 and env.settings["horizon"] == 5
+    for _ in range(5):
+        _, _, _, trunc, _ = env.step({a: np.zeros(2, np.float32) for a in env.agents})
+    assert trunc and all(trunc.values())  # the horizon of 5 steps ended every agent
+    env.reset(seed=0)
+    assert len(env.agents) == 8 and env.settings["horizon"] == 40
+    with pytest.raises(ValueError, match="'horizon'.*takes an int"):
+        env.reset(options={"horizon": "long"})
+    with pytest.raises(ValueError, match="num_agents"):
+        env.reset(options={"num_agents": 10000})
+    with pytest.raises(ValueError, match="'lidar_beams' changes the observation space"):
+        env.reset(options={"lidar_beams": 36})
+    with pytest.raises(ValueError, match="must be a dict"):
+        env.reset(options=[("horizon", 3)])
+    env.reset(seed=1)  # still usable
+
+
+def test_training_only_settings_are_refused():
+    # neighbour_radius_m and neighbours_after_step shape CoPO's neighbourhood reward in
+    # training; an env here never reads them, so taking them would do nothing.
+    for key, value in (("neighbour_radius_m", 40.0), ("neighbours_after_step", True)):
+        with pytest.raises(ValueError, match=f"'{key}' does nothing in a Python env"):
+            copo.ParallelEnv("intersection", **{key: value})
+        with pytest.raises(ValueError, match=f"'{key}' does nothing"):
+            copo.VectorEnv("intersection", 1, **{key: value})
+        assert key not in copo.SETTINGS
+        assert key not in copo.ParallelEnv("intersection").settings
+
+
+def test_render_mode_names_the_valid_ones():
+    with pytest.raises(ValueError, match="human, rgb_array; got 'window'"):
+        copo.ParallelEnv("intersection", render_mode="window")
+
+
+def test_render_human_without_a_display(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(copo.NoDisplayError, match=r"needs a display.*\$DISPLAY is not set"):
+        copo.ParallelEnv("intersection", render_mode="human")
+    monkeypatch.setenv("DISPLAY", ":9999")  # nobody there
+    with pytest.raises(copo.NoDisplayError, match="cannot open a window on display ':9999'"):
+        copo.ParallelEnv("intersection", render_mode="human")
+
+
+def test_render_human_shows_every_frame_in_a_window(xvfb, monkeypatch):
+    from PIL import ImageGrab
+    monkeypatch.setenv("DISPLAY", xvfb)
+    env = short_env(render_mode="human")
+    env.reset(seed=0)
+    assert env.window.frames_shown == 1
+    for _ in range(3):
+        env.step({a: np.array([0.0, 1.0], np.float32) for a in env.agents})
+    assert env.window.frames_shown == 4
+    assert env.render() is None  # human mode draws, PettingZoo's convention
+    assert env.window.frames_shown == 5
+    # What the screen shows is the env's current picture, pixel for pixel.
+    x, y, w, h = env.window.geometry()
+    shown = np.asarray(ImageGrab.grab(bbox=(x, y, x + w, y + h), xdisplay=xvfb))[..., :3]
+    frame = env._env.render(800)
+    assert shown.shape == frame.shape
+    np.testing.assert_array_equal(shown, frame)
+    env.close()
+    assert env.window is None
+
+
+def test_non_finite_actions_are_refused_naming_the_agent():
+    env = short_env()
+    env.reset(seed=0)
+    before = {a: o.copy() for a, o in env.reset(seed=0)[0].items()}
+    for bad in (np.nan, np.inf, -np.inf):
+        acts = {a: np.zeros(2, np.float32) for a in env.agents}
+        acts[env.agents[2]] = np.array([0.0, bad], np.float32)
+        with pytest.raises(ValueError, match=rf"the action of {env.agents[2]} is not finite"):
+            env.step(acts)
+    # Nothing was stepped: the same step still gives a seeded run's first step.
+    assert env.episode_step == 0
+    for a, o in before.items():
+        np.testing.assert_array_equal(env._env.observations()[env.agents.index(a)], o)
+
+
+def test_non_finite_actions_as_zero_when_asked():
+    env = short_env(non_finite_action="zero")
+    ref = short_env()
+    env.reset(seed=0)
+    ref.reset(seed=0)
+    for step in range(30):
+        acts = {a: np.array([0.1, 0.8], np.float32) for a in env.agents}
+        zeroed = dict(acts)
+        if step % 3 == 0:
+            first = env.agents[0]
+            acts[first] = np.array([np.nan, np.inf], np.float32)
+            zeroed[first] = np.zeros(2, np.float32)
+        obs, _, _, _, infos = env.step(acts)
+        robs, *_ = ref.step(zeroed)
+        for a, o in obs.items():
+            assert np.isfinite(o).all()
+            np.testing.assert_array_equal(o, robs[a])
+        if step % 3 == 0:
+            assert infos[first]["non_finite_action"] is True
+        if not env.agents:
+            break
+    assert env.non_finite_actions == 10
+    with pytest.raises(ValueError, match="raise, zero; got 'skip'"):
+        copo.ParallelEnv("intersection", non_finite_action="skip")
+
+
+def test_out_of_range_actions_are_clipped_as_metadrive_does():
+    big, unit = short_env(), short_env()
+    big.reset(seed=4)
+    unit.reset(seed=4)
+    for _ in range(20):
+        o1, *_ = big.step({a: np.array([5.0, -7.0], np.float32) for a in big.agents})
+        o2, *_ = unit.step({a: np.array([1.0, -1.0], np.float32) for a in unit.agents})
+        assert o1.keys() == o2.keys()
+        for a in o1:
+            np.testing.assert_array_equal(o1[a], o2[a])
+
+
+def test_possible_agents_are_the_episodes_agents():
+    env = short_env()
+    env.reset(seed=2)
+    names = env.possible_agents
+    assert names == [f"agent{i}" for i in range(8)]
+    rng = np.random.default_rng(2)
+    seen, ended = set(env.agents), set()
+    while env.agents:
+        _, _, term, trunc, _ = env.step(random_actions(env, rng))
+        ended |= {a for a in term if term[a] or trunc[a]}
+        seen |= set(env.agents)
+        assert set(env.agents) <= set(env.possible_agents)
+    assert env.possible_agents is names  # one list, updated in place (wrappers keep it)
+    assert set(env.possible_agents) == seen == ended and len(seen) > 8
+    env.reset(seed=2)
+    assert env.possible_agents == [f"agent{i}" for i in range(8)]
