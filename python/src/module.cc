@@ -389,6 +389,7 @@ class VectorEnv {
     seeds_.assign(num_envs, 0);
     was_reset_.assign(num_envs, 0);
     state_.assign(num_envs, kIdle);
+    wanted_.assign(num_envs, 0);
     const int threads = std::min(num_threads, num_envs);
     for (int t = 0; t < threads; ++t) pool_.emplace_back([this] { WorkerLoop(); });
   }
@@ -639,6 +640,7 @@ class VectorEnv {
     {
       py::gil_scoped_release release;
       std::unique_lock<std::mutex> lk(mu_);
+      for (int e : ids) wanted_[e] = 1;
       ready_cv_.wait(lk, [&] {
         for (int e : ids)
           if (state_[e] != kReady) return false;
@@ -648,6 +650,7 @@ class VectorEnv {
     // Taken with the GIL held, so no other Python thread sends to them before Collect.
     std::lock_guard<std::mutex> lk(mu_);
     for (int e : ids) {
+      wanted_[e] = 0;
       state_[e] = kIdle;
       ready_.erase(std::find(ready_.begin(), ready_.end(), e));
     }
@@ -679,7 +682,9 @@ class VectorEnv {
       lk.lock();
       state_[t.env] = kReady;
       ready_.push_back(t.env);
-      ready_cv_.notify_all();
+      // Wake the Python thread only when what it waits for may be there: a recv() batch, or
+      // an env a synchronous call waits for.
+      if (wanted_[t.env] || static_cast<int>(ready_.size()) >= batch_size_) ready_cv_.notify_all();
     }
   }
 
@@ -848,6 +853,7 @@ class VectorEnv {
   std::mutex mu_;  // guards state_, tasks_, ready_, stop_
   std::condition_variable task_cv_, ready_cv_;
   std::vector<State> state_;
+  std::vector<uint8_t> wanted_;  // envs a synchronous call waits for
   std::deque<Task> tasks_;
   std::deque<int> ready_;
   bool stop_ = false;
