@@ -49,3 +49,30 @@ add_subdirectory(deploy)
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(python)
+
+# ---- Installing: `cmake --install build [--prefix P]`, and a .deb (`cpack` in build/) ----
+# The executables go to <prefix>/bin (copo finds copo-learner and copo-worker beside it), the
+# checked-in files copo reads to <prefix>/share/copo (coordinator/experiment.cc SharedFile,
+# common/config/profiles.cc), the Python package where Debian's python3 looks (python/).
+include(GNUInstallDirs)
+install(TARGETS copo copo-learner copo-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY profiles experiments plot DESTINATION ${CMAKE_INSTALL_DATADIR}/copo)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME copo)
+set(CPACK_PACKAGE_VERSION ${copo_VERSION})
+set(CPACK_PACKAGE_CONTACT "copo developers <copo@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "CoPO multi-agent traffic simulation and learning (C++), with a Python module")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# The shared libraries' packages from dpkg-shlibdeps, and what the Python module needs.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+if(Python3_VERSION_MAJOR)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS
+      "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${COPO_PY_NEXT_MINOR}), python3-numpy")
+endif()
+# copo plot (matplotlib, pandas), render's MP4s (ffmpeg), render_mode="human" (Tk).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib, python3-pandas, ffmpeg, python3-tk")
+include(CPack)

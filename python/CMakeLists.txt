@@ -63,3 +63,35 @@ add_test(NAME python_conformance_spaces
                  ${CMAKE_SOURCE_DIR}/tests/conformance)
 set_tests_properties(python_conformance_spaces PROPERTIES
   ENVIRONMENT "${COPO_CONFORMANCE_ENV}" TIMEOUT 120)
+
+# Installing: the package into the folder Debian's python3 reads for the prefix, decided at
+# install time (cpack installs with prefix /usr): /usr -> lib/python3/dist-packages, any
+# other prefix (/usr/local, a scratch folder) -> lib/python3.X/dist-packages. Or set
+# COPO_PYTHON_INSTALL_DIR (relative to the prefix, or absolute).
+set(COPO_PYTHON_INSTALL_DIR "" CACHE STRING "Where `cmake --install` puts the copo package")
+set(COPO_PY_VERSIONED lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages)
+math(EXPR COPO_PY_NEXT_MINOR "${Python3_VERSION_MINOR} + 1")
+set(COPO_PY_NEXT_MINOR ${COPO_PY_NEXT_MINOR} PARENT_SCOPE)
+set(Python3_VERSION_MAJOR ${Python3_VERSION_MAJOR} PARENT_SCOPE)
+set(Python3_VERSION_MINOR ${Python3_VERSION_MINOR} PARENT_SCOPE)
+install(CODE "
+  set(_dir \"${COPO_PYTHON_INSTALL_DIR}\")
+  if(_dir STREQUAL \"\")
+    if(CMAKE_INSTALL_PREFIX STREQUAL \"/usr\")
+      set(_dir lib/python3/dist-packages)
+    else()
+      set(_dir ${COPO_PY_VERSIONED})
+    endif()
+  endif()
+  if(NOT IS_ABSOLUTE \"\${_dir}\")
+    set(_dir \"\${CMAKE_INSTALL_PREFIX}/\${_dir}\")
+  endif()
+  file(INSTALL DESTINATION \"\${_dir}/copo\" TYPE FILE FILES ${COPO_PY_SRCS})
+  file(INSTALL DESTINATION \"\${_dir}/copo\" TYPE SHARED_LIBRARY FILES \"$<TARGET_FILE:_copo>\")
+")
+
+# The install test: a temporary prefix, the folders python3 reads, the .deb (cpack, dpkg).
+add_test(NAME install_package
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(install_package PROPERTIES TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
