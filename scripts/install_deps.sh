@@ -9,7 +9,7 @@ pkgs=(build-essential cmake pkg-config
       python3 python3-numpy python3-zmq python3-yaml python3-matplotlib python3-pandas iproute2 procps
       pybind11-dev python3-dev python3-pytest
       python3-tk  # copo.ParallelEnv(render_mode="human")'s window
-      python3-cloudpickle python3-typing-extensions xvfb xauth  # tests: vendored Gymnasium, Xvfb
+      python3-cloudpickle python3-typing-extensions xvfb xauth python3-pil  # tests: Gymnasium, Xvfb
       slurmctld slurmd slurm-client munge)  # the last four: the test under a real Slurm
 missing=()
 for p in "${pkgs[@]}"; do
