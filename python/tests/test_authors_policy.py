@@ -162,3 +162,7 @@ def test_clip_option_and_lcf_override():
     assert not np.array_equal(at_zero(x), policy(x, clip=True))
     with pytest.raises(ValueError, match="CoPO populations only"):
         copo.load_policy(PUBLISHED / "ippo_inter.npz", lcf_mean=0.3)
+    # draw_lcf draws from the authors' N(mean, std) for their file.
+    phi = copo.load_policy(PUBLISHED / "copo_inter.npz", seed=3).draw_lcf(20000)
+    assert phi.mean() == pytest.approx(0.36825, abs=0.003)
+    assert phi.std() == pytest.approx(0.08807, rel=0.05)

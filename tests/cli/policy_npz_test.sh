@@ -19,6 +19,17 @@ bad() { echo "FAIL: $1"; failures=$((failures + 1)); }
   && grep -q '"summary":true' "$work/e.json" && ok "a CoPO-repo population drives here" \
   || bad "eval --policy-npz: $(tail -2 "$work/e.json")"
 
+# 1b. Without --lcf-mean an authors' CoPO file acts at the LCF mean they test it with
+#     (learner/published_lcf.cc), not at 0.
+lcf_hash() {
+  "$copo" eval --env intersection --policy-npz "$data/copo_inter.npz" --agents 4 --episodes 1 \
+    --seed 3 --json "$@" | tail -1 | grep -o '"hash":"[0-9a-f]*"'
+}
+hd=$(lcf_hash); hpub=$(lcf_hash --lcf-mean 0.36824979071031544); hz=$(lcf_hash --lcf-mean 0)
+[ -n "$hd" ] && [ "$hd" = "$hpub" ] && [ "$hd" != "$hz" ] \
+  && ok "an authors' CoPO file drives at their published LCF mean by default" \
+  || bad "default LCF: default $hd, published $hpub, zero $hz"
+
 # 2. Export a trained population; numpy reads the TensorFlow names of the CoPO files, and
 #    the import drives exactly as the checkpoint does (same seed, same trajectory hash).
 "$copo" train --env intersection --algo copo --agents 4 --batch-steps 256 --episode-steps 60 \

@@ -52,7 +52,10 @@ PY
   --steps 128 --workers 1 --no-picture --out "$work/run" > "$work/train.log" 2>&1 \
   && [ -d "$work/run/checkpoints" ] && ok "the installed copo trains with its own learner and worker" \
   || bad "copo train: $(tail -3 "$work/train.log")"
-"$prefix/bin/copo" experiment --help > /dev/null 2>&1 || bad "copo experiment --help"
+"$prefix/bin/copo" experiment table1 --dry-run > "$work/exp.log" 2>&1 \
+  && grep -q "($prefix/share/copo/experiments/table1.yaml)" "$work/exp.log" \
+  && ok "the installed copo reads its experiments from share/copo" \
+  || bad "copo experiment: $(head -2 "$work/exp.log")"
 
 # 2. The standard prefix: the folder is the one Debian's python3 reads (no PYTHONPATH).
 DESTDIR="$work/destdir" cmake --install "$build" --prefix /usr/local > /dev/null 2>&1
