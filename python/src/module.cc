@@ -488,7 +488,12 @@ class VectorEnv {
     if (!render_)
       throw py::value_error("render() needs copo.VectorEnv(..., render_mode='rgb_array')");
     CheckEnvId(env_id);
-    RequireIdle({env_id}, "render");
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (state_[env_id] == kBusy)
+        throw py::value_error("render(): env " + std::to_string(env_id) +
+                              " is still stepping; recv() it first");
+    }
     if (!logs_[env_id].started()) throw py::value_error("call reset() before render()");
     StatusOr<RgbImage> img = Status::Invalid("");
     {
