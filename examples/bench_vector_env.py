@@ -6,7 +6,8 @@ EnvPool-style asynchronous loop (recv / send with batch_size < num_envs), in one
 Synchronous: the policy acts on every env's observations, then step() waits for every env.
 Asynchronous: recv() returns the first batch_size envs to finish; while the policy acts on
 them, the worker threads step the envs that were sent before. Both count agent steps (one
-live agent's action) per second of wall time over the same number of env steps. The
+live agent's action) per second of wall time over the same number of env steps, and the
+process's CPU time (user + system) per 1000 env steps: the work each loop costs. The
 reference figure (NumPy float32 matrix products, GFLOP/s) is measured in the same run, so
 that runs on other machines, or beside other work, can be set side by side.
 """
@@ -14,6 +15,7 @@ that runs on other machines, or beside other work, can be set side by side.
 import argparse
 import os
 import pathlib
+import resource
 import time
 
 # One OpenBLAS thread for the policy: in the asynchronous loop the env worker threads use the
@@ -38,6 +40,11 @@ def reference_gflops(seconds=0.5):
     return n * 2 * 256 * 256 * 512 / (time.perf_counter() - t0) / 1e9
 
 
+def cpu_seconds():
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def act(policy, obs, mask):
     actions = np.zeros(obs.shape[:2] + (2,), np.float32)
     actions[mask] = policy(obs[mask])
@@ -56,6 +63,22 @@ def run_sync(args, policy):
         obs, _, _, _, info = venv.step(actions)
         env_steps += venv.num_envs
     return agent_steps, env_steps, time.perf_counter() - t0, venv
+
+
+def split_costs(args, policy, env_steps=800):
+    """CPU seconds per env step of the policy (act) and of the envs (step) on one thread."""
+    venv = copo.VectorEnv(args.env, args.num_envs, num_threads=1, num_agents=args.agents)
+    obs, info = venv.reset(seed=args.seed)
+    t_act = t_step = 0.0
+    for _ in range(max(1, env_steps // venv.num_envs)):
+        t0 = time.process_time()
+        actions = act(policy, obs, info["mask"])
+        t1 = time.process_time()
+        obs, _, _, _, info = venv.step(actions)
+        t_act += t1 - t0
+        t_step += time.process_time() - t1
+    n = max(1, env_steps // venv.num_envs) * venv.num_envs
+    return t_act / n, t_step / n
 
 
 def run_async(args, policy):
@@ -93,6 +116,7 @@ def main():
     policy = copo.load_policy(args.policy, env=args.env)
 
     gflops = reference_gflops()
+    p_cost, e_cost = split_costs(args, policy)
     rates = {"sync": [], "async": []}
     ratios = []
     for r in range(args.rounds):
@@ -101,8 +125,11 @@ def main():
         order = (("sync", run_sync), ("async", run_async))
         got = {}
         for mode, run in (order if r % 2 == 0 else order[::-1]):
+            cpu0 = cpu_seconds()
             agent_steps, env_steps, dt, venv = run(args, policy)
-            got[mode] = (agent_steps / dt, env_steps / dt, agent_steps / env_steps)
+            cpu = cpu_seconds() - cpu0
+            got[mode] = (agent_steps / dt, env_steps / dt, agent_steps / env_steps,
+                         1000 * cpu / env_steps)
             rates[mode].append(got[mode])
         ratios.append(got["async"][0] / got["sync"][0])
     print(f"copo.VectorEnv {args.env}: {venv.num_envs} envs x {venv.max_agents} agents, "
@@ -113,12 +140,18 @@ def main():
         rate = float(np.median([x[0] for x in rates[mode]]))
         env_rate = float(np.median([x[1] for x in rates[mode]]))
         live = float(np.mean([x[2] for x in rates[mode]]))
+        cpu = float(np.median([x[3] for x in rates[mode]]))
         label = ("step()" if mode == "sync" else
                  f"recv/send, batch_size {args.batch_size}")
         print(f"  {mode:5s} {label:26s} agent steps/s {rate:9.0f}   env steps/s "
-              f"{env_rate:7.0f}   (mean {live:.1f} live agents)")
+              f"{env_rate:7.0f}   CPU s / 1000 env steps {cpu:.3f}   "
+              f"(mean {live:.1f} live agents)")
     print(f"  async / sync: {np.median(ratios):.2f}x agent steps/s (rounds: "
           f"{', '.join(f'{x:.2f}' for x in ratios)})")
+    # Two free cores: sync takes P + E / 2 per env step, async at best (P + E) / 2.
+    print(f"  per env step on one thread: policy (act) {1e3 * p_cost:.3f} ms CPU, envs (step) "
+          f"{1e3 * e_cost:.3f} ms CPU; async / sync can reach "
+          f"{(2 * p_cost + e_cost) / (p_cost + e_cost):.2f}x on 2 free cores")
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"  reference: NumPy float32 256x256 by 256x512 products {gflops:.1f} GFLOP/s; "
           f"{os.cpu_count()} CPUs, load average {load:.2f}")
