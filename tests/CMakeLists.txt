@@ -62,6 +62,7 @@ gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long
 
 add_executable(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.cc)
 target_link_libraries(worker_test PRIVATE copo_worker GTest::gtest_main)
+target_compile_definitions(worker_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
 
 # TensorBoard event files: CRC-32C, framing, encoding, and tools/read_tfevents.py on a

@@ -387,6 +387,7 @@ class VectorEnv {
     if (render_) logs_.resize(num_envs);
     episodes_.assign(num_envs, 0);
     seeds_.assign(num_envs, 0);
+    seed_shown_.assign(num_envs, 0);
     was_reset_.assign(num_envs, 0);
     state_.assign(num_envs, kIdle);
     wanted_.assign(num_envs, 0);
@@ -417,9 +418,10 @@ class VectorEnv {
     return static_cast<int>(ready_.size());
   }
   const sim::MultiAgentEnv& env(int i) const { return *envs_.at(i); }
-  py::array_t<uint64_t> Seeds() const {
+  py::array_t<uint64_t> Seeds() {
     auto out = Array<uint64_t>({num_envs()});
-    std::copy(seeds_.begin(), seeds_.end(), out.mutable_data());
+    std::lock_guard<std::mutex> lk(mu_);
+    std::copy(seed_shown_.begin(), seed_shown_.end(), out.mutable_data());
     return out;
   }
 
@@ -685,6 +687,7 @@ class VectorEnv {
         StepEnv(t.env);
       }
       lk.lock();
+      seed_shown_[t.env] = seeds_[t.env];
       state_[t.env] = kReady;
       ready_.push_back(t.env);
       // Wake the Python thread only when what it waits for may be there: a recv() batch, or
@@ -858,7 +861,8 @@ class VectorEnv {
   std::mutex mu_;  // guards state_, tasks_, ready_, stop_
   std::condition_variable task_cv_, ready_cv_;
   std::vector<State> state_;
-  std::vector<uint8_t> wanted_;  // envs a synchronous call waits for
+  std::vector<uint8_t> wanted_;       // envs a synchronous call waits for
+  std::vector<uint64_t> seed_shown_;  // seeds_ as of each env's last finished task
   std::deque<Task> tasks_;
   std::deque<int> ready_;
   bool stop_ = false;

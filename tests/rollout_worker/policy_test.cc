@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -80,6 +81,65 @@ TEST(LearnedPolicy, AFixedLcfReachesEveryAgent) {
   std::set<float> values;
   for (sim::AgentId id : env->agent_ids()) values.insert(drawn->lcf_of(id));
   EXPECT_GT(values.size(), 10u);
+}
+
+}  // namespace
+}  // namespace copo::worker
+
+namespace copo::worker {
+namespace {
+
+const std::string kPublished = COPO_TEST_DATA_DIR "/published/";
+
+// The one LCF rule (LearnedPolicy, rollout_worker/policy.h) on the CoPO authors' file: their
+// published mean, a given mean over it, and none for an IPPO file.
+TEST(LearnedPolicyNpz, TheAuthorsFileActsAtTheirPublishedLcfMean) {
+  auto env = Env("intersection");
+  auto p = LearnedPolicy::FromNpz(kPublished + "copo_inter.npz", *env, std::nullopt, std::nullopt);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  EXPECT_DOUBLE_EQ(p.value()->lcf_mean(), 0.36824979071031544);
+  EXPECT_TRUE(p.value()->takes_lcf());
+  env->Reset(1);
+  p.value()->Reset(1);
+  std::vector<float> actions(2 * env->agent_ids().size());
+  p.value()->Act(*env, actions);
+  for (sim::AgentId id : env->agent_ids())
+    EXPECT_FLOAT_EQ(p.value()->lcf_of(id), static_cast<float>(0.36824979071031544));
+  auto given = LearnedPolicy::FromNpz(kPublished + "copo_inter.npz", *env, 0.1, std::nullopt);
+  ASSERT_TRUE(given.ok());
+  EXPECT_DOUBLE_EQ(given.value()->lcf_mean(), 0.1);
+  auto ippo =
+      LearnedPolicy::FromNpz(kPublished + "ippo_inter.npz", *env, std::nullopt, std::nullopt);
+  ASSERT_TRUE(ippo.ok());
+  EXPECT_FALSE(ippo.value()->takes_lcf());
+  EXPECT_EQ(ippo.value()->lcf_mean(), 0.0);
+}
+
+// ActRows: the Gaussian's means as the network gives them, or clipped; samples draw from
+// the Reset seed; the env-level Act is the clipped sample of the same rows.
+TEST(LearnedPolicyNpz, ActRowsMeansClippedOrNotAndSamples) {
+  auto env = Env("intersection");
+  auto p = LearnedPolicy::FromNpz(kPublished + "ippo_inter.npz", *env, std::nullopt, std::nullopt);
+  ASSERT_TRUE(p.ok());
+  env->Reset(2);
+  const int n = static_cast<int>(env->agent_ids().size());
+  std::vector<float> lcf(n, 0.0f), raw(2 * n), clipped(2 * n), s1(2 * n), s2(2 * n), act(2 * n);
+  LearnedPolicy& pol = *p.value();
+  pol.ActRows(env->observations(), lcf, n, false, false, raw);
+  pol.ActRows(env->observations(), lcf, n, false, true, clipped);
+  bool outside = false;
+  for (int i = 0; i < 2 * n; ++i) {
+    EXPECT_FLOAT_EQ(clipped[i], std::clamp(raw[i], -1.0f, 1.0f));
+    outside = outside || std::fabs(raw[i]) > 1;
+  }
+  EXPECT_TRUE(outside) << "no mean outside [-1, 1] to tell clipped from raw";
+  pol.Reset(5);
+  pol.ActRows(env->observations(), lcf, n, true, true, s1);
+  pol.Reset(5);
+  pol.Act(*env, act);
+  EXPECT_EQ(s1, act);
+  pol.ActRows(env->observations(), lcf, n, true, true, s2);
+  EXPECT_NE(s1, s2);
 }
 
 }  // namespace
