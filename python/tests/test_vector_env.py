@@ -307,11 +307,18 @@ def test_workers_step_while_python_holds_the_gil():
 
 
 def test_options_and_close():
-    v = copo.VectorEnv("intersection", 2, num_agents=3)
+    import gc
+    import os
+    threads = lambda: len(os.listdir("/proc/self/task"))  # noqa: E731
+    gc.collect()  # earlier tests' envs, with their threads, go first
+    before = threads()
+    v = copo.VectorEnv("intersection", 3, num_threads=2, num_agents=3)
+    assert threads() == before + 2  # the worker threads
     v.reset(seed=0, options={"anything": 1})
     with pytest.raises(ValueError, match="'horizon' is a setting"):
         v.reset(options={"horizon": 10})
     v.close()
+    assert threads() == before  # close() stopped them
     with pytest.raises(ValueError, match="closed"):
         v.reset()
 
