@@ -1,5 +1,7 @@
 #include "coordinator/commands.h"
 
+#include <google/protobuf/text_format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -119,6 +121,15 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   if (src.vehicle != "auto") w.set_pgdrive_2021_vehicle(src.vehicle == "pgdrive2021");
   if (src.rules != "auto") w.set_pgdrive_2021_rules(src.rules == "pgdrive2021");
   if (src.line_cut != "auto") w.set_pgdrive_2021_line_cut(src.line_cut == "pgdrive2021");
+  for (const std::string& item : src.env_set) {
+    const size_t eq = item.find('=');
+    const std::string field = item.substr(0, eq);
+    if (eq == std::string::npos || !proto::EnvConfig::descriptor()->FindFieldByName(field) ||
+        !google::protobuf::TextFormat::MergeFromString(field + ": " + item.substr(eq + 1), &w))
+      return Status::Invalid("--env-set '" + item +
+                             "': expected FIELD=VALUE with an env setting (copo settings lists "
+                             "them as env.FIELD)");
+  }
   return w;
 }
 
@@ -162,6 +173,29 @@ std::string TestLabel(const EvalOptions& opt) {
   return t.empty() ? "default" : t;
 }
 
+static std::string ReferenceStatsText(const sim::MultiAgentEnv& env) {
+  const auto& st = env.reference_stats();
+  const sim::RoadNetwork& net = env.map().net;
+  char buf[256];
+  std::snprintf(buf, sizeof(buf),
+                "reference lane: %lld localisations, %.2f %% not the route road's nearest lane "
+                "(%.2f %% off the route road)\n",
+                static_cast<long long>(st.steps), st.steps ? 100.0 * st.differ / st.steps : 0.0,
+                st.steps ? 100.0 * st.off_route / st.steps : 0.0);
+  std::string out = buf;
+  std::vector<std::pair<int64_t, std::pair<int, int>>> picks;
+  for (const auto& [key, n] : st.picks) picks.push_back({n, key});
+  std::sort(picks.rbegin(), picks.rend());
+  for (size_t i = 0; i < picks.size() && i < 24; ++i) {
+    const auto [road, lane] = picks[i].second;
+    std::snprintf(buf, sizeof(buf), "  on %-18s lane %s.%d: %.3f %% of localisations\n",
+                  net.road(road).name.c_str(), net.road(net.lane(lane).road).name.c_str(),
+                  net.lane(lane).index, 100.0 * picks[i].first / st.steps);
+    out += buf;
+  }
+  return out;
+}
+
 StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
                               const std::function<void(const evaluation::EpisodeScore&)>& each) {
   auto setup = MakeSetup(opt.scenario, opt.agents, opt, opt.cross_scenario, 0,
@@ -194,6 +228,7 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     out.scores.push_back(s);
   }
   out.summary = evaluation::Summarise(out.scores);
+  if (opt.reference_stats) out.reference_stats = ReferenceStatsText(env);
   return out;
 }
 
@@ -208,6 +243,7 @@ Status RunEval(const EvalOptions& opt) {
   const std::string line = opt.json ? evaluation::SummaryJson(r.label, r.summary)
                                     : evaluation::SummaryText(r.label, r.summary);
   std::printf("%s\n", line.c_str());
+  if (opt.reference_stats) std::printf("%s", r.reference_stats.c_str());
   if (!opt.csv.empty()) {
     if (Status st = evaluation::WriteCsv(opt.csv, r.scores, r.summary); !st.ok()) return st;
     if (!opt.json) std::printf("wrote %s\n", opt.csv.c_str());

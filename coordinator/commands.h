@@ -36,6 +36,9 @@ struct PopulationSource {
   // The lane-line cut (env.pgdrive_2021_line_cut): "metadrive" (both worlds' default) or
   // "pgdrive2021" (pgdrive's before 2021-07-29); "auto": the population's.
   std::string line_cut = "auto";
+  // Any env setting over the world, as FIELD=VALUE (an EnvConfig field, text format), e.g.
+  // reference_lane_nearest=true: one rule switched alone for a measurement.
+  std::vector<std::string> env_set;
 };
 
 // The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
@@ -58,9 +61,13 @@ struct EvalOptions : PopulationSource {
   int agents = 0;
   bool json = false;
   std::string csv;  // also write the episodes and their mean / std here
+  // Print how often MetaDrive's reference lane differs from the route road's nearest lane,
+  // and where (sim::MultiAgentEnv::ReferenceStats).
+  bool reference_stats = false;
 };
 
 struct EvalResult {
+  std::string reference_stats;  // with EvalOptions::reference_stats: its report
   evaluation::EvalLabel label;
   std::vector<evaluation::EpisodeScore> scores;
   evaluation::EvalSummary summary;

@@ -148,6 +148,9 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "before 2021-07-29: straight broken lines unbroken) or metadrive (both "
                   "worlds' default); auto: the population's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  cmd->add_option("--env-set", src->env_set,
+                  "FIELD=VALUE: an env setting over the world (repeatable), e.g. "
+                  "reference_lane_nearest=true");
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -231,6 +234,9 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--agents", eval.agents, "num_agents (0: the scenario's default)");
   eval_cmd->add_flag("--json", eval.json, "one JSON object per episode and a summary");
   eval_cmd->add_option("--csv", eval.csv, "also write one row per episode, then mean and std");
+  eval_cmd->add_flag("--reference-stats", eval.reference_stats,
+                     "also print how often MetaDrive's reference lane is not the route road's "
+                     "nearest lane, and which lanes it takes");
 
   RenderCommandOptions render;
   CLI::App* render_cmd =
@@ -398,6 +404,8 @@ int main(int argc, char** argv) {
   transplant_cmd
       ->add_option("--line-cut", transplant.line_cut, "only the lane-line boxes, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd->add_option("--env-set", transplant.env_set,
+                             "FIELD=VALUE: an env setting over the world, as for eval");
 
   std::string sweep_file;
   bool sweep_dry = false, sweep_resume = false;

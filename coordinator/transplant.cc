@@ -119,6 +119,7 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.rules = opt.rules;
     eval.line_cut = opt.line_cut;
     eval.world = opt.world;
+    eval.env_set = opt.env_set;
     if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);
     if (!r.ok()) return r.status();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "common/status.h"
 
@@ -20,6 +21,7 @@ struct TransplantOptions {
   std::string rules = "auto";         // as copo eval's --rules
   std::string line_cut = "auto";      // as copo eval's --line-cut
   std::string world = "auto";         // as copo eval's --world
+  std::vector<std::string> env_set;   // as copo eval's --env-set
 };
 Status RunTransplant(const TransplantOptions& opt);
 

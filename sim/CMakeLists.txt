@@ -7,6 +7,7 @@ add_library(copo_sim STATIC
   vehicle.cc
   raycast_vehicle.cc
   collision.cc
+  lane_surfaces.cc
   lidar.cc
   env.cc
   episode_log.cc

@@ -7,6 +7,7 @@
 #include "common/hash.h"
 #include "common/strings.h"
 #include "sim/collision.h"
+#include "sim/lane_surfaces.h"
 #include "sim/raycast_vehicle.h"
 
 namespace copo::sim {
@@ -144,6 +145,15 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   if (config.dynamics() == proto::EnvConfig::RAYCAST)
     env->fleet_ = std::make_unique<RaycastFleet>(agents, body);
   env->BuildStatics();
+  if (!config.reference_lane_nearest() || !config.lane_surface_exact_arcs()) {
+    // One detector cylinder per vehicle of MetaDrive's first episode: num_agents (its
+    // agent manager reuses them after, sim/lane_surfaces.h).
+    LaneSurfaceWorld::Options options;
+    options.detectors = agents;
+    options.detector_radius = range;
+    options.line_width = config.pgdrive_2021_rules() ? kPgdrive2021LineWidth : kLineWidth;
+    env->surfaces_ = std::make_unique<LaneSurfaceWorld>(*env->map_, options);
+  }
 
   const RoadNetwork& net = env->map_->net;
   const ScenarioMap& m = *env->map_;
@@ -511,8 +521,46 @@ void MultiAgentEnv::RebuildBoxes() {
   }
 }
 
+namespace {
+
+// CircularLane.local_coordinates' longitudinal (circular_lane.py:62-70): the angle from
+// the start wrapped to [-pi, pi) in MetaDrive's mirrored frame (math_utils.wrap_to_pi), so a
+// point past the far side of a half circle (the U-turn) reads as before its start; a
+// straight lane's is the plain projection.
+void MetaDriveLocal(const LaneShape& sh, Vec2 p, double* s, double* d) {
+  sh.LocalCoordinates(p, s, d);
+  if (!sh.is_arc()) return;
+  const Vec2 v = p - sh.center();
+  const double x = -(std::atan2(v.y, v.x) - sh.start_angle()) + M_PI;
+  const double wrapped = x - 2 * M_PI * std::floor(x / (2 * M_PI)) - M_PI;
+  *s = (sh.sweep() < 0 ? 1.0 : -1.0) * wrapped * sh.radius();
+}
+
+}  // namespace
+
+bool MultiAgentEnv::OnExactSurface(const Vehicle& v) const {
+  return map_->net.OnSurface(v.state.pos, config_.pgdrive_2021_rules()
+                                              ? std::optional<double>(v.state.heading)
+                                              : std::nullopt);
+}
+
 double MultiAgentEnv::UpdateReference(Vehicle* v) {
   const RoadNetwork& net = map_->net;
+  v->reward_sign = 1;
+  if (!config_.reference_lane_nearest()) return UpdateReferenceByHits(v);
+  if (config_.lane_surface_exact_arcs()) {
+    v->on_lane = OnExactSurface(*v);
+  } else {
+    surfaces_->Hits(v->state.pos, &hits_);
+    v->on_lane = false;
+    for (int id : hits_) {
+      const LaneShape& sh = net.lane(id).shape;
+      double s, d;
+      MetaDriveLocal(sh, v->state.pos, &s, &d);
+      if (!config_.pgdrive_2021_rules() || std::cos(sh.HeadingAt(s) - v->state.heading) > 0)
+        v->on_lane = true;
+    }
+  }
   LanePoint lp = net.NearestLaneOfRoad(v->route[v->route_index], v->state.pos);
   while (lp.s > net.lane(lp.lane).shape.length() &&
          v->route_index + 1 < static_cast<int>(v->route.size())) {
@@ -525,6 +573,73 @@ double MultiAgentEnv::UpdateReference(Vehicle* v) {
   v->ref_s = lp.s;
   v->ref_d = lp.d;
   return lp.s - prev_s;
+}
+
+double MultiAgentEnv::UpdateReferenceByHits(Vehicle* v) {
+  // BaseNavigation._get_current_lane and NodeNetworkNavigation.update_localization.
+  const RoadNetwork& net = map_->net;
+  const Vec2 pos = v->state.pos;
+  surfaces_->Hits(pos, &hits_);
+  // ray_localization: on_lane is any lane surface under the car (pgdrive of 2021: any that
+  // passes the heading filter); candidates point within 90 deg of the car, in hit order.
+  int first_road = -1, first_next = -1, first_any = -1;
+  const int last = static_cast<int>(v->route.size()) - 1;
+  const int current = v->route[v->route_index];
+  const int next = v->route_index < last ? v->route[v->route_index + 1] : -1;
+  bool passed = false;
+  for (int id : hits_) {
+    const Lane& lane = net.lane(id);
+    double s, d;
+    MetaDriveLocal(lane.shape, pos, &s, &d);
+    if (std::cos(lane.shape.HeadingAt(s) - v->state.heading) <= 0) continue;
+    passed = true;
+    if (first_any < 0) first_any = id;
+    if (first_road < 0 && lane.road == current) first_road = id;
+    if (first_next < 0 && lane.road == next) first_next = id;
+  }
+  v->on_lane = config_.lane_surface_exact_arcs() ? OnExactSurface(*v)
+               : config_.pgdrive_2021_rules()    ? passed
+                                                 : !hits_.empty();
+  // The current road's lane, else the next road's, else any; none: keep the last one.
+  const int chosen = first_road >= 0 ? first_road : first_next >= 0 ? first_next : first_any;
+  if (chosen >= 0) v->ref_lane = chosen;
+  {
+    const int nearest = net.NearestLaneOfRoad(current, pos).lane;
+    ++reference_stats_.steps;
+    if (v->ref_lane != nearest) {
+      ++reference_stats_.differ;
+      if (net.lane(v->ref_lane).road != current) ++reference_stats_.off_route;
+      ++reference_stats_.picks[{current, v->ref_lane}];
+    }
+  }
+  const Lane& lane = net.lane(v->ref_lane);
+  MetaDriveLocal(lane.shape, pos, &v->ref_s, &v->ref_d);
+  // _update_target_checkpoints: the lane starts at a later node of the route and the car is
+  // less than CKPT_UPDATE_RANGE (5 m) along it.
+  if (v->route_index < last && v->ref_s < 5.0) {
+    const int from = net.road(lane.road).from;
+    for (int j = v->route_index + 1; j <= last; ++j)
+      if (net.road(v->route[j]).from == from) {
+        v->route_index = j;
+        break;
+      }
+  }
+  // MetaDriveEnv.reward_function: progress on the reference lane when it is on the current
+  // road, else on that road's lane 0, negated on a negative road when the scenario's
+  // reward has that rule (pgdrive of 2021: the reference lane's road).
+  const int road = v->route[v->route_index];
+  int reward_lane = v->ref_lane;
+  if (lane.road != road) {
+    reward_lane = net.road(road).lanes[0];
+    const int tested = config_.pgdrive_2021_rules() ? lane.road : road;
+    if (config_.negative_road_reward_flip() && map_->rules.negative_road_reward_flip &&
+        net.road(tested).negative)
+      v->reward_sign = -1;
+  }
+  double s_now, s_last, d;
+  MetaDriveLocal(net.lane(reward_lane).shape, pos, &s_now, &d);
+  MetaDriveLocal(net.lane(reward_lane).shape, v->prev_pos, &s_last, &d);
+  return v->reward_sign * (s_now - s_last);
 }
 
 void MultiAgentEnv::Observe(int vi, float* out) {
@@ -554,8 +669,10 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const Vehicle& v = vehicles_[vi];
   const RoadNetwork& net = map_->net;
   const ScenarioMap::ObservationLayout& layout = map_->observation;
+  // The route's current road (MetaDrive's current_ref_lanes) for the edges, heading and
+  // navigation; the reference lane (vehicle.lane, possibly off the route) for the lateral.
   const Lane& lane = net.lane(v.ref_lane);
-  const Road& road = net.road(lane.road);
+  const Road& road = net.road(v.route[v.route_index]);
   const VehicleState& st = v.state;
   float* o = out;
 
@@ -584,7 +701,10 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   }
   // BaseVehicle.heading_diff: cos(heading, the lane's lateral) / 2 + 0.5, the lateral
   // pointing right of the lane, at the vehicle's own projection on it.
-  const double heading_error = WrapAngle(st.heading - lane.shape.HeadingAt(v.ref_s));
+  const LaneShape& ref_last = net.lane(road.lanes.back()).shape;  // current_ref_lanes[-1]
+  double s_last, d_last;
+  ref_last.LocalCoordinates(st.pos, &s_last, &d_last);
+  const double heading_error = WrapAngle(st.heading - ref_last.HeadingAt(s_last));
   *o++ = Unit(0.5 - 0.5 * std::sin(heading_error));
   *o++ = Unit((std::fabs(st.speed) * 3.6 + 1) / (params_.max_speed * 3.6 + 1));
   // vehicle.steering holds the action in [-1, 1], divided by the class constant
@@ -794,15 +914,14 @@ void MultiAgentEnv::ScoreAgents() {
       v.toll_left_early = true;
 
     const double v_kmh = std::fabs(v.state.speed) * 3.6;  // MetaDrive's speed: a magnitude
-    const Lane& lane = net.lane(v.ref_lane);
     const bool on_destination = v.route_index == static_cast<int>(v.route.size()) - 1;
-    const bool success = on_destination && v.ref_s >= net.SuccessFromS(road_now) &&
-                         std::fabs(v.ref_d) <= lane.width / 2;
-    const bool off_surface =
-        rules.off_surface_is_limit &&
-        !net.OnSurface(v.state.pos, config_.pgdrive_2021_rules()
-                                        ? std::optional<double>(v.state.heading)
-                                        : std::nullopt);
+    // arrive_destination: anywhere across the final road (its nearest lane), whichever lane
+    // is the reference.
+    const LanePoint at_end =
+        on_destination ? net.NearestLaneOfRoad(road_now, v.state.pos) : LanePoint{};
+    const bool success = on_destination && at_end.s >= net.SuccessFromS(road_now) &&
+                         std::fabs(at_end.d) <= net.lane(at_end.lane).width / 2;
+    const bool off_surface = rules.off_surface_is_limit && !v.on_lane;
     const bool out_of_road = v.hit_line || v.hit_curb || off_surface || v.toll_left_early;
 
     Event e = Event::kNone;
@@ -830,8 +949,10 @@ void MultiAgentEnv::ScoreAgents() {
       r = -10.0;
     } else {
       double drive = progress;
-      if (in_toll && v_kmh > rules.toll_speed_kmh) drive = -rules.toll_speed_penalty * v_kmh / 80.0;
-      r = drive + speed_reward_ * v_kmh / 80.0;
+      // TollGate overspeed: vehicle.lane's speed limit, so only on a toll lane.
+      if (in_toll && is_toll_road_[net.lane(v.ref_lane).road] && v_kmh > rules.toll_speed_kmh)
+        drive = -rules.toll_speed_penalty * v_kmh / 80.0;
+      r = drive + v.reward_sign * speed_reward_ * v_kmh / 80.0;
     }
     v.event = e;
     batch_.ids[a] = v.id;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -68,8 +69,12 @@ struct Vehicle {
   Event event = Event::kNone;
   std::vector<int> route;  // road ids, spawn road to destination
   int route_index = 0;
+  // The reference lane (MetaDrive's vehicle.lane): with MetaDrive's rule it may lie off the
+  // route (env.reference_lane_nearest); ref_s, ref_d are the car's coordinates on it.
   int ref_lane = -1;
   double ref_s = 0, ref_d = 0;
+  bool on_lane = true;     // a lane surface lies under the car (the last localisation)
+  double reward_sign = 1;  // -1: MetaDrive's negative-road flip of this step's reward
   int steps = 0;
   float last_action[2] = {0, 0};  // (steer, throttle) of the step just taken, clipped
   float prev_action[2] = {0, 0};  // the one before: what MetaDrive's observation reports
@@ -141,6 +146,17 @@ class MultiAgentEnv {
     double bullet_dynamics_s = 0, bullet_contacts_s = 0;
   };
   const Timing& timing() const { return timing_; }
+
+  // How MetaDrive's reference lane (env.reference_lane_nearest off) compares with the
+  // route road's nearest lane, over every localisation since Create (measurements).
+  struct ReferenceStats {
+    int64_t steps = 0;      // localisations
+    int64_t differ = 0;     // the lane is not the route road's nearest
+    int64_t off_route = 0;  // ... and lies on another road
+    // (route road, chosen lane) -> localisations, where they differ.
+    std::map<std::pair<int, int>, int64_t> picks;
+  };
+  const ReferenceStats& reference_stats() const { return reference_stats_; }
   void set_timing_enabled(bool on) { timing_enabled_ = on; }
 
  private:
@@ -161,8 +177,12 @@ class MultiAgentEnv {
   void SetDestination(Vehicle* v, int spawn_road_index, int dest);
   bool SlotFree(const Slot& slot) const;
   // Moves the vehicle's reference lane along its route; returns the progress along the
-  // route since the start of the step, metres (docs/spec.md 1.7).
+  // route since the start of the step, metres (docs/spec.md 1.7), with reward_sign applied.
   double UpdateReference(Vehicle* v);
+  // MetaDrive's localisation (env.reference_lane_nearest off): Bullet's hit order.
+  double UpdateReferenceByHits(Vehicle* v);
+  // copo's on_lane of before issue 22 (env.lane_surface_exact_arcs): exact arcs.
+  bool OnExactSurface(const Vehicle& v) const;
   // The phases of Step, in order.
   void TakeActions(std::span<const float> actions);
   void RunPhysics();
@@ -188,6 +208,10 @@ class MultiAgentEnv {
   double speed_reward_ = 0;  // the speed term of the step reward, per km/h / 80
   std::unique_ptr<class CollisionWorld> collision_;
   std::unique_ptr<class RaycastFleet> fleet_;  // null with the kinematic model
+  // MetaDrive's static world of lane surfaces; null when neither the reference lane nor
+  // on_lane needs it (env.reference_lane_nearest and env.lane_surface_exact_arcs).
+  std::unique_ptr<class LaneSurfaceWorld> surfaces_;
+  std::vector<int> hits_;  // UpdateReference's scratch
   Rng rng_;
 
   int num_agents_ = 0;
@@ -226,7 +250,8 @@ class MultiAgentEnv {
   std::vector<int> box_owner_;                // vehicle index per box, -1 for booths
   std::vector<struct Contact> contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
-  mutable Timing timing_;             // ComputeObservation (const) adds its lidar time
+  ReferenceStats reference_stats_;
+  mutable Timing timing_;  // ComputeObservation (const) adds its lidar time
   bool timing_enabled_ = false;
 };
 

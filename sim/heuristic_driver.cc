@@ -56,7 +56,10 @@ int HeuristicDriver::ChooseLane(const MultiAgentEnv& env, const Vehicle& v) cons
   const int k = v.route_index;
   const Road& road = net_->road(v.route[k]);
   const int n = static_cast<int>(road.lanes.size());
-  const int cur = net_->lane(v.ref_lane).index;
+  // The reference lane may lie off the route (MetaDrive's rule): then the nearest one.
+  const int cur = net_->lane(v.ref_lane).road == road.id
+                      ? net_->lane(v.ref_lane).index
+                      : net_->lane(net_->NearestLaneOfRoad(road.id, v.state.pos).lane).index;
   // A lane change is possible only across a broken line.
   auto crossable = [&](int from, int to) {
     const Lane& a = net_->lane(road.lanes[from]);

@@ -141,6 +141,12 @@ LanePoint RoadNetwork::NearestLaneOfRoad(int road, Vec2 p) const {
   return best;
 }
 
+int RoadNetwork::RoadByName(const std::string& name) const {
+  for (const Road& r : roads_)
+    if (r.name == name) return r.id;
+  return -1;
+}
+
 double RoadNetwork::SuccessFromS(int road) const {
   const Road& r = roads_[road];
   return r.success_from_s >= 0 ? r.success_from_s : RoadLength(road) - 5.0;

@@ -57,6 +57,9 @@ struct Road {
   std::vector<int> lanes;  // lane ids by index
   // Success zone on a destination road starts at this s (default: 5 m before the end).
   double success_from_s = -1;
+  // MetaDrive's Road.is_negative_road (road.py:30-31): the name of its end node has a '-'
+  // (the return roads its CreateAdverseRoad adds, and a few connectors ending on one).
+  bool negative = false;
 };
 
 // Where a lane look-up found a point.
@@ -82,6 +85,8 @@ class RoadNetwork {
   const std::vector<Lane>& lanes() const { return lanes_; }
   const std::vector<Road>& roads() const { return roads_; }
   const std::vector<int>& roads_from(int node) const { return out_roads_[node]; }
+  // The road of that name, or -1.
+  int RoadByName(const std::string& name) const;
 
   // Length of a road: that of its lane 0.
   double RoadLength(int road) const { return lanes_[roads_[road].lanes[0]].shape.length(); }

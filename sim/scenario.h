@@ -57,6 +57,10 @@ struct ScenarioRules {
   bool toll_left_early_penalised = false;
   double toll_speed_kmh = 3.0;
   double toll_speed_penalty = 0.5;
+  // MetaDriveEnv.reward_function (metadrive_env.py:228-246): off the route's lanes on a
+  // negative road, progress and speed reward change sign. The Tollgate and Bottleneck
+  // override the reward without it.
+  bool negative_road_reward_flip = true;
 };
 
 struct ScenarioMap {
@@ -82,6 +86,10 @@ struct ScenarioMap {
     bool navigation = true;  // the 10 route numbers (the Tollgate has none)
   };
   ObservationLayout observation;
+  // Roads in the order MetaDrive 0.2.5 puts their bodies into its static physics world
+  // (blocks in map order, each block's graph in insertion order; sim/lane_surfaces.h).
+  // Empty: the order of `net`.
+  std::vector<int> surface_order;
 
   // Number of spawn slots over all spawn roads (the cap on num_agents).
   int SpawnCapacity() const;

@@ -6,6 +6,7 @@ add_executable(sim_test
   sim/geometry_test.cc
   sim/lidar_test.cc
   sim/env_rules_test.cc
+  sim/reference_lane_test.cc
   sim/spawn_test.cc
   sim/conformance_test.cc
   sim/scenario_test.cc

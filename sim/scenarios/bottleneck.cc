@@ -51,6 +51,12 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
     road.Add("split_wave" + n, "widened", "split_wave" + n + "b", {s2});
   }
   net.Finalize();
+  // MetaDrive's order of bodies: FirstPGBlock, Merge (taper "merge", socket "neck"), Split
+  // (taper "split", socket "exit").
+  FirstBlockOrder(net, &map->surface_order);
+  MergeOrder(net, "merge", "neck", "merge_wave", 3, &map->surface_order);
+  SplitOrder(net, "split", "exit", "split_wave", 3, &map->surface_order);
+  map->rules.negative_road_reward_flip = false;  // marl_bottleneck.py's own reward_function
 
   // Each direction spawns on its entry road (floor((60 - 10) / 8) = 6 slots a lane) and
   // drives to the far end: eastbound the exit road, westbound the first block's road.

@@ -58,7 +58,53 @@ std::pair<int, int> TwoWayCorridor::Add(const std::string& from, const std::stri
   for (const LaneSpec& l : eastbound_lanes) west.push_back(Negative(l));
   const int e = net_->AddRoad(EastNode(from), EastNode(to), name + "_eb", eastbound_lanes);
   const int w = net_->AddRoad(WestNode(to), WestNode(from), name + "_wb", west);
+  net_->mutable_road(w).negative = true;  // its end node is a "-" node in MetaDrive
   return {e, w};
+}
+
+namespace {
+void Push(const RoadNetwork& net, const std::string& name, std::vector<int>* order) {
+  order->push_back(net.RoadByName(name));
+}
+}  // namespace
+
+void FirstBlockOrder(const RoadNetwork& net, std::vector<int>* order) {
+  // first_block.py: (>, >>), its adverse (->>, ->), (>>, >>>), its adverse.
+  for (const char* name : {"entrance_eb", "entrance_wb", "entry_eb", "entry_wb"})
+    Push(net, name, order);
+}
+
+void SplitOrder(const RoadNetwork& net, const std::string& straight, const std::string& socket,
+                const std::string& wave, int waves, std::vector<int>* order) {
+  // Split._try_plug_into_previous_block: the graph's keys in insertion order are the start
+  // (taper, then every wave's first arc), the taper's adverse start (taper back, then the
+  // westbound waves' first arcs, added last), each eastbound wave's middle, the socket
+  // road, its adverse, and each westbound wave's middle.
+  Push(net, straight + "_eb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "a_eb", order);
+  Push(net, straight + "_wb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "b_wb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "b_eb", order);
+  Push(net, socket + "_eb", order);
+  Push(net, socket + "_wb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "a_wb", order);
+}
+
+void MergeOrder(const RoadNetwork& net, const std::string& straight, const std::string& socket,
+                const std::string& wave, int waves, std::vector<int>* order) {
+  // Merge._try_plug_into_previous_block: keys start (taper, waves' first arcs), the taper's
+  // adverse start (taper back, westbound waves' arcs from the socket side), the socket
+  // road, its adverse, then per wave its eastbound middle and its westbound middle.
+  Push(net, straight + "_eb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "a_eb", order);
+  Push(net, straight + "_wb", order);
+  for (int k = 1; k <= waves; ++k) Push(net, wave + std::to_string(k) + "b_wb", order);
+  Push(net, socket + "_eb", order);
+  Push(net, socket + "_wb", order);
+  for (int k = 1; k <= waves; ++k) {
+    Push(net, wave + std::to_string(k) + "b_eb", order);
+    Push(net, wave + std::to_string(k) + "a_wb", order);
+  }
 }
 
 std::vector<LaneSpec> StraightLanes(double x0, double x1, const std::vector<LaneLines>& lines) {

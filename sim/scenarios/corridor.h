@@ -49,6 +49,17 @@ std::vector<LaneSpec> StraightLanes(double x0, double x1, const std::vector<Lane
 std::pair<LaneSpec, LaneSpec> WaveLane(double x0, double x1, double y0, double shift,
                                        LaneLines lines);
 
+// MetaDrive's order of a corridor's bodies (sim/lane_surfaces.h), appended to `order` by
+// road names (an eastbound road "<name>_eb", its westbound "<name>_wb"; waves
+// "<prefix><k>a" and "<prefix><k>b", k = 1 .. waves): the block graphs' insertion order of
+// FirstPGBlock (entrance, entry), Split and Merge (bottleneck.py; `straight` is the taper
+// road, `socket` the road after it) and TollGate.
+void FirstBlockOrder(const RoadNetwork& net, std::vector<int>* order);
+void SplitOrder(const RoadNetwork& net, const std::string& straight, const std::string& socket,
+                const std::string& wave_prefix, int waves, std::vector<int>* order);
+void MergeOrder(const RoadNetwork& net, const std::string& straight, const std::string& socket,
+                const std::string& wave_prefix, int waves, std::vector<int>* order);
+
 // The two spawn roads of a two-way corridor: eastbound on `entry_east` to the far end
 // `exit_east`, westbound on the negative of the exit to the negative of the entry.
 std::vector<SpawnRoad> CorridorSpawns(std::pair<int, int> entry, std::pair<int, int> exit,

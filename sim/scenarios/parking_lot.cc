@@ -272,6 +272,18 @@ std::unique_ptr<ScenarioMap> BuildParkingLot() {
   net.AddRoad(north_in_end, south_out_start, "t_north_through",
               OneLane(straight(north_in_mouth, south_mouth), none));
   net.Finalize();
+  // MetaDrive's negative roads (Road.is_negative_road: the end node's name has a '-'):
+  // those ending on a node of an adverse road, i.e. on the westbound side of the first
+  // block, aisle and socket, or on the T-junction's inbound arms. The static world's body
+  // order is not rebuilt for this map (net's order, docs/simulator.md).
+  std::vector<bool> negative_node(net.num_nodes(), false);
+  for (const char* adverse :
+       {"entrance_out", "entry_out", "aisle_west", "socket_west", "t_south_in", "t_north_in"}) {
+    const Road& r = net.road(net.RoadByName(adverse));
+    negative_node[r.from] = negative_node[r.to] = true;
+  }
+  for (const Road& r : net.roads())
+    if (negative_node[r.to]) net.mutable_road(r.id).negative = true;
 
   // Success in a space: MetaDrive's arrive_destination (base_vehicle.py) holds when the car
   // is within 5 m of the final lane's end along it (L - 5 < s < L + 5) and within the lane

@@ -72,6 +72,14 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
     road.Add("narrow_wave" + n, "exit", "narrow_wave" + n + "b", {n2});
   }
   net.Finalize();
+  // MetaDrive's order of bodies: FirstPGBlock, Split (taper "widen", socket "apron"),
+  // TollGate, Merge (taper "narrow", socket "exit").
+  FirstBlockOrder(net, &map->surface_order);
+  SplitOrder(net, "widen", "apron", "widen_wave", 5, &map->surface_order);
+  map->surface_order.push_back(toll_eb);
+  map->surface_order.push_back(toll_wb);
+  MergeOrder(net, "narrow", "exit", "narrow_wave", 5, &map->surface_order);
+  map->rules.negative_road_reward_flip = false;  // marl_tollgate.py's own reward_function
 
   for (int r : {toll_eb, toll_wb}) {
     map->rules.toll_roads.push_back(r);

@@ -95,8 +95,8 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x0e8bdb703028f819ULL}, {"intersection", 0xfb22f8696c495506ULL},
-    {"parkinglot", 0xbc7c6377e76fe503ULL}, {"roundabout", 0xb796844d1a6b4753ULL},
+    {"bottleneck", 0x0e8bdb703028f819ULL}, {"intersection", 0xb56ef63a7da40115ULL},
+    {"parkinglot", 0x80ce8554664aed4cULL}, {"roundabout", 0x6baafe118615c5d6ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
 };
 

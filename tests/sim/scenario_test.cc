@@ -274,8 +274,15 @@ TEST(OutOfRoad, ParkingLotYellowLinesAreLimits) {
 
 TEST(OutOfRoad, LeavingTheSurfaceEndsTheAgent) {
   // From the ring's outer lane where the bends attach (no edge line there) straight out
-  // into the island between the entry and exit bends.
-  auto env = MakeEnv("roundabout", 1, /*respawn=*/false);
+  // into the island between the entry and exit bends, on copo's exact arc surfaces
+  // (env.lane_surface_exact_arcs; MetaDrive's chord boxes: reference_lane_test.cc).
+  proto::EnvConfig config;
+  config.set_scenario("roundabout");
+  config.set_num_agents(1);
+  config.set_respawn(false);
+  config.set_dynamics(proto::EnvConfig::KINEMATIC);
+  config.set_lane_surface_exact_arcs(true);
+  auto env = std::move(MultiAgentEnv::Create(config).value());
   const int pass = testing::RoadByName(*env, "arm0_ring_link");
   const int outer = env->map().net.road(pass).lanes[1];
   const double half = env->map().net.lane(outer).shape.length() / 2;  // on the arm's axis
