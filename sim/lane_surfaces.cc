@@ -2,6 +2,7 @@
 
 #include <btBulletCollisionCommon.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/scenario.h"
@@ -32,6 +33,20 @@ struct LaneSurfaceWorld::Impl {
   std::vector<std::unique_ptr<btCollisionObject>> detectors;
   double line_width = 0.075;
 
+  // A lane surface box as the query sees it: its footprint and its rank in the tree.
+  struct Box {
+    int lane, rank, body;
+    double cx, cy, c, s, hx, hy;
+  };
+  std::vector<Box> boxes;
+  double lo_x = 0, lo_y = 0, cell = 4;
+  int nx = 0, ny = 0;
+  std::vector<std::vector<int>> grid;                // box indices per cell
+  mutable std::vector<std::pair<int, int>> scratch;  // (rank, lane)
+
+  void Index();
+  bool RayHitsBody(int body, Vec2 p) const;
+
   ~Impl() {
     for (auto& b : map_bodies) world.removeCollisionObject(b.get());
     for (auto& b : detectors) world.removeCollisionObject(b.get());
@@ -43,6 +58,7 @@ struct LaneSurfaceWorld::Impl {
     obj->setCollisionShape(shape.get());
     obj->setWorldTransform(pose);
     obj->setUserIndex(lane);
+    obj->setUserIndex2(static_cast<int>(map_bodies.size()));
     shapes.push_back(std::move(shape));
     map_bodies.push_back(std::move(obj));
   }
@@ -195,6 +211,7 @@ LaneSurfaceWorld::LaneSurfaceWorld(const ScenarioMap& map, const Options& option
       auto obj = std::make_unique<btCollisionObject>();
       obj->setCollisionShape(cylinder.get());
       obj->setUserIndex(-1);
+      obj->setUserIndex2(-1);
       w.world.addCollisionObject(obj.get(), btBroadphaseProxy::SensorTrigger,
                                  btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::SensorTrigger);
       w.detectors.push_back(std::move(obj));
@@ -202,6 +219,97 @@ LaneSurfaceWorld::LaneSurfaceWorld(const ScenarioMap& map, const Options& option
     w.shapes.push_back(std::move(cylinder));
     for (auto& b : w.map_bodies) w.world.removeCollisionObject(b.get());
     for (auto& b : w.map_bodies) w.Insert(b.get());
+  }
+  w.Index();
+}
+
+bool LaneSurfaceWorld::Impl::RayHitsBody(int body, Vec2 p) const {
+  struct Any : btCollisionWorld::RayResultCallback {
+    btScalar addSingleResult(btCollisionWorld::LocalRayResult&, bool) override {
+      hit = true;
+      return m_closestHitFraction;
+    }
+    bool hit = false;
+  } cb;
+  const float x = static_cast<float>(p.x), y = static_cast<float>(p.y);
+  // The broadphase first keeps the leaves whose bounds hold the ray (btRayAabb2).
+  const btBroadphaseProxy* proxy = map_bodies[body]->getBroadphaseHandle();
+  if (x < proxy->m_aabbMin.x() || x > proxy->m_aabbMax.x() || y < proxy->m_aabbMin.y() ||
+      y > proxy->m_aabbMax.y())
+    return false;
+  btTransform from, to;
+  from.setIdentity();
+  to.setIdentity();
+  from.setOrigin(btVector3(x, y, 1.0f));
+  to.setOrigin(btVector3(x, y, -1.0f));
+  const btCollisionObject* obj = map_bodies[body].get();
+  btCollisionWorld::rayTestSingle(from, to, const_cast<btCollisionObject*>(obj),
+                                  obj->getCollisionShape(), obj->getWorldTransform(), cb);
+  return cb.hit;
+}
+
+void LaneSurfaceWorld::Impl::Index() {
+  // Rank every leaf in rayTestInternal's visiting order: a stack, childs[0] pushed first.
+  std::vector<int> rank_of(map_bodies.size(), -1);
+  std::vector<const btDbvtNode*> stack;
+  if (broadphase.m_sets[0].m_root) stack.push_back(broadphase.m_sets[0].m_root);
+  int rank = 0;
+  while (!stack.empty()) {
+    const btDbvtNode* node = stack.back();
+    stack.pop_back();
+    if (node->isinternal()) {
+      stack.push_back(node->childs[0]);
+      stack.push_back(node->childs[1]);
+      continue;
+    }
+    const auto* proxy = static_cast<const btBroadphaseProxy*>(node->data);
+    const auto* obj = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    if (obj->getUserIndex2() >= 0) rank_of[obj->getUserIndex2()] = rank;
+    ++rank;
+  }
+  double hi_x = -1e300, hi_y = -1e300;
+  lo_x = lo_y = 1e300;
+  for (size_t i = 0; i < map_bodies.size(); ++i) {
+    const btCollisionObject& obj = *map_bodies[i];
+    if (obj.getUserIndex() < 0) continue;
+    const auto& shape = static_cast<const btBoxShape&>(*obj.getCollisionShape());
+    const btVector3 half = shape.getHalfExtentsWithMargin();  // (length, thickness, width) / 2
+    const btTransform& t = obj.getWorldTransform();
+    const btVector3 along = t.getBasis().getColumn(0);
+    Box b;
+    b.lane = obj.getUserIndex();
+    b.rank = rank_of[i];
+    b.body = static_cast<int>(i);
+    b.cx = t.getOrigin().x();
+    b.cy = t.getOrigin().y();
+    const double n = std::sqrt(double(along.x()) * along.x() + double(along.y()) * along.y());
+    b.c = along.x() / n;
+    b.s = along.y() / n;
+    b.hx = half.x();
+    b.hy = half.z();
+    boxes.push_back(b);
+    btVector3 mn, mx;
+    obj.getCollisionShape()->getAabb(t, mn, mx);
+    lo_x = std::min(lo_x, double(mn.x()));
+    lo_y = std::min(lo_y, double(mn.y()));
+    hi_x = std::max(hi_x, double(mx.x()));
+    hi_y = std::max(hi_y, double(mx.y()));
+  }
+  if (boxes.empty()) return;
+  nx = static_cast<int>((hi_x - lo_x) / cell) + 1;
+  ny = static_cast<int>((hi_y - lo_y) / cell) + 1;
+  grid.assign(static_cast<size_t>(nx) * ny, {});
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const Box& b = boxes[i];
+    const double ex = std::fabs(b.c) * b.hx + std::fabs(b.s) * b.hy;
+    const double ey = std::fabs(b.s) * b.hx + std::fabs(b.c) * b.hy;
+    const int x0 = static_cast<int>((b.cx - ex - lo_x) / cell),
+              x1 = static_cast<int>((b.cx + ex - lo_x) / cell);
+    const int y0 = static_cast<int>((b.cy - ey - lo_y) / cell),
+              y1 = static_cast<int>((b.cy + ey - lo_y) / cell);
+    for (int y = std::max(0, y0); y <= std::min(ny - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(nx - 1, x1); ++x)
+        grid[static_cast<size_t>(y) * nx + x].push_back(static_cast<int>(i));
   }
 }
 
@@ -226,6 +334,28 @@ struct LaneHits : btCollisionWorld::RayResultCallback {
 }  // namespace
 
 void LaneSurfaceWorld::Hits(Vec2 p, std::vector<int>* lanes) const {
+  lanes->clear();
+  const Impl& w = *impl_;
+  const int x = static_cast<int>(std::floor((p.x - w.lo_x) / w.cell));
+  const int y = static_cast<int>(std::floor((p.y - w.lo_y) / w.cell));
+  if (x < 0 || y < 0 || x >= w.nx || y >= w.ny) return;
+  auto& found = w.scratch;
+  found.clear();
+  for (int i : w.grid[static_cast<size_t>(y) * w.nx + x]) {
+    const Impl::Box& b = w.boxes[i];
+    const double dx = p.x - b.cx, dy = p.y - b.cy;
+    const double out =
+        std::max(std::fabs(dx * b.c + dy * b.s) - b.hx, std::fabs(dy * b.c - dx * b.s) - b.hy);
+    // Bullet's ray test (btSubsimplexConvexCast) accepts points up to about a centimetre
+    // outside a box; within 5 cm of its sides the answer is Bullet's own.
+    if (out > 0.05 || (out > -0.05 && !w.RayHitsBody(b.body, p))) continue;
+    found.push_back({b.rank, b.lane});
+  }
+  std::sort(found.begin(), found.end());
+  for (const auto& [rank, lane] : found) lanes->push_back(lane);
+}
+
+void LaneSurfaceWorld::HitsByRayTest(Vec2 p, std::vector<int>* lanes) const {
   lanes->clear();
   LaneHits cb;
   cb.out = lanes;

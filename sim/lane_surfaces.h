@@ -39,8 +39,12 @@ class LaneSurfaceWorld {
   LaneSurfaceWorld& operator=(const LaneSurfaceWorld&) = delete;
 
   // The lanes whose surface boxes a vertical ray through p (z 1 -> -1) hits, in the order
-  // Bullet's rayTest reports them; a lane appears once per box hit.
+  // Bullet's rayTest reports them; a lane appears once per box hit. That order is the
+  // depth-first order of the broadphase tree (btDbvt::rayTestInternal visits childs[1]
+  // before childs[0]), read once after the tree is built: the boxes under p sorted by it.
   void Hits(Vec2 p, std::vector<int>* lanes) const;
+  // The same from Bullet's own btCollisionWorld::rayTest (several times slower; tests).
+  void HitsByRayTest(Vec2 p, std::vector<int>* lanes) const;
   // Number of bodies in the world (surfaces, lines, sidewalks, detectors).
   int num_bodies() const;
 

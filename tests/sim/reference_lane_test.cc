@@ -235,5 +235,26 @@ TEST(LaneSurfaces, WorldHoldsEveryBodyOfTheMap) {
   EXPECT_TRUE(hits.empty());
 }
 
+TEST(LaneSurfaces, TreeOrderIsBulletsRayTestOrder) {
+  // Hits reads the order from the tree once; Bullet's own rayTest lists the same lanes in
+  // the same order, on points along and across every lane of every map.
+  for (const std::string& scenario : ScenarioNames()) {
+    auto env = Env(scenario);
+    const LaneSurfaceWorld world = WorldOf(*env);
+    std::vector<int> a, b;
+    int multi = 0;
+    for (const Lane& lane : env->map().net.lanes())
+      for (double s = 0.3; s < lane.shape.length(); s += 1.7)
+        for (double d : {-2.05, -1.45, -0.3, 0.7, 1.45, 2.05}) {
+          const Vec2 p = lane.shape.Position(s, d);
+          world.Hits(p, &a);
+          world.HitsByRayTest(p, &b);
+          ASSERT_EQ(a, b) << scenario << " at (" << p.x << ", " << p.y << ")";
+          if (a.size() > 1) ++multi;
+        }
+    EXPECT_GT(multi, 20) << scenario;
+  }
+}
+
 }  // namespace
 }  // namespace copo::sim
