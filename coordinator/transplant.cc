@@ -117,6 +117,7 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.rules = opt.rules;
     eval.line_cut = opt.line_cut;
     eval.world = opt.world;
+    eval.env_set = opt.env_set;
     auto r = Evaluate(eval);
     if (!r.ok()) return r.status();
     int agents = 0, succ = 0, crash = 0, oor = 0, timeout = 0;

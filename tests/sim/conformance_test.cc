@@ -99,8 +99,8 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x06d6836764c2898eULL}, {"intersection", 0x561cf881f9e8965cULL},
-    {"parkinglot", 0x5a738a75cda9cd72ULL}, {"roundabout", 0x875b306c4bb4b225ULL},
+    {"bottleneck", 0x06d6836764c2898eULL}, {"intersection", 0x5a0acfb6026cd7dcULL},
+    {"parkinglot", 0xcebbf7d963b90db1ULL}, {"roundabout", 0x1d2820af4626c777ULL},
     {"tollgate", 0xa813d6dbaafede11ULL},
 };
 // The same episodes with every rule at its stored_default: the goldens of before those
