@@ -106,6 +106,12 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     return range_error("neighbour_radius_m", "(0, 1000]", config.neighbour_radius_m());
   if (config.lidar_beams() < 1 || config.lidar_beams() > 720)
     return range_error("lidar_beams", "1 .. 720", config.lidar_beams());
+  if (!map->spaces.empty() && config.parking_space_reserve_on_spawn() &&
+      config.pgdrive_2021_rules())
+    return Status::Invalid(
+        "env.parking_space_reserve_on_spawn and env.pgdrive_2021_rules cannot both hold in "
+        "scenario '" +
+        map->name + "': pgdrive's rules of 2021 hold a space only as a destination");
 
   std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
   env->config_ = config;
@@ -132,6 +138,7 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     env->params_.engine_force_per_wheel = body.max_engine_force;
     lidar_height = kPgdrive2021LidarHeight;
   }
+  env->mask_half_span_ = (env->params_.length + env->params_.width) / 2;
   // Lidar rays miss a chassis whose box bottom is above them (a car still falling after its
   // spawn).
   env->hidden_above_ = lidar_height - (body.box_z - body.half_height);
@@ -311,7 +318,10 @@ int MultiAgentEnv::RouteId(int spawn_road_index, int destination_road) {
 
 bool MultiAgentEnv::SlotFree(const Slot& slot) const {
   const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
-  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
+  // copo's rule: no respawn into a space that is held. MetaDrive 0.2.5 computes that filter
+  // and draws from the unfiltered places (marl_parking_lot.py:171-196).
+  if (config_.parking_space_reserve_on_spawn() && sr.space >= 0 && space_owner_[sr.space] != -1)
+    return false;
   const LaneShape& sh = map_->net.lane(map_->net.road(sr.road).lanes[slot.lane]).shape;
   const double s = kFirstSlot + kSlotSpacing * slot.k;
   const Box2 box{sh.Position(s, 0), sh.HeadingAt(s), kSlotSpacing / 2, 1.5};
@@ -328,9 +338,11 @@ bool MultiAgentEnv::PickDestination(int spawn_road_index, int* dest) {
   std::vector<int> choices;
   for (int d : sr.destinations)
     if (space_of_road_[d] < 0 || space_owner_[space_of_road_[d]] == -1) choices.push_back(d);
-  // pgdrive of 2021 (_respawn_single_vehicle) spawned no road-end car when every space was
-  // taken, where we send it to another exit.
-  if (choices.empty() && !config_.pgdrive_2021_rules()) choices = sr.fallback_destinations;
+  // copo's rule sends a road-end car that finds every space taken to another exit. pgdrive of
+  // 2021 (_respawn_single_vehicle) spawned no road-end car then; MetaDrive 0.2.5 raises
+  // (get_parking_space draws from no space), see Respawn.
+  if (choices.empty() && config_.parking_space_reserve_on_spawn())
+    choices = sr.fallback_destinations;
   if (choices.empty()) return false;
   *dest = choices[rng_.Below(choices.size())];
   return true;
@@ -347,7 +359,8 @@ void MultiAgentEnv::SetDestination(Vehicle* v, int spawn_road_index, int dest) {
 bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destination) {
   if (static_cast<int>(vehicles_.size()) >= num_agents_ || free_slots_.empty()) return false;
   const SpawnRoad& sr = map_->spawn_roads[slot.road_index];
-  if (sr.space >= 0 && space_owner_[sr.space] != -1) return false;
+  if (config_.parking_space_reserve_on_spawn() && sr.space >= 0 && space_owner_[sr.space] != -1)
+    return false;
   int dest = -1;
   if (assign_destination && !PickDestination(slot.road_index, &dest)) return false;
 
@@ -380,9 +393,9 @@ bool MultiAgentEnv::SpawnAt(const Slot& slot, bool jitter, bool assign_destinati
   v.ref_d = d;
   if (sr.space >= 0) {
     v.spawn_space = sr.space;
-    // A car waiting in a space holds it, so nobody is sent into it; pgdrive of 2021 (and
-    // MetaDrive 0.2.5) reserved a space only as a destination.
-    if (!config_.pgdrive_2021_rules()) space_owner_[sr.space] = v.id;
+    // copo's rule: a car waiting in a space holds it, so nobody is sent into it. MetaDrive
+    // 0.2.5 and pgdrive of 2021 hold a space only as a destination (marl_parking_lot.py:50-59).
+    if (config_.parking_space_reserve_on_spawn()) space_owner_[sr.space] = v.id;
   }
   if (assign_destination) SetDestination(&v, slot.road_index, dest);
   collision_->PlaceVehicle(v.slot, v.state.pos, v.state.heading);
@@ -403,6 +416,7 @@ void MultiAgentEnv::ClearEpisode(uint64_t seed) {
   step_ = 0;
   done_ = false;
   shared_toll_obs_count_ = 0;
+  respawns_without_space_ = 0;
   timing_ = {};
   batch_.Clear();
 }
@@ -430,8 +444,9 @@ void MultiAgentEnv::Reset(uint64_t seed) {
     std::swap(order[i], order[j]);
     SpawnAt(slots_[order[i]], /*jitter=*/true, /*assign_destination=*/false);
   }
-  // Destinations once everyone stands: a car waiting in a parking space already holds it,
-  // so arrivals only pick spaces that are really free (docs/spec.md 1.4).
+  // Destinations once everyone stands (with copo's rule a car waiting in a parking space
+  // already holds it, so arrivals only pick spaces nobody stands in). A car without one
+  // (every space taken: not with the Parking Lot's 3 road ends and 8 spaces) is removed.
   for (size_t i = 0; i < vehicles_.size();) {
     int dest;
     if (PickDestination(vehicles_[i].spawn_road, &dest)) {
@@ -494,8 +509,11 @@ Status MultiAgentEnv::ResetWith(uint64_t seed, std::span<const PlacedVehicle> pl
 void MultiAgentEnv::RebuildBoxes() {
   boxes_.clear();
   box_owner_.clear();
+  mask_bodies_.clear();
   for (int i = 0; i < static_cast<int>(vehicles_.size()); ++i) {
     const Vehicle& v = vehicles_[i];
+    // The detector mask finds every body, seen by the rays or not (lidar.py:137-152).
+    mask_bodies_.push_back({v.state.pos, v.state.heading, params_.length / 2, params_.width / 2});
     // MetaDrive's lidar rays run 1.2 m above the road (pgdrive's of 2021 0.5 m): a vehicle
     // still falling onto its wheels after its spawn (box bottom above them) is not seen. It
     // keeps its slot.
@@ -507,6 +525,7 @@ void MultiAgentEnv::RebuildBoxes() {
   }
   for (const StaticBox& b : map_->booths) {
     boxes_.push_back({b.center, b.heading, b.length / 2, b.width / 2});
+    mask_bodies_.push_back(boxes_.back());
     box_owner_.push_back(-1);
   }
 }
@@ -634,6 +653,16 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
   CastLidar(st.pos, st.heading, lidar_range_, boxes_, std::span<float>(o, config_.lidar_beams()),
             vi);
+  if (!config_.lidar_cast_every_beam()) {
+    // MetaDrive casts only the beams of its detector mask; the others read 1.0 (sim/lidar.h).
+    beam_mask_.resize(config_.lidar_beams());
+    LidarDetectorMask(st.pos, st.heading, lidar_range_, mask_half_span_,
+                      config_.pgdrive_2021_rules() ? MaskCandidates::kCentreDistance
+                                                   : MaskCandidates::kBroadPhase,
+                      mask_bodies_, beam_mask_, vi);
+    for (int k = 0; k < config_.lidar_beams(); ++k)
+      if (!beam_mask_[k]) o[k] = 1.0f;
+  }
   o += config_.lidar_beams();
   if (timing_enabled_) timing_.lidar_s += Seconds(t0, Clock::now());
 
@@ -896,6 +925,7 @@ bool MultiAgentEnv::Respawn() {
   // jittered respawns too (random_traffic true).
   const bool jitter = config_.pgdrive_2021_rules();
   std::vector<int> order = first_slots_;
+  bool counted_no_space = false;
   for (size_t i = 0; i < order.size(); ++i) {
     const size_t j = i + rng_.Below(order.size() - i);
     std::swap(order[i], order[j]);
@@ -903,10 +933,19 @@ bool MultiAgentEnv::Respawn() {
     // space's exit road with the spaces' entry roads): respawns came at road ends only.
     if (config_.pgdrive_2021_rules() && map_->spawn_roads[slots_[order[i]].road_index].space >= 0)
       continue;
-    if (SlotFree(slots_[order[i]]) &&
-        SpawnAt(slots_[order[i]], jitter, /*assign_destination=*/true)) {
+    if (!SlotFree(slots_[order[i]])) continue;
+    if (SpawnAt(slots_[order[i]], jitter, /*assign_destination=*/true)) {
       shared_toll_obs_count_ = 0;  // propose_new_vehicle resets agent0's observation
       return true;
+    }
+    // Only a road end with every space a destination gets here. pgdrive's filter of 2021
+    // left it out of the draw; MetaDrive 0.2.5 draws it and raises in get_parking_space
+    // (np_random.choice of nothing, marl_parking_lot.py:55, 195-200), which 8 live road-end
+    // cars of 10 agents allow. We leave it out of the draw too, and count the step.
+    if (!config_.pgdrive_2021_rules() && !config_.parking_space_reserve_on_spawn() &&
+        !counted_no_space) {
+      ++respawns_without_space_;
+      counted_no_space = true;
     }
   }
   return false;

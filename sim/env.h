@@ -132,6 +132,10 @@ class MultiAgentEnv {
   const Vehicle* FindVehicle(AgentId id) const;
   // Agents that have taken part in this episode so far.
   int64_t agents_spawned() const { return next_id_; }
+  // Parking Lot, MetaDrive 0.2.5's spaces: the env steps of this episode whose respawn drew
+  // a road end while every space was a destination. MetaDrive raises there
+  // (np_random.choice of no space, marl_parking_lot.py:55); here the road end left the draw.
+  int respawns_without_space() const { return respawns_without_space_; }
 
   // Per-step timing of the engine's parts, summed since Reset (benchmarks).
   struct Timing {
@@ -224,6 +228,10 @@ class MultiAgentEnv {
   BoxGrid continuous_grid_, all_lines_grid_;  // the same, bucketed (BuildStatics)
   mutable std::vector<Box2> near_lines_;      // ComputeObservation's scratch
   std::vector<int> box_owner_;                // vehicle index per box, -1 for booths
+  std::vector<Box2> mask_bodies_;  // boxes_ with the cars under no ray too (the detector mask)
+  mutable std::vector<uint8_t> beam_mask_;  // ComputeObservation's scratch
+  double mask_half_span_ = 0;               // (L + W) / 2 of the ego's car
+  int respawns_without_space_ = 0;
   std::vector<struct Contact> contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step
   mutable Timing timing_;             // ComputeObservation (const) adds its lidar time

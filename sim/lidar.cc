@@ -24,7 +24,64 @@ double FastAtan2(double y, double x) {
   return y < 0 ? -r : r;
 }
 
+// Python's float %: the result takes the sign of the divisor (-1e-20 % 360 is 360.0).
+double PythonMod(double x, double m) {
+  double r = std::fmod(x, m);
+  if (r != 0 && (r < 0) != (m < 0)) r += m;
+  return r;
+}
+
+double DistanceToBox(Vec2 p, const Box2& box) {
+  const Vec2 local = (p - box.center).Rotated(-box.heading);
+  return std::hypot(std::max(std::fabs(local.x) - box.half_length, 0.0),
+                    std::max(std::fabs(local.y) - box.half_width, 0.0));
+}
+
 }  // namespace
+
+void LidarDetectorMask(Vec2 origin, double heading, double range, double half_span,
+                       MaskCandidates candidates, std::span<const Box2> objects,
+                       std::span<uint8_t> mask, int skip) {
+  const int beams = static_cast<int>(mask.size());
+  std::fill(mask.begin(), mask.end(), 0);
+  const double delta = 360.0 / beams;  // Lidar.angle_delta, degrees
+  const double half2 = half_span * half_span;
+  const double reach = range + 2 * half_span;
+  // numpy's mask[a : b + 1] = True, which clips b to the array.
+  auto open = [&](int a, int b) {
+    for (int k = std::max(a, 0); k <= std::min(b, beams - 1); ++k) mask[k] = 1;
+  };
+  for (int i = 0; i < static_cast<int>(objects.size()); ++i) {
+    if (i == skip) continue;
+    const Box2& box = objects[i];
+    const Vec2 to = box.center - origin;
+    const double dist2 = to.Dot(to);
+    const bool near = candidates == MaskCandidates::kBroadPhase
+                          ? DistanceToBox(origin, box) <= range
+                          : dist2 <= reach * reach;
+    if (!near) continue;
+    if (dist2 < half2) {
+      open(0, beams - 1);
+      return;
+    }
+    const double span = std::asin(std::sqrt(half2 / dist2));
+    // MetaDrive's frame is this one mirrored (y and headings negated), and its beam k looks
+    // k x delta from the heading there: the object's angle from the heading in that frame is
+    // atan2(-y, x) - (-heading). _mark_this_range: both ends mod 360, floor the low end's
+    // index and ceil the high end's, inclusive, wrapping past 360.
+    const double rel = std::atan2(-to.y, to.x) + heading;
+    const double lo = PythonMod((rel - span) * (180.0 / M_PI), 360);
+    const double hi = PythonMod((rel + span) * (180.0 / M_PI), 360);
+    const int lo_index = static_cast<int>(std::floor(lo / delta));
+    const int hi_index = static_cast<int>(std::ceil(hi / delta));
+    if (hi < lo) {
+      open(lo_index, beams - 1);
+      open(0, hi_index);
+    } else {
+      open(lo_index, hi_index);
+    }
+  }
+}
 
 double RayBoxDistance(Vec2 origin, Vec2 dir, const Box2& box) {
   // Into the box frame, then the slab test on both axes.

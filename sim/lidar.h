@@ -6,6 +6,7 @@
 // and only the beams inside that interval are tested against it (a slab test).
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -47,6 +48,29 @@ class BoxGrid {
   mutable std::vector<unsigned> seen_;
   mutable unsigned stamp_ = 0;
 };
+
+// MetaDrive's lidar detector mask: MetaDrive casts a lidar beam only when it lies inside it,
+// and a beam outside reads 1.0 whatever it would have hit (distance_detector.py perceive,
+// :30 and :36-49). The mask is the union, over the objects near the lidar, of the beams
+// around the direction to each object's centre within asin(half_span / d), d the distance
+// between the centres; an object whose centre is nearer than half_span opens every beam
+// (component/vehicle_module/lidar.py Lidar._get_lidar_mask, :107-135). half_span is
+// (L + W) / 2 of the ego's car for every object: the other cars are the ego's type, and an
+// object without LENGTH / WIDTH (MetaDrive's TollGateBuilding) takes the ego's (:116-117),
+// so a 10 m booth is masked as if it were a car. Which objects count:
+enum class MaskCandidates {
+  // MetaDrive 0.2.5: those whose body meets a cylinder of radius `range` about the lidar
+  // (lidar.py get_surrounding_objects, :137-152), i.e. whose box comes within range.
+  kBroadPhase,
+  // pgdrive of mid 2021 (scene_creator/vehicle_module/distance_detector.py
+  // DetectorMask.update_mask): those whose centre lies within range + 2 x half_span.
+  kCentreDistance,
+};
+// Fills `mask` (size = beams, the beam order of CastLidar) with 1 for the beams cast.
+// Object `skip` (the ego's own box) is ignored.
+void LidarDetectorMask(Vec2 origin, double heading, double range, double half_span,
+                       MaskCandidates candidates, std::span<const Box2> objects,
+                       std::span<uint8_t> mask, int skip = -1);
 
 // True when two boxes overlap (separating axis test).
 bool BoxesOverlap(const Box2& a, const Box2& b);

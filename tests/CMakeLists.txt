@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(sim_test
   sim/geometry_test.cc
   sim/lidar_test.cc
+  sim/lidar_mask_test.cc
   sim/env_rules_test.cc
   sim/spawn_test.cc
   sim/conformance_test.cc

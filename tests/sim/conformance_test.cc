@@ -96,7 +96,7 @@ struct Golden {
 };
 constexpr Golden kGolden[] = {
     {"bottleneck", 0x0e8bdb703028f819ULL}, {"intersection", 0xfb22f8696c495506ULL},
-    {"parkinglot", 0xbc7c6377e76fe503ULL}, {"roundabout", 0xb796844d1a6b4753ULL},
+    {"parkinglot", 0xfd823f74e5435c31ULL}, {"roundabout", 0xb796844d1a6b4753ULL},
     {"tollgate", 0xb5535a1a2d24817dULL},
 };
 

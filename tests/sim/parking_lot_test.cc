@@ -427,30 +427,54 @@ TEST(ParkingLot, WhiteDividersMayBeCrossedSidewalksMayNot) {
 }
 
 TEST(ParkingLot, ResetGivesEveryArrivalItsOwnSpace) {
-  auto env = MakeEnv("parkinglot", 10);
-  const ScenarioMap& map = env->map();
-  const std::set<int> exits = {testing::RoadByName(*env, "entry_out"),
-                               testing::RoadByName(*env, "t_south_out"),
-                               testing::RoadByName(*env, "t_north_out")};
-  for (uint64_t seed = 0; seed < 20; ++seed) {
-    env->Reset(seed);
-    std::set<int> held;
-    for (const Vehicle& v : env->vehicles()) {
-      if (v.spawn_space >= 0) {
-        EXPECT_TRUE(held.insert(v.spawn_space).second);
+  // MetaDrive 0.2.5 (get_parking_space): every road-end car gets a space nobody else is sent
+  // to, a car that starts in a space does not hold it (so an arrival may be sent into it);
+  // a car from a space drives to an exit. copo's old rule (parking_space_reserve_on_spawn)
+  // never sends an arrival into a space a car stands in.
+  for (bool reserve : {false, true}) {
+    proto::EnvConfig c;
+    c.set_scenario("parkinglot");
+    c.set_respawn(false);
+    c.set_parking_space_reserve_on_spawn(reserve);
+    auto created = MultiAgentEnv::Create(c);
+    ASSERT_TRUE(created.ok()) << created.status().message();
+    MultiAgentEnv& env = *created.value();
+    const ScenarioMap& map = env.map();
+    const std::set<int> exits = {testing::RoadByName(env, "entry_out"),
+                                 testing::RoadByName(env, "t_south_out"),
+                                 testing::RoadByName(env, "t_north_out")};
+    int into_occupied = 0;
+    for (uint64_t seed = 0; seed < 20; ++seed) {
+      env.Reset(seed);
+      EXPECT_EQ(env.vehicles().size(), 10u);
+      std::set<int> started_in, destinations;
+      for (const Vehicle& v : env.vehicles()) {
+        if (v.spawn_space >= 0) {
+          EXPECT_TRUE(started_in.insert(v.spawn_space).second);
+        }
       }
-      if (v.space >= 0) {
-        EXPECT_TRUE(held.insert(v.space).second);
-      }
-      const SpawnRoad& sr = map.spawn_roads[v.spawn_road];
-      if (sr.space >= 0) {
-        EXPECT_TRUE(exits.count(v.destination())) << "seed " << seed;
-      } else if (v.space >= 0) {
+      for (const Vehicle& v : env.vehicles()) {
+        const SpawnRoad& sr = map.spawn_roads[v.spawn_road];
+        if (sr.space >= 0) {
+          EXPECT_EQ(v.space, -1);
+          EXPECT_TRUE(exits.count(v.destination())) << "seed " << seed;
+          continue;
+        }
+        if (reserve && v.space < 0) {
+          // copo's rule: every space held by a car in it or bound for it; another exit.
+          EXPECT_TRUE(exits.count(v.destination())) << "seed " << seed;
+          continue;
+        }
+        ASSERT_GE(v.space, 0) << "seed " << seed;  // 3 road ends, 8 spaces: always one
         EXPECT_EQ(v.destination(), map.spaces[v.space].road);
-      } else {
-        EXPECT_TRUE(exits.count(v.destination())) << "seed " << seed;  // every space held
+        EXPECT_TRUE(destinations.insert(v.space).second);
+        into_occupied += started_in.count(v.space);
       }
     }
+    if (reserve)
+      EXPECT_EQ(into_occupied, 0);
+    else
+      EXPECT_GT(into_occupied, 0);
   }
 }
 

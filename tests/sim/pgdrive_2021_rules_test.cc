@@ -21,7 +21,8 @@ using testing::LaneOf;
 using testing::RoadByName;
 
 std::unique_ptr<MultiAgentEnv> MakeEnv(const std::string& scenario, int agents, bool rules,
-                                       bool respawn = false, bool line_cut = false) {
+                                       bool respawn = false, bool line_cut = false,
+                                       bool reserve_on_spawn = false) {
   proto::EnvConfig c;
   c.set_scenario(scenario);
   c.set_num_agents(agents);
@@ -29,6 +30,7 @@ std::unique_ptr<MultiAgentEnv> MakeEnv(const std::string& scenario, int agents, 
   c.set_dynamics(proto::EnvConfig::KINEMATIC);  // holds placed speeds exactly
   c.set_pgdrive_2021_rules(rules);
   c.set_pgdrive_2021_line_cut(line_cut);
+  c.set_parking_space_reserve_on_spawn(reserve_on_spawn);
   auto env = MultiAgentEnv::Create(c);
   EXPECT_TRUE(env.ok()) << env.status().message();
   return env.ok() ? std::move(env.value()) : nullptr;
@@ -189,10 +191,13 @@ TEST(Pgdrive2021LineCut, ContinuousLinesOnArcsEndInAShortChord) {
 }
 
 TEST(Pgdrive2021Rules, ParkingLotArrivalsMayBeSentIntoAnOccupiedSpace) {
-  // In 2021 only a destination reserved a space: a road-end car could be sent to one a car
-  // started in. Each space is still the destination of one car at most.
-  for (bool rules : {false, true}) {
-    auto env = MakeEnv("parkinglot", 10, rules);
+  // In 2021, as in MetaDrive 0.2.5, only a destination reserved a space: a road-end car
+  // could be sent to one a car started in; copo's old rule (env.parking_space_reserve_on_spawn)
+  // never did. Each space is still the destination of one car at most.
+  enum World { kMetaDrive, kPgdrive2021, kCopoReserve };
+  for (World world : {kMetaDrive, kPgdrive2021, kCopoReserve}) {
+    auto env = MakeEnv("parkinglot", 10, world == kPgdrive2021, /*respawn=*/false,
+                       /*line_cut=*/false, /*reserve_on_spawn=*/world == kCopoReserve);
     int into_occupied = 0;
     for (uint64_t seed = 0; seed < 30; ++seed) {
       env->Reset(seed);
@@ -205,10 +210,10 @@ TEST(Pgdrive2021Rules, ParkingLotArrivalsMayBeSentIntoAnOccupiedSpace) {
         into_occupied += started_in.count(v.space);
       }
     }
-    if (rules)
-      EXPECT_GT(into_occupied, 0);
-    else
+    if (world == kCopoReserve)
       EXPECT_EQ(into_occupied, 0);
+    else
+      EXPECT_GT(into_occupied, 0) << "world " << world;
   }
 }
 
@@ -227,9 +232,10 @@ TEST(Pgdrive2021Rules, ParkingLotRespawnsAtRoadEndsOnly) {
       EXPECT_EQ(env->vehicles().size(), 3u);
       EXPECT_EQ(in_spaces, 0);
     } else {
-      // Then into the spaces nobody is sent to.
-      EXPECT_GT(env->vehicles().size(), 3u);
-      EXPECT_EQ(in_spaces, static_cast<int>(env->vehicles().size()) - 3);
+      // MetaDrive 0.2.5: into the spaces too, one a step until num_agents stand (10 of the
+      // 11 places, so at least 7 of them spaces).
+      EXPECT_EQ(env->vehicles().size(), 10u);
+      EXPECT_GE(in_spaces, 7);
     }
   }
 }
