@@ -95,6 +95,8 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
 }  // namespace
 
 std::vector<std::string> WorldVersionNames() { return {"auto", "metadrive", "pgdrive2021"}; }
+std::vector<std::string> LidarMaskNames() { return {"auto", "metadrive", "every-beam"}; }
+std::vector<std::string> ParkingSpacesNames() { return {"auto", "metadrive", "copo"}; }
 
 StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   const auto versions = WorldVersionNames();
@@ -105,6 +107,12 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     if (std::find(versions.begin(), versions.end(), *value) == versions.end())
       return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
                              "'; valid: " + JoinNames(versions));
+  for (const auto& [flag, value, names] :
+       {std::tuple{"--lidar-mask", &src.lidar_mask, LidarMaskNames()},
+        std::tuple{"--parking-spaces", &src.parking_spaces, ParkingSpacesNames()}})
+    if (std::find(names.begin(), names.end(), *value) == names.end())
+      return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
+                             "'; valid: " + JoinNames(names));
   // "auto" is the world the population trained in; built-in policies drive MetaDrive's.
   proto::EnvConfig w = learner::WorldSettings(src.world == "pgdrive2021");
   if (src.world == "auto" && !src.policy_npz.empty()) {
@@ -119,6 +127,9 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   if (src.vehicle != "auto") w.set_pgdrive_2021_vehicle(src.vehicle == "pgdrive2021");
   if (src.rules != "auto") w.set_pgdrive_2021_rules(src.rules == "pgdrive2021");
   if (src.line_cut != "auto") w.set_pgdrive_2021_line_cut(src.line_cut == "pgdrive2021");
+  if (src.lidar_mask != "auto") w.set_lidar_cast_every_beam(src.lidar_mask == "every-beam");
+  if (src.parking_spaces != "auto")
+    w.set_parking_space_reserve_on_spawn(src.parking_spaces == "copo");
   return w;
 }
 

@@ -36,10 +36,21 @@ struct PopulationSource {
   // The lane-line cut (env.pgdrive_2021_line_cut): "metadrive" (both worlds' default) or
   // "pgdrive2021" (pgdrive's before 2021-07-29); "auto": the population's.
   std::string line_cut = "auto";
+  // The lidar (env.lidar_cast_every_beam): "metadrive" (MetaDrive 0.2.5's detector mask,
+  // pgdrive's in the world of 2021; both worlds' default) or "every-beam" (copo's lidar
+  // before issue 22); "auto": the population's.
+  std::string lidar_mask = "auto";
+  // The Parking Lot's spaces (env.parking_space_reserve_on_spawn): "metadrive" (held only as
+  // destinations; both worlds') or "copo" (copo's rule before issue 22); "auto": the
+  // population's.
+  std::string parking_spaces = "auto";
 };
 
 // The valid world, obs_encoding and vehicle names: auto, metadrive, pgdrive2021.
 std::vector<std::string> WorldVersionNames();
+// The valid lidar_mask and parking_spaces names.
+std::vector<std::string> LidarMaskNames();
+std::vector<std::string> ParkingSpacesNames();
 // The world settings of src (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,
 // toll_flag_shared_counter and pgdrive_2021_rules; nothing else set). Errors: an unknown name, an
 // unreadable .npz.

@@ -148,6 +148,16 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "before 2021-07-29: straight broken lines unbroken) or metadrive (both "
                   "worlds' default); auto: the population's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  cmd->add_option("--lidar-mask", src->lidar_mask,
+                  "only the lidar (env.lidar_cast_every_beam): metadrive (MetaDrive 0.2.5's "
+                  "detector mask, pgdrive's in the world of 2021: booths half seen) or "
+                  "every-beam (copo's before issue 22); auto: the population's")
+      ->check(CLI::IsMember(copo::coordinator::LidarMaskNames()));
+  cmd->add_option("--parking-spaces", src->parking_spaces,
+                  "only the Parking Lot's spaces (env.parking_space_reserve_on_spawn): metadrive "
+                  "(held only as destinations) or copo (a starting car holds its space; before "
+                  "issue 22); auto: the population's")
+      ->check(CLI::IsMember(copo::coordinator::ParkingSpacesNames()));
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -398,6 +408,12 @@ int main(int argc, char** argv) {
   transplant_cmd
       ->add_option("--line-cut", transplant.line_cut, "only the lane-line boxes, as for eval")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+  transplant_cmd->add_option("--lidar-mask", transplant.lidar_mask, "only the lidar, as for eval")
+      ->check(CLI::IsMember(copo::coordinator::LidarMaskNames()));
+  transplant_cmd
+      ->add_option("--parking-spaces", transplant.parking_spaces,
+                   "only the Parking Lot's spaces, as for eval")
+      ->check(CLI::IsMember(copo::coordinator::ParkingSpacesNames()));
 
   std::string sweep_file;
   bool sweep_dry = false, sweep_resume = false;

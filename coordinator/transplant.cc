@@ -118,6 +118,8 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.vehicle = opt.vehicle;
     eval.rules = opt.rules;
     eval.line_cut = opt.line_cut;
+    eval.lidar_mask = opt.lidar_mask;
+    eval.parking_spaces = opt.parking_spaces;
     eval.world = opt.world;
     if (pub && !std::isnan(pub->lcf_mean)) eval.lcf_mean = pub->lcf_mean;
     auto r = Evaluate(eval);

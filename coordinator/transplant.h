@@ -15,11 +15,13 @@ struct TransplantOptions {
   std::string out;    // Markdown table (default: print only)
   int episodes = 20;  // stochastic test episodes per population
   uint64_t seed = 0;
-  std::string obs_encoding = "auto";  // as copo eval's --obs-encoding
-  std::string vehicle = "auto";       // as copo eval's --vehicle
-  std::string rules = "auto";         // as copo eval's --rules
-  std::string line_cut = "auto";      // as copo eval's --line-cut
-  std::string world = "auto";         // as copo eval's --world
+  std::string obs_encoding = "auto";    // as copo eval's --obs-encoding
+  std::string vehicle = "auto";         // as copo eval's --vehicle
+  std::string rules = "auto";           // as copo eval's --rules
+  std::string line_cut = "auto";        // as copo eval's --line-cut
+  std::string lidar_mask = "auto";      // as copo eval's --lidar-mask
+  std::string parking_spaces = "auto";  // as copo eval's --parking-spaces
+  std::string world = "auto";           // as copo eval's --world
 };
 Status RunTransplant(const TransplantOptions& opt);
 

@@ -168,6 +168,8 @@ StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path) {
   p.toll_flag_shared_counter = flag("copo/toll_flag_shared_counter");
   p.pgdrive_2021_rules = flag("copo/pgdrive_2021_rules");
   p.pgdrive_2021_line_cut = flag("copo/pgdrive_2021_line_cut");
+  p.lidar_cast_every_beam = flag("copo/lidar_cast_every_beam");
+  p.parking_space_reserve_on_spawn = flag("copo/parking_space_reserve_on_spawn");
   return p;
 }
 
@@ -187,6 +189,10 @@ proto::EnvConfig WorldSettingsOf(const proto::EnvConfig& env) {
   w.set_toll_flag_shared_counter(env.toll_flag_shared_counter());
   w.set_pgdrive_2021_rules(env.pgdrive_2021_rules());
   w.set_pgdrive_2021_line_cut(env.pgdrive_2021_line_cut());
+  w.set_lidar_cast_every_beam(env.lidar_cast_every_beam());
+  // A trial stored before this setting reads as copo's rule, which pgdrive's rules overrode.
+  w.set_parking_space_reserve_on_spawn(env.parking_space_reserve_on_spawn() &&
+                                       !env.pgdrive_2021_rules());
   return w;
 }
 
@@ -201,6 +207,11 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
   if (npz.toll_flag_shared_counter) w.set_toll_flag_shared_counter(*npz.toll_flag_shared_counter);
   if (npz.pgdrive_2021_rules) w.set_pgdrive_2021_rules(*npz.pgdrive_2021_rules);
   if (npz.pgdrive_2021_line_cut) w.set_pgdrive_2021_line_cut(*npz.pgdrive_2021_line_cut);
+  // copo's exports before these markers trained with every beam cast and its own spaces
+  // (pgdrive's under pgdrive_2021_rules); the authors' world had the mask and pgdrive's spaces.
+  w.set_lidar_cast_every_beam(npz.lidar_cast_every_beam.value_or(!authors));
+  w.set_parking_space_reserve_on_spawn(
+      npz.parking_space_reserve_on_spawn.value_or(!authors && !w.pgdrive_2021_rules()));
   return w;
 }
 
@@ -234,6 +245,8 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
   a["copo/toll_flag_shared_counter"] = flag(trained_env.toll_flag_shared_counter());
   a["copo/pgdrive_2021_rules"] = flag(trained_env.pgdrive_2021_rules());
   a["copo/pgdrive_2021_line_cut"] = flag(trained_env.pgdrive_2021_line_cut());
+  a["copo/lidar_cast_every_beam"] = flag(trained_env.lidar_cast_every_beam());
+  a["copo/parking_space_reserve_on_spawn"] = flag(trained_env.parking_space_reserve_on_spawn());
   return nn::WriteNpz(path, a);
 }
 

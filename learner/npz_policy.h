@@ -11,7 +11,8 @@
 // copo/lcf_std (phi units, angle = phi x 90 deg): the population's learned LCF. copo's
 // exports also mark the world the population was trained in, as 0 or 1 under the names of
 // its env settings: copo/pgdrive_2021_state_encoding, copo/pgdrive_2021_vehicle,
-// copo/toll_flag_shared_counter, copo/pgdrive_2021_rules and copo/pgdrive_2021_line_cut. The
+// copo/toll_flag_shared_counter, copo/pgdrive_2021_rules, copo/pgdrive_2021_line_cut,
+// copo/lidar_cast_every_beam and copo/parking_space_reserve_on_spawn. The
 // authors' files have no such arrays; their populations learned in pgdrive's multi-agent envs
 // of mid 2021 (docs/simulator.md).
 #pragma once
@@ -36,7 +37,8 @@ struct NpzPolicy {
   std::optional<double> lcf_mean, lcf_std;
   // copo's world markers; all absent in the authors' files, the later ones in older exports.
   std::optional<bool> pgdrive_2021_state_encoding, pgdrive_2021_vehicle, toll_flag_shared_counter,
-      pgdrive_2021_rules, pgdrive_2021_line_cut;
+      pgdrive_2021_rules, pgdrive_2021_line_cut, lidar_cast_every_beam,
+      parking_space_reserve_on_spawn;
 };
 
 // The world settings (env pgdrive_2021_state_encoding, pgdrive_2021_vehicle,
@@ -50,7 +52,9 @@ proto::EnvConfig WorldSettingsOf(const proto::EnvConfig& env);
 // unset): its markers; for the authors' files, which have none, pgdrive's multi-agent envs
 // of mid 2021 (that encoding, vehicle and rules, every agent its own toll counter); MetaDrive
 // 0.2.5's value for a marker an older export lacks (copo trained in no other world before it had
-// the marker).
+// the marker), except lidar_cast_every_beam and parking_space_reserve_on_spawn, which copo's
+// exports before those markers trained with on (off with pgdrive_2021_rules, which played by
+// pgdrive's spaces).
 proto::EnvConfig TrainedWorld(const NpzPolicy& npz);
 
 // Reads and checks a policy file: consistent layer shapes, tanh MLP with 4 outputs. An

@@ -561,6 +561,12 @@ bool MultiAgentEnv::SharesTollCounter(const Vehicle& v) const {
   return config_.toll_flag_shared_counter() && !v.placed && (v.id == 0 || v.id >= num_agents_);
 }
 
+bool MultiAgentEnv::BoothWithin(Vec2 p, double range) const {
+  for (const StaticBox& b : map_->booths)
+    if (BoxDistance(p, {b.center, b.heading, b.length / 2, b.width / 2}) <= range) return true;
+  return false;
+}
+
 float* MultiAgentEnv::CastDetector(const BoxGrid& lines, const VehicleState& st, double range,
                                    int beams, float* out) const {
   // MetaDrive's SideDetector / LaneLineDetector: beam 0 to the right, then clockwise.
@@ -653,8 +659,9 @@ void MultiAgentEnv::ComputeObservation(int vi, float* out) const {
   const auto t0 = timing_enabled_ ? Clock::now() : Clock::time_point();
   CastLidar(st.pos, st.heading, lidar_range_, boxes_, std::span<float>(o, config_.lidar_beams()),
             vi);
-  if (!config_.lidar_cast_every_beam()) {
+  if (!config_.lidar_cast_every_beam() && BoothWithin(st.pos, lidar_range_)) {
     // MetaDrive casts only the beams of its detector mask; the others read 1.0 (sim/lidar.h).
+    // It hides only beams that hit a booth, so it is computed only with one in range.
     beam_mask_.resize(config_.lidar_beams());
     LidarDetectorMask(st.pos, st.heading, lidar_range_, mask_half_span_,
                       config_.pgdrive_2021_rules() ? MaskCandidates::kCentreDistance

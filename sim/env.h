@@ -180,6 +180,7 @@ class MultiAgentEnv {
   void Observe(int vehicle_index, float* out);
   bool SharesTollCounter(const Vehicle& v) const;
   void RebuildBoxes();
+  bool BoothWithin(Vec2 p, double range) const;
   void ReleaseVehicle(int vehicle_index);
   void ClearEpisode(uint64_t seed);
   void FinishReset();

@@ -31,13 +31,13 @@ double PythonMod(double x, double m) {
   return r;
 }
 
-double DistanceToBox(Vec2 p, const Box2& box) {
+}  // namespace
+
+double BoxDistance(Vec2 p, const Box2& box) {
   const Vec2 local = (p - box.center).Rotated(-box.heading);
   return std::hypot(std::max(std::fabs(local.x) - box.half_length, 0.0),
                     std::max(std::fabs(local.y) - box.half_width, 0.0));
 }
-
-}  // namespace
 
 void LidarDetectorMask(Vec2 origin, double heading, double range, double half_span,
                        MaskCandidates candidates, std::span<const Box2> objects,
@@ -56,8 +56,9 @@ void LidarDetectorMask(Vec2 origin, double heading, double range, double half_sp
     const Box2& box = objects[i];
     const Vec2 to = box.center - origin;
     const double dist2 = to.Dot(to);
+    const double box_reach = range + box.half_length + box.half_width;
     const bool near = candidates == MaskCandidates::kBroadPhase
-                          ? DistanceToBox(origin, box) <= range
+                          ? dist2 <= box_reach * box_reach && BoxDistance(origin, box) <= range
                           : dist2 <= reach * reach;
     if (!near) continue;
     if (dist2 < half2) {

@@ -66,11 +66,17 @@ enum class MaskCandidates {
   // DetectorMask.update_mask): those whose centre lies within range + 2 x half_span.
   kCentreDistance,
 };
+// The mask can only hide a beam whose hit is not a car of the ego's size: such a car spans at
+// most asin(half diagonal / d) < asin(half_span / d) about its centre (tests/sim/
+// lidar_mask_test.cc), so it hides nothing unless some other object is within range.
 // Fills `mask` (size = beams, the beam order of CastLidar) with 1 for the beams cast.
 // Object `skip` (the ego's own box) is ignored.
 void LidarDetectorMask(Vec2 origin, double heading, double range, double half_span,
                        MaskCandidates candidates, std::span<const Box2> objects,
                        std::span<uint8_t> mask, int skip = -1);
+
+// Distance from p to the box (0 inside it).
+double BoxDistance(Vec2 p, const Box2& box);
 
 // True when two boxes overlap (separating axis test).
 bool BoxesOverlap(const Box2& a, const Box2& b);

@@ -11,6 +11,7 @@ add_executable(sim_test
   sim/conformance_test.cc
   sim/scenario_test.cc
   sim/parking_lot_test.cc
+  sim/parking_spaces_test.cc
   sim/driver_unit_test.cc
   sim/observation_test.cc
   sim/vehicle_dynamics_test.cc

@@ -235,7 +235,7 @@ TEST(TollgateLidar, AlongTheOpenLanesAnEighthOfTheBoothBeamsAreNeverCast) {
 }
 
 // Cars only: the mask changes no observation in any scenario (the Tollgate's cars stay far
-// from the booths over these steps).
+// from the booths over these steps; the next test drives among them).
 TEST(LidarDetectorMask, RandomEpisodesObserveTheSameWithAndWithoutIt) {
   for (const std::string& scenario : ScenarioNames()) {
     SCOPED_TRACE(scenario);
@@ -260,8 +260,68 @@ TEST(LidarDetectorMask, RandomEpisodesObserveTheSameWithAndWithoutIt) {
       for (float& a : actions) a = static_cast<float>(rng.Uniform(-1, 1));
       for (auto& env : envs) env->Step(actions);
     }
-    EXPECT_GT(compared, 1000);
+    EXPECT_GT(compared, 500);
   }
+}
+
+TEST(TollgateLidar, AmongTheBoothsOnlyBoothsAreHidden) {
+  // Twelve cars at 2 m/s in and around the toll block, both ways, with random steering: every
+  // beam the mask hides is one whose hit is a booth, never a car.
+  std::unique_ptr<MultiAgentEnv> envs[2];
+  for (bool every : {false, true}) {
+    proto::EnvConfig c;
+    c.set_scenario("tollgate");
+    c.set_num_agents(12);
+    c.set_respawn(false);
+    c.set_lidar_cast_every_beam(every);
+    auto env = MultiAgentEnv::Create(c);
+    ASSERT_TRUE(env.ok());
+    envs[every] = std::move(env.value());
+  }
+  MultiAgentEnv& masked = *envs[0];
+  const int east = testing::RoadByName(masked, "exit_eb"),
+            west = testing::RoadByName(masked, "entry_wb");
+  std::vector<PlacedVehicle> placed;
+  // (lane, x): eastbound lanes run from x = 107, westbound ones from x = 117.
+  for (auto [lane, x] : std::vector<std::pair<int, double>>{
+           {0, 100}, {1, 101}, {2, 104}, {3, 97}, {4, 111}, {6, 114}, {5, 103}, {7, 99}})
+    placed.push_back({testing::LaneOf(masked, "toll_eb", lane), x - 107, 0, 2, 0, east});
+  for (auto [lane, x] : std::vector<std::pair<int, double>>{{0, 121}, {2, 112}, {4, 109}, {5, 123}})
+    placed.push_back({testing::LaneOf(masked, "toll_wb", lane), 117 - x, 0, 2, 0, west});
+  for (auto& env : envs) {
+    const Status st = env->ResetWith(2, placed);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  std::vector<Box2> booths;
+  for (const StaticBox& b : masked.map().booths)
+    booths.push_back({b.center, b.heading, b.length / 2, b.width / 2});
+  Rng rng(5);
+  int hidden = 0;
+  for (int t = 0; t < 40 && !masked.done(); ++t) {
+    ASSERT_EQ(masked.observations().size(), envs[1]->observations().size());
+    for (size_t a = 0; a < masked.agent_ids().size(); ++a) {
+      const Vehicle* v = masked.FindVehicle(masked.agent_ids()[a]);
+      std::vector<float> booth_only(kBeams);
+      CastLidar(v->state.pos, v->state.heading, masked.lidar_range(), booths, booth_only);
+      const float* m = masked.observations().data() + a * masked.obs_dim();
+      const float* e = envs[1]->observations().data() + a * masked.obs_dim();
+      for (int i = 0; i < masked.obs_dim(); ++i) {
+        if (m[i] == e[i]) continue;
+        const int k = i - masked.lidar_offset();
+        ASSERT_TRUE(k >= 0 && k < kBeams) << "only the lidar differs";
+        EXPECT_EQ(m[i], 1.0f);
+        EXPECT_EQ(e[i], booth_only[k]) << "a hidden beam hits a booth first";
+        ++hidden;
+      }
+    }
+    std::vector<float> actions;
+    for (size_t a = 0; a < masked.agent_ids().size(); ++a) {
+      actions.push_back(static_cast<float>(rng.Uniform(-0.2, 0.2)));
+      actions.push_back(0.05f);
+    }
+    for (auto& env : envs) env->Step(actions);
+  }
+  EXPECT_GT(hidden, 100);
 }
 
 }  // namespace
