@@ -201,6 +201,12 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     s.episode = i;
     s.seed = r.seed;
     s.hash = r.hash;
+    if (env.respawns_without_space() > 0)
+      std::fprintf(stderr,
+                   "note: episode %d (seed %llu): %d respawn draws found every parking space a "
+                   "destination, where MetaDrive 0.2.5 raises; the road ends were left out "
+                   "(docs/simulator.md)\n",
+                   i, static_cast<unsigned long long>(r.seed), env.respawns_without_space());
     if (each) each(s);
     out.scores.push_back(s);
   }

@@ -33,6 +33,8 @@ expect_error "valid: heuristic, random" render --env tollgate --policy nobody --
 expect_error "need --checkpoint" eval --env roundabout --policy random --lcf 30
 expect_error "heuristic-fraction must be in \[0, 1\]" eval --env roundabout --policy random --heuristic-fraction 2
 expect_error "give --policy" eval --env roundabout
+expect_error "env.parking_space_reserve_on_spawn and env.pgdrive_2021_rules cannot both hold" \
+  eval --env parkinglot --policy heuristic --world pgdrive2021 --parking-spaces copo
 expect_error "no checkpoint .*/nonexistent" eval --checkpoint /nonexistent
 # copo train, sweep and experiment: refused before anything is written.
 work=$(mktemp -d)
@@ -46,6 +48,9 @@ expect_error "seed: -1 is out of range 0 .. 18446744073709551615" \
 expect_error "seed: 18446744073709551616 is out of range" \
   train --env bottleneck --seed 18446744073709551616 --out "$work/t"
 expect_error "spawn capacity 48" train --env roundabout --agents 49 --out "$work/t"
+expect_error "env.parking_space_reserve_on_spawn and env.pgdrive_2021_rules cannot both hold" \
+  train --env parkinglot --set env.parking_space_reserve_on_spawn=true \
+  --set env.pgdrive_2021_rules=true --out "$work/t"
 [ -e "$work/t" ] && { echo "FAIL: refused trials created $work/t"; failures=$((failures + 1)); }
 mkdir -p "$work/foreign/checkpoints"
 echo "iteration,env_steps" > "$work/foreign/progress.csv"

@@ -93,6 +93,46 @@ TEST(PopulationWorld, TheLineCutOfBefore2021July29IsAskedFor) {
   EXPECT_FALSE(PopulationWorld(src).ok());
 }
 
+TEST(PopulationWorld, LidarMaskAndParkingSpaces) {
+  // Both worlds have MetaDrive's detector mask and hold spaces only as destinations; a trial
+  // stored before the two settings existed ran with copo's old lidar and spaces (its rules
+  // of 2021 with pgdrive's spaces); the flags override either.
+  auto get = [](const PopulationSource& src) {
+    auto w = PopulationWorld(src);
+    EXPECT_TRUE(w.ok()) << w.status().message();
+    return w.ok() ? std::pair{w->lidar_cast_every_beam(), w->parking_space_reserve_on_spawn()}
+                  : std::pair{false, false};
+  };
+  PopulationSource src;
+  src.policy_npz = kAuthorsFile;
+  EXPECT_EQ(get(src), (std::pair{false, false}));
+  src.world = "metadrive";
+  EXPECT_EQ(get(src), (std::pair{false, false}));
+  src.lidar_mask = "every-beam";
+  src.parking_spaces = "copo";
+  EXPECT_EQ(get(src), (std::pair{true, true}));
+  const auto dir = std::filesystem::temp_directory_path() / "copo_world_mask_test";
+  std::filesystem::create_directories(dir);
+  src = PopulationSource();
+  src.checkpoint = dir.string();
+  std::ofstream(dir / "params.txtpb") << "env { scenario: \"parkinglot\" }\n";
+  EXPECT_EQ(get(src), (std::pair{true, true}));
+  std::ofstream(dir / "params.txtpb") << "env { pgdrive_2021_rules: true }\n";
+  EXPECT_EQ(get(src), (std::pair{true, false}));
+  std::ofstream(dir / "params.txtpb")
+      << "env { lidar_cast_every_beam: false parking_space_reserve_on_spawn: false }\n";
+  EXPECT_EQ(get(src), (std::pair{false, false}));
+  src.lidar_mask = "metadrive";
+  src.parking_spaces = "metadrive";
+  EXPECT_EQ(get(src), (std::pair{false, false}));
+  std::filesystem::remove_all(dir);
+  src.lidar_mask = "off";
+  EXPECT_FALSE(PopulationWorld(src).ok());
+  src.lidar_mask = "auto";
+  src.parking_spaces = "pgdrive2021";
+  EXPECT_FALSE(PopulationWorld(src).ok());
+}
+
 TEST(PopulationWorld, UnknownNamesAreRefused) {
   PopulationSource src;
   src.policy = "heuristic";

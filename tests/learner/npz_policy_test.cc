@@ -138,7 +138,11 @@ TEST(NpzPolicy, ExportThenImportActsIdentically) {
   EXPECT_TRUE(world.toll_flag_shared_counter());
   EXPECT_FALSE(world.pgdrive_2021_rules());
   EXPECT_FALSE(world.pgdrive_2021_line_cut());
+  EXPECT_FALSE(world.lidar_cast_every_beam());
+  EXPECT_FALSE(world.parking_space_reserve_on_spawn());
   proto::EnvConfig trained;
+  trained.set_lidar_cast_every_beam(true);
+  trained.set_parking_space_reserve_on_spawn(true);
   trained.set_pgdrive_2021_vehicle(true);
   trained.set_toll_flag_shared_counter(false);
   trained.set_pgdrive_2021_rules(true);
@@ -150,6 +154,20 @@ TEST(NpzPolicy, ExportThenImportActsIdentically) {
   EXPECT_FALSE(back_world.toll_flag_shared_counter());
   EXPECT_TRUE(back_world.pgdrive_2021_rules());
   EXPECT_TRUE(back_world.pgdrive_2021_line_cut());
+  EXPECT_TRUE(back_world.lidar_cast_every_beam());
+  EXPECT_TRUE(back_world.parking_space_reserve_on_spawn());
+  // An export from before those two markers trained with copo's old lidar and spaces
+  // (pgdrive's spaces under its rules of 2021); the authors' files with MetaDrive's mask and
+  // spaces held only as destinations.
+  NpzPolicy older;
+  older.pgdrive_2021_state_encoding = false;
+  EXPECT_TRUE(TrainedWorld(older).lidar_cast_every_beam());
+  EXPECT_TRUE(TrainedWorld(older).parking_space_reserve_on_spawn());
+  older.pgdrive_2021_rules = true;
+  EXPECT_FALSE(TrainedWorld(older).parking_space_reserve_on_spawn());
+  const NpzPolicy authors;
+  EXPECT_FALSE(TrainedWorld(authors).lidar_cast_every_beam());
+  EXPECT_FALSE(TrainedWorld(authors).parking_space_reserve_on_spawn());
   auto back = AlgorithmFromNpz(npz.value(), 91, path);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(back.value()->config().name(), "copo");
