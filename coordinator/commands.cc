@@ -97,6 +97,8 @@ StatusOr<Setup> MakeSetup(std::string scenario, int agents, const PopulationSour
 }  // namespace
 
 std::vector<std::string> WorldVersionNames() { return {"auto", "metadrive", "pgdrive2021"}; }
+std::vector<std::string> LidarMaskNames() { return {"auto", "metadrive", "every-beam"}; }
+std::vector<std::string> ParkingSpacesNames() { return {"auto", "metadrive", "copo"}; }
 
 StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
   const auto versions = WorldVersionNames();
@@ -107,6 +109,12 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
     if (std::find(versions.begin(), versions.end(), *value) == versions.end())
       return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
                              "'; valid: " + JoinNames(versions));
+  for (const auto& [flag, value, names] :
+       {std::tuple{"--lidar-mask", &src.lidar_mask, LidarMaskNames()},
+        std::tuple{"--parking-spaces", &src.parking_spaces, ParkingSpacesNames()}})
+    if (std::find(names.begin(), names.end(), *value) == names.end())
+      return Status::Invalid(std::string("unknown ") + flag + " '" + *value +
+                             "'; valid: " + JoinNames(names));
   // "auto" is the world the population trained in; built-in policies drive MetaDrive's.
   proto::EnvConfig w = learner::WorldSettings(src.world == "pgdrive2021");
   if (src.world == "auto" && !src.policy_npz.empty()) {
@@ -130,6 +138,9 @@ StatusOr<proto::EnvConfig> PopulationWorld(const PopulationSource& src) {
                              "': expected FIELD=VALUE with an env setting (copo settings lists "
                              "them as env.FIELD)");
   }
+  if (src.lidar_mask != "auto") w.set_lidar_cast_every_beam(src.lidar_mask == "every-beam");
+  if (src.parking_spaces != "auto")
+    w.set_parking_space_reserve_on_spawn(src.parking_spaces == "copo");
   return w;
 }
 
@@ -224,6 +235,12 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     s.episode = i;
     s.seed = r.seed;
     s.hash = r.hash;
+    if (env.respawns_without_space() > 0)
+      std::fprintf(stderr,
+                   "note: episode %d (seed %llu): %d respawn draws found every parking space a "
+                   "destination, where MetaDrive 0.2.5 raises; the road ends were left out "
+                   "(docs/simulator.md)\n",
+                   i, static_cast<unsigned long long>(r.seed), env.respawns_without_space());
     if (each) each(s);
     out.scores.push_back(s);
   }

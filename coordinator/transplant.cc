@@ -116,6 +116,8 @@ Status RunTransplant(const TransplantOptions& opt) {
     eval.vehicle = opt.vehicle;
     eval.rules = opt.rules;
     eval.line_cut = opt.line_cut;
+    eval.lidar_mask = opt.lidar_mask;
+    eval.parking_spaces = opt.parking_spaces;
     eval.world = opt.world;
     eval.env_set = opt.env_set;
     auto r = Evaluate(eval);

@@ -140,6 +140,10 @@ class MultiAgentEnv {
   const Vehicle* FindVehicle(AgentId id) const;
   // Agents that have taken part in this episode so far.
   int64_t agents_spawned() const { return next_id_; }
+  // Parking Lot, MetaDrive 0.2.5's spaces: the env steps of this episode whose respawn drew
+  // a road end while every space was a destination. MetaDrive raises there
+  // (np_random.choice of no space, marl_parking_lot.py:55); here the road end left the draw.
+  int respawns_without_space() const { return respawns_without_space_; }
 
   // Per-step timing of the engine's parts, summed since Reset (benchmarks).
   struct Timing {
@@ -199,6 +203,7 @@ class MultiAgentEnv {
   void Observe(int vehicle_index, float* out);
   bool SharesTollCounter(const Vehicle& v) const;
   void RebuildBoxes();
+  bool BoothWithin(Vec2 p, double range) const;
   void ReleaseVehicle(int vehicle_index);
   void ClearEpisode(uint64_t seed);
   // Releases the vehicles for which gone() holds, keeping the others' order and indices.
@@ -207,6 +212,12 @@ class MultiAgentEnv {
   void ReleaseLeaving();
   void FinishReset();
   int RouteId(int spawn_road_index, int destination_road);
+  // copo's Parking Lot spaces (env.parking_space_reserve_on_spawn); pgdrive's rules of 2021
+  // (env.pgdrive_2021_rules) have their own and go first, so that a trial stored in that
+  // world before the switch existed resumes with them.
+  bool CopoSpaces() const {
+    return config_.parking_space_reserve_on_spawn() && !config_.pgdrive_2021_rules();
+  }
 
   proto::EnvConfig config_;
   std::shared_ptr<const ScenarioMap> map_;  // shared by every env of the process
@@ -257,6 +268,10 @@ class MultiAgentEnv {
   BoxGrid continuous_grid_, all_lines_grid_;  // the same, bucketed (BuildStatics)
   mutable std::vector<Box2> near_lines_;      // ComputeObservation's scratch
   std::vector<int> box_owner_;                // vehicle index per box, -1 for booths
+  std::vector<Box2> mask_bodies_;  // boxes_ with the cars under no ray too (the detector mask)
+  mutable std::vector<uint8_t> beam_mask_;  // ComputeObservation's scratch
+  double mask_half_span_ = 0;               // (L + W) / 2 of the ego's car
+  int respawns_without_space_ = 0;
   std::vector<struct Contact> contacts_;
   std::vector<struct FleetContact> fleet_contacts_;
   std::vector<int> vehicle_of_slot_;  // collision slot -> vehicles_ index, during a step

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(sim_test
   sim/geometry_test.cc
   sim/lidar_test.cc
+  sim/lidar_mask_test.cc
   sim/env_rules_test.cc
   sim/metadrive_rules_test.cc
   sim/reference_lane_test.cc
@@ -12,6 +13,7 @@ add_executable(sim_test
   sim/conformance_test.cc
   sim/scenario_test.cc
   sim/parking_lot_test.cc
+  sim/parking_spaces_test.cc
   sim/driver_unit_test.cc
   sim/observation_test.cc
   sim/vehicle_dynamics_test.cc

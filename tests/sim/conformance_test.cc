@@ -100,7 +100,7 @@ struct Golden {
 };
 constexpr Golden kGolden[] = {
     {"bottleneck", 0x06d6836764c2898eULL}, {"intersection", 0x5a0acfb6026cd7dcULL},
-    {"parkinglot", 0xcebbf7d963b90db1ULL}, {"roundabout", 0x1d2820af4626c777ULL},
+    {"parkinglot", 0xd139eb144e1b42e2ULL}, {"roundabout", 0x1d2820af4626c777ULL},
     {"tollgate", 0xa813d6dbaafede11ULL},
 };
 // The same episodes with every rule at its stored_default: the goldens of before those
