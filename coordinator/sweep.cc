@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/config/profiles.h"
+#include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
 #include "common/strings.h"
 #include "coordinator/process.h"
@@ -258,6 +259,21 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
   }
   if (!plan->fixed_sets.empty())
     std::printf("  set in every trial: %s\n", JoinNames(plan->fixed_sets).c_str());
+  // A trial already in its folder, finished or not, must be the one asked for: one trained
+  // in another world or with other settings is never mixed into the results.
+  for (const TrainOptions& t : plan->trials) {
+    const fs::path params = fs::path(t.out) / "params.txtpb";
+    if (!fs::exists(params)) continue;
+    auto stored = config::ReadStoredTrial(params.string());
+    if (!stored.ok()) return stored.status();
+    auto asked = ResolveTrial(t);
+    if (!asked.ok()) return asked.status();
+    if (const auto differ = SettingsThatDiffer(stored.value(), asked.value()); !differ.empty())
+      return Status::Invalid("trial " + t.label + " in " + t.out + " was trained with " +
+                             JoinNames(differ) + " other than " + plan->name +
+                             " asks (another world or settings profile); move it away or "
+                             "give the sweep another out folder");
+  }
   if (dry_run) return Status::Ok();
 
   // A signal stops the running trials (each `copo train` stops its learner and workers and

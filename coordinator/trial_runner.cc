@@ -170,15 +170,7 @@ StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt) {
   return Settle(std::move(trial), opt);
 }
 
-StatusOr<proto::TrialConfig> ResolveResume(const TrainOptions& opt,
-                                           const proto::TrialConfig& stored) {
-  proto::TrialConfig trial = stored;
-  // A moved folder is the same trial.
-  trial.set_out_dir(fs::absolute(opt.out).lexically_normal().string());
-  if (!opt.keys.empty()) trial.set_keys_dir(fs::absolute(opt.keys).lexically_normal().string());
-  auto settled = Settle(std::move(trial), opt);
-  if (!settled.ok()) return settled.status();
-  proto::TrialConfig was = stored, now = settled.value();
+std::vector<std::string> SettingsThatDiffer(proto::TrialConfig was, proto::TrialConfig now) {
   // What may change on a resume: the budget (it may grow), and how the trial is run rather
   // than what it is (the batch does not depend on the number of workers).
   for (proto::TrialConfig* t : {&was, &now}) {
@@ -189,9 +181,20 @@ StatusOr<proto::TrialConfig> ResolveResume(const TrainOptions& opt,
     t->clear_keep_checkpoints();
     t->clear_learner_address();
     t->clear_learner_port();
+    config::SetDefaultsExplicitly(t);
   }
-  config::SetDefaultsExplicitly(&was);
-  const std::vector<std::string> differ = config::DifferingFields(was, now);
+  return config::DifferingFields(was, now);
+}
+
+StatusOr<proto::TrialConfig> ResolveResume(const TrainOptions& opt,
+                                           const proto::TrialConfig& stored) {
+  proto::TrialConfig trial = stored;
+  // A moved folder is the same trial.
+  trial.set_out_dir(fs::absolute(opt.out).lexically_normal().string());
+  if (!opt.keys.empty()) trial.set_keys_dir(fs::absolute(opt.keys).lexically_normal().string());
+  auto settled = Settle(std::move(trial), opt);
+  if (!settled.ok()) return settled.status();
+  const std::vector<std::string> differ = SettingsThatDiffer(stored, settled.value());
   if (!differ.empty()) {
     std::string names;
     for (const auto& d : differ) names += (names.empty() ? "" : ", ") + d;

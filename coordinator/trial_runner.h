@@ -49,6 +49,10 @@ StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt);
 // fields that differ from it (beyond the budget and how it is run: workers, keep).
 StatusOr<proto::TrialConfig> ResolveResume(const TrainOptions& opt,
                                            const proto::TrialConfig& stored);
+// The settings in which two trials differ, beyond the budget and how they are run (workers,
+// kept checkpoints, folder, keys, address): a stored trial read with ReadStoredTrial against
+// another, fields unset taken at their defaults.
+std::vector<std::string> SettingsThatDiffer(proto::TrialConfig was, proto::TrialConfig now);
 
 // Runs (or resumes) the trial in opt.out until its env-step budget is spent.
 Status RunTrial(const TrainOptions& opt);

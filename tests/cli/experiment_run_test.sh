@@ -88,6 +88,24 @@ rm -rf "$out/parkinglot/ipo/seed_0/checkpoints"
   && ok "an archived trial keeps its tests" || bad "archived trial: $(cat "$work/run3.log")"
 rm -rf "$out/parkinglot/ipo/seed_0" && mv "$work/ipo_kept" "$out/parkinglot/ipo/seed_0"
 
+# Trials trained otherwise than the experiment asks are refused, naming the trial and the
+# setting, before anything is trained or tested: another setting in the profile, and a
+# trial stored before a rule of today's world existed (its params.txtpb lacks the field, so
+# it ran the rule's stored_default).
+sed 's/    out: results/    set: {env.success_before_failure: false}\n    out: results/' \
+  "$work/tiny.yaml" > "$work/tiny_other.yaml"
+"$copo" experiment "$work/tiny_other.yaml" > "$work/run4.log" 2>&1; rc=$?
+[ $rc -ne 0 ] && grep -q "trial parkinglot/ipo/0 in .* was trained with env.success_before_failure other than" "$work/run4.log" \
+  && ! grep -q "success rate" "$work/run4.log" \
+  && ok "a trial of other settings is refused, naming it and the setting" || bad "other settings: rc=$rc $(cat "$work/run4.log")"
+params="$out/parkinglot/copo/seed_0/params.txtpb"
+cp "$params" "$work/params_kept"
+grep -v "freeze_on_contact" "$work/params_kept" > "$params"
+"$copo" experiment "$work/tiny.yaml" > "$work/run5.log" 2>&1; rc=$?
+[ $rc -ne 0 ] && grep -q "trial parkinglot/copo/0 in .* was trained with env.freeze_on_contact other than" "$work/run5.log" \
+  && ok "a trial of an older world is refused, naming the rule" || bad "older world: rc=$rc $(cat "$work/run5.log")"
+cp "$work/params_kept" "$params"
+
 # The trained population's pictures.
 t="$out/parkinglot/copo/seed_0"
 if "$copo" render --checkpoint "$t" --seed 3 --max-steps 120 --out "$work/traj.png" \
