@@ -11,7 +11,9 @@ trap 'rm -rf "$work"' EXIT
 passed=0; failed=0
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 bad() { echo "FAIL: $*"; failed=$((failed + 1)); }
-cd "$root"
+# The experiments run from a copy of experiments/, so that the dry runs read no trials of
+# the checkout's own results folder (a trial there of another world would be refused).
+cp -r "$root/experiments" "$work/" && cd "$work"
 
 # 1. Every experiment and profile: the number of trials and evaluations it resolves to.
 #    name profile trials evaluations
