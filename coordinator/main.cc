@@ -35,17 +35,7 @@
 namespace {
 
 copo::Status RunKeygen(const std::string& dir, const std::vector<std::string>& clients) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(fs::path(dir) / copo::transport::kAuthorisedDir, ec);
-  if (ec) return copo::Status::IoError("cannot create " + dir + ": " + ec.message());
-  if (copo::Status s = copo::transport::GenerateKeyPair(dir, "learner"); !s.ok()) return s;
-  for (const auto& c : clients) {
-    if (copo::Status s = copo::transport::GenerateKeyPair(dir, c); !s.ok()) return s;
-    fs::copy_file(fs::path(dir) / (c + ".pub"),
-                  fs::path(dir) / copo::transport::kAuthorisedDir / (c + ".pub"), ec);
-    if (ec) return copo::Status::IoError("cannot authorise " + c + ": " + ec.message());
-  }
+  if (copo::Status s = copo::transport::GenerateKeysDir(dir, clients); !s.ok()) return s;
   std::printf(
       "wrote CURVE keys to %s: learner.key/.pub and %zu client pair(s), authorised in %s/%s\n"
       "copy learner.pub and a client's .key/.pub to each worker machine; keep learner.key on the "

@@ -2,8 +2,11 @@
 
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +18,7 @@
 #include "common/config/profiles.h"
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
+#include "common/transport/keys.h"
 #include "coordinator/process.h"
 #include "coordinator/results_lock.h"
 #include "learner/algorithm.h"
@@ -96,6 +100,60 @@ bool HoldsResults(const fs::path& out) {
     if (fs::exists(out / f, ec)) return true;
   return false;
 }
+
+// Whether the learner ever wrote a checkpoint here (its checkpoint 0 comes first of all).
+bool HasCheckpoint(const fs::path& out) {
+  std::error_code ec;
+  if (fs::exists(out / "checkpoints" / "latest", ec)) return true;
+  for (fs::directory_iterator it(out / "checkpoints", ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().filename().string().rfind("checkpoint_", 0) == 0) return true;
+  return false;
+}
+
+// What a run that never reached a checkpoint wrote (the logs stay), so that the same
+// command, or --resume, starts the trial cleanly.
+void ForgetUnstarted(const fs::path& out) {
+  std::error_code ec;
+  for (const char* f : {"params.txtpb", "params.json", "progress.csv", "result.json"})
+    fs::remove(out / f, ec);
+}
+
+// What the learner would refuse at its start, refused before the results folder is touched:
+// a record file it cannot write or that another trial is writing, keys that let no worker in.
+Status CheckBeforeWriting(const TrainOptions& opt, const proto::TrialConfig& trial) {
+  std::error_code ec;
+  if (!opt.record.empty()) {
+    const fs::path record = fs::absolute(opt.record).lexically_normal();
+    if (fs::is_directory(record, ec))
+      return Status::Invalid("--record " + opt.record + " is a folder; give a file in it");
+    if (!fs::is_directory(record.parent_path(), ec))
+      return Status::NotFound("--record " + opt.record + ": the folder " +
+                              record.parent_path().string() + " does not exist");
+    // The writer's own lock (common/transport/stream_file.h): looked at, not kept.
+    const int fd = ::open(record.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+      const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+      ::close(fd);
+      if (busy)
+        return Status::Busy("--record " + opt.record +
+                            " is being written by another trial; record to another file");
+    }
+  }
+  const std::string& keys = trial.keys_dir();  // --keys, or the stored trial's
+  if (!keys.empty()) {
+    auto server = config::ServerSecurity(keys);
+    if (!server.ok()) return server.status();
+    if (server->authorised_clients.empty() && !trial.allow_any_client())
+      return Status::Refused("no worker key is authorised in " + keys +
+                             "/authorized: every worker would be refused (add their .pub files, "
+                             "or set allow_any_client in the trial)");
+    if (auto client = config::ClientSecurity(keys); !client.ok()) return client.status();
+  }
+  return Status::Ok();
+}
+
+// Exits of a learner that a restart may cure: 1 (a crash), 6 (a peer went away), a signal.
+bool Restartable(int code) { return code == 1 || code == 6 || code > 128; }
 
 // The command that continues this trial: the folder holds the trial, so --out and --resume
 // are all it needs (plus what is not part of the trial: the record, the picture).
@@ -229,12 +287,19 @@ Status RunTrial(const TrainOptions& opt) {
           "results folder " + out.string() +
           " holds results but no params.txtpb of a copo trial; use another --out");
   }
+  if (Status s = CheckBeforeWriting(opt, trial); !s.ok()) return s;
   fs::create_directories(out, ec);
   if (ec) return Status::IoError("cannot create " + out.string() + ": " + ec.message());
   // One trial at a time in a folder (results_lock.h); held until this function returns.
   auto lock = ResultsLock::Acquire(out.string(), CommandLine());
   if (!lock.ok()) return lock.status();
-  if (fs::exists(params, ec)) {
+  // A folder whose learner never wrote its checkpoint 0 (killed while starting, refused its
+  // keys) holds no training: it starts afresh, under either command.
+  const bool unstarted = fs::exists(params, ec) && !HasCheckpoint(out);
+  if (unstarted) {
+    std::printf("copo train: %s holds no checkpoint: starting the trial afresh\n", out.c_str());
+    ForgetUnstarted(out);
+  } else if (fs::exists(params, ec)) {
     if (!opt.resume)
       return Status::Invalid(
           "results folder " + out.string() +
@@ -266,7 +331,25 @@ Status RunTrial(const TrainOptions& opt) {
 
   const std::string bin = ExecutableDir();
   const std::string endpoints = (out / "learner.endpoints").string();
-  bool resume_learner = opt.resume;
+  bool resume_learner = opt.resume && !unstarted;
+  // Who may connect (docs/deploy.md, "Security"): the user's keys, or keys of this run's
+  // own, made afresh in a folder only its owner can read, so that on a shared box no other
+  // user's process can read the weights or push fragments, even over loopback.
+  std::vector<std::string> keys_arg;
+  const fs::path run_keys = out / "keys";
+  struct KeysGuard {
+    fs::path dir;
+    ~KeysGuard() {
+      std::error_code e;
+      if (!dir.empty()) fs::remove_all(dir, e);
+    }
+  } keys_guard;
+  if (opt.keys.empty() && trial.keys_dir().empty()) {
+    fs::remove_all(run_keys, ec);
+    if (Status s = transport::GenerateKeysDir(run_keys.string(), {"worker"}); !s.ok()) return s;
+    keys_guard.dir = run_keys;
+    keys_arg = {"--keys", run_keys.string()};
+  }
   pid_t learner = -1;
   std::vector<pid_t> workers(trial.workers(), -1);
   int learner_restarts = 0, worker_restarts = 0;
@@ -295,10 +378,14 @@ Status RunTrial(const TrainOptions& opt) {
     ~Guard() { f(); }
   } guard{[&] { stop_all(); }};
 
+  // *start_code: the learner's exit status when it died before it came up, else -1.
+  int start_code = -1;
   auto start_learner = [&]() -> Status {
     fs::remove(endpoints, ec);
+    start_code = -1;
     std::vector<std::string> argv = {bin + "/copo-learner", "--trial", params.string(), "--lock-fd",
                                      std::to_string(lock->fd())};
+    argv.insert(argv.end(), keys_arg.begin(), keys_arg.end());
     if (resume_learner) argv.push_back("--resume");
     if (!opt.record.empty()) argv.insert(argv.end(), {"--record", opt.record});
     auto pid = Spawn(argv, learner_log.string(), lock->fd());
@@ -309,6 +396,7 @@ Status RunTrial(const TrainOptions& opt) {
       int code;
       if (Exited(learner, &code)) {
         learner = -1;
+        start_code = code;
         return StatusOfExit(code, "the learner stopped at start (" + ExitKind(code) +
                                       "): " + Tail(learner_log.string(), 3));
       }
@@ -321,15 +409,37 @@ Status RunTrial(const TrainOptions& opt) {
     return (out / "logs" / ("worker_" + std::to_string(i) + ".log")).string();
   };
   auto start_worker = [&](int i) -> Status {
-    auto pid = Spawn({bin + "/copo-worker", "--trial", params.string(), "--endpoints", endpoints,
-                      "--index", std::to_string(i)},
-                     worker_log(i));
+    std::vector<std::string> argv = {bin + "/copo-worker", "--trial",   params.string(),
+                                     "--endpoints",        endpoints, "--index",
+                                     std::to_string(i)};
+    argv.insert(argv.end(), keys_arg.begin(), keys_arg.end());
+    auto pid = Spawn(argv, worker_log(i));
     if (!pid.ok()) return pid.status();
     workers[i] = pid.value();
     return Status::Ok();
   };
+  // Rows no checkpoint backs go with a learner that starts from nothing: it writes them again.
+  auto forget_rows = [&] {
+    resume_learner = fs::exists(out / "checkpoints" / "latest");
+    if (!resume_learner) {
+      fs::remove(out / "progress.csv", ec);
+      fs::remove(out / "result.json", ec);
+    }
+  };
+  // A learner killed while it starts (a second kill during a restart) is restarted like one
+  // killed later, from the same budget of restarts.
   auto start_all = [&]() -> Status {
-    if (Status s = start_learner(); !s.ok()) return s;
+    for (;;) {
+      Status s = start_learner();
+      if (s.ok()) break;
+      if (start_code < 0 || !Restartable(start_code) || StopSignal()) return s;
+      if (++learner_restarts > 5)
+        return Status::Unavailable("the learner failed " + std::to_string(learner_restarts) +
+                                   " times; see " + learner_log.string());
+      std::fprintf(stderr, "\ncopo train: the learner exited while starting (%s); starting it "
+                   "again\n", ExitKind(start_code).c_str());
+      forget_rows();
+    }
     for (int i = 0; i < trial.workers() && !StopSignal(); ++i)
       if (Status s = start_worker(i); !s.ok()) return s;
     return Status::Ok();
@@ -368,7 +478,7 @@ Status RunTrial(const TrainOptions& opt) {
       // it comes back from its last checkpoint, and the workers follow it to its new
       // endpoints. Anything else (bad config, refused, full disk, corrupt data, a stop
       // that was not ours) would only fail again.
-      if (!(code == 1 || code == 6 || code > 128)) {
+      if (!Restartable(code)) {
         result = learner_failure(code, "the learner failed");
         break;
       }
@@ -381,12 +491,7 @@ Status RunTrial(const TrainOptions& opt) {
           stderr, "\ncopo train: the learner exited (%s); restarting it from its last checkpoint\n",
           ExitKind(code).c_str());
       stop_workers();
-      resume_learner = fs::exists(out / "checkpoints" / "latest");
-      if (!resume_learner) {
-        // Rows no checkpoint backs: the fresh learner writes them again.
-        fs::remove(out / "progress.csv", ec);
-        fs::remove(out / "result.json", ec);
-      }
+      forget_rows();
       result = start_all();
       continue;
     }
@@ -443,10 +548,9 @@ Status RunTrial(const TrainOptions& opt) {
       return Status::Ok();
     }
     if (!ckpt.ok()) {
-      // Stopped before the learner's first checkpoint: nothing can be resumed, and a folder
-      // with a params.txtpb would refuse a fresh start; what this run wrote goes (logs stay).
-      for (const char* f : {"params.txtpb", "params.json", "progress.csv", "result.json"})
-        fs::remove(out / f, ec);
+      // Stopped before the learner's first checkpoint: nothing can be resumed; what this run
+      // wrote goes (logs stay), so that the same command starts it cleanly.
+      ForgetUnstarted(out);
       return Status::Interrupted("interrupted by " + SignalName(sig) +
                                  " before the first checkpoint; nothing to resume: run the same "
                                  "copo train again without --resume");
@@ -455,7 +559,11 @@ Status RunTrial(const TrainOptions& opt) {
                                CheckpointPlace(trial) +
                                " (the last checkpoint); resume with: " + ResumeCommand(opt, trial));
   }
-  if (!result.ok()) return result;
+  if (!result.ok()) {
+    // Refused before any checkpoint (bad keys, a busy record): the folder is left as it was.
+    if (!HasCheckpoint(out)) ForgetUnstarted(out);
+    return result;
+  }
   std::printf("trial done: %s (learner restarts %d, worker restarts %d)\n", out.c_str(),
               learner_restarts, worker_restarts);
   if (opt.picture) return DrawFinalEpisode(trial, (out / "trajectories.png").string());

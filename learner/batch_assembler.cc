@@ -56,7 +56,97 @@ void BatchAssembler::Begin(int64_t version, uint64_t generation) {
   filled_ = 0;
 }
 
+int64_t MaxFragmentMessageBytes(const proto::TrialConfig& trial) {
+  const BatchPlan plan(trial);
+  int span = 0;
+  for (int s = 0; s < plan.streams(); ++s) span = std::max(span, plan.SpanSteps(s, 0));
+  // num_agents caps the live vehicles (0, unresolved: the largest a trial may have).
+  const int64_t agents = trial.env().num_agents() > 0 ? trial.env().num_agents() : 1000;
+  const int64_t rows = int64_t{span} * agents;  // transitions, and at most as many fragments
+  const int64_t width = int64_t{trial.obs_dim()} + std::max(0, trial.extra_dim());
+  // Per transition: obs, extras, 2 actions, logp, 4 of the distribution, 3 rewards, the LCF
+  // as floats; 2 flags; its step (a varint). Per fragment: its start, the bootstrap row.
+  const int64_t per_row = 4 * (width + 11) + 2 + 5 + 5 + 4 * width;
+  return 2 * (rows * per_row + int64_t{span} * 64) + (64 << 10);
+}
+
 namespace {
+
+// The simulator's observations are in [0, 1] (sim/env.cc Unit, lidar distances over the
+// range). Its step reward is +10 on success, -10 for a crash or leaving the road, or else
+// the progress along the route in 0.1 s plus at most 0.5 x km/h / 80: beyond 100 a car
+// would cover 90 m in one step, 40 times its top speed. r_N and r_G are means of other
+// agents' r_I (or cos / sin mixes of them): the same bound holds. A policy's action means
+// of 1000 (the env clips actions to [-1, 1]) or standard deviations beyond e^10 are a
+// diverged network, not a trial. Checked in double; one line names the first bad value.
+Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
+  auto range = [](const std::vector<float>& v, double lo, double hi, const char* what,
+                  int width) -> Status {
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!(v[i] >= lo && v[i] <= hi))
+        return Status::Invalid(std::string(what) + " " + std::to_string(v[i]) + " (row " +
+                               std::to_string(i / std::max(1, width)) + ") is outside [" +
+                               std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return Status::Ok();
+  };
+  const int d = b.obs_dim;
+  for (Status s : {range(b.obs, 0, 1, "an observation", d),
+                   range(b.bootstrap_obs, 0, 1, "a bootstrap observation", d),
+                   range(b.reward, -kMaxAbsReward, kMaxAbsReward, "a reward", 1),
+                   range(b.reward_neighbour, -kMaxAbsReward, kMaxAbsReward,
+                         "a neighbourhood reward", 1),
+                   range(b.reward_global, -kMaxAbsReward, kMaxAbsReward, "a global reward", 1),
+                   range(b.lcf, -1, 1, "an LCF", 1),
+                   range(b.actions, -kMaxAbsAction, kMaxAbsAction, "an action", 2)})
+    if (!s.ok()) return s;
+  for (size_t i = 0; i < b.terminated.size(); ++i)
+    if (b.terminated[i] > 1 || b.truncated[i] > 1 || (b.terminated[i] && b.truncated[i]))
+      return Status::Invalid("row " + std::to_string(i) + " is both ended and cut short");
+  // The behaviour distribution (mean, log-std per action dimension) and the log-probability
+  // of the action under it, which must agree: the ratio of the PPO loss divides by it.
+  const int n = b.size();
+  for (int i = 0; i < n; ++i) {
+    const float* h = &b.behaviour_dist[static_cast<size_t>(i) * 4];
+    double logp = 0, slack = 0;
+    for (int k = 0; k < 2; ++k) {
+      const double mean = h[k], log_std = h[2 + k];
+      if (!(std::fabs(mean) <= kMaxAbsAction) || !(log_std >= kMinLogStd && log_std <= kMaxLogStd))
+        return Status::Invalid("row " + std::to_string(i) + ": a policy mean of " +
+                               std::to_string(mean) + " or log-std of " + std::to_string(log_std));
+      const double a = b.actions[static_cast<size_t>(i) * 2 + k], sd = std::exp(log_std);
+      const double z = (a - mean) / sd;
+      logp += -0.5 * z * z - log_std - 0.5 * std::log(2 * M_PI);
+      // The worker's float arithmetic: a few float ulps of the action, over the std.
+      const double dz = 4 * 6e-8 * (std::fabs(a) + std::fabs(mean)) / sd;
+      slack += (std::fabs(z) + dz) * dz;
+    }
+    const double got = b.behaviour_logp[i];
+    if (!(std::fabs(got - logp) <= 1e-3 * (1 + std::fabs(logp)) + slack))
+      return Status::Invalid("row " + std::to_string(i) + ": behaviour log-probability " +
+                             std::to_string(got) + " is not its action's (" +
+                             std::to_string(logp) + ")");
+  }
+  // MFPO's extras: neighbours' observations in [0, 1] and their actions.
+  const int e = b.extra_dim;
+  if (e > 0) {
+    const auto mode = trial.algorithm().mfpo_critic();
+    auto is_action = [&](int j) {
+      if (mode == proto::AlgorithmConfig::MEAN_FIELD_ACTIONS) return j >= d;
+      if (mode == proto::AlgorithmConfig::CONCAT) return j % (d + 2) >= d;
+      return false;
+    };
+    for (const std::vector<float>* v : {&b.critic_extra, &b.bootstrap_extra})
+      for (size_t i = 0; i < v->size(); ++i) {
+        const int j = static_cast<int>(i % e);
+        const double lo = is_action(j) ? -kMaxAbsAction : 0, hi = is_action(j) ? kMaxAbsAction : 1;
+        if (!((*v)[i] >= lo && (*v)[i] <= hi))
+          return Status::Invalid("critic extra " + std::to_string((*v)[i]) + " (column " +
+                                 std::to_string(j) + ") is outside [" + std::to_string(lo) + ", " +
+                                 std::to_string(hi) + "]");
+      }
+  }
+  return Status::Ok();
+}
 
 // Counts that cannot be: negative ones, more endings than agents, a non-finite reward.
 Status CheckCounts(const proto::EpisodeMetrics& e, const char* what, bool whole_episode) {
@@ -64,7 +154,9 @@ Status CheckCounts(const proto::EpisodeMetrics& e, const char* what, bool whole_
       int64_t{e.successes()} + e.crash_vehicle() + e.crash_object() + e.out_of_road() + e.horizon();
   if (e.agents() < 0 || e.successes() < 0 || e.crash_vehicle() < 0 || e.crash_object() < 0 ||
       e.out_of_road() < 0 || e.horizon() < 0 || e.steps() < 0 || ended > e.agents() ||
-      !std::isfinite(e.reward_sum()) || (whole_episode && e.steps() < 1))
+      !std::isfinite(e.reward_sum()) ||
+      std::fabs(e.reward_sum()) > kMaxAbsReward * std::max(1, e.steps()) * std::max(1, e.agents()) ||
+      (whole_episode && e.steps() < 1))
     return Status::Invalid(std::string("impossible counts for ") + what);
   return Status::Ok();
 }
@@ -102,6 +194,7 @@ BatchAssembler::Verdict BatchAssembler::Offer(const proto::FragmentBatch& f, std
   // The span is spent in the env whatever its data: the place is filled either way, so
   // that one bad message does not hold up the batch of everyone else.
   Status valid = slot.batch.ValidateSpan(f.env_steps());
+  if (valid.ok()) valid = CheckBounds(slot.batch, trial_);
   if (valid.ok() && f.episodes_size() > f.env_steps())
     valid = Status::Invalid("more episodes than steps");
   // The metrics it carries must add up too: they feed the progress rows.

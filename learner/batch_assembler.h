@@ -35,6 +35,17 @@ class BatchPlan {
 // matter which worker runs the stream.
 uint64_t StreamSeed(uint64_t trial_seed, int stream, int64_t version, int purpose);
 
+// The largest FragmentBatch message a worker of this trial can send: a span of the most
+// env steps, every agent acting in each, with its bootstrap rows and episode metrics, twice
+// over for the encoding's overhead. The learner's socket refuses larger frames before it
+// buffers them (max_message_bytes still caps it).
+int64_t MaxFragmentMessageBytes(const proto::TrialConfig& trial);
+
+// Bounds on what a fragment carries, from the simulator's ranges (see batch_assembler.cc).
+inline constexpr double kMaxAbsReward = 100;   // per step, r_I, r_N and r_G alike
+inline constexpr double kMaxAbsAction = 1e3;   // sampled actions and the policy's means
+inline constexpr double kMinLogStd = -30, kMaxLogStd = 10;
+
 class BatchAssembler {
  public:
   explicit BatchAssembler(const proto::TrialConfig& trial);
@@ -48,7 +59,8 @@ class BatchAssembler {
     kForeign,    // observation, critic-extra or action size of another trial
     kBadHeader,  // stream, seq or env-step count that this batch does not have
     kDuplicate,  // its (stream, seq) place is taken
-    kBadData,    // shapes, non-finite values or steps do not add up: dropped, place filled
+    kBadData,    // shapes, non-finite or out-of-bounds values, steps that do not add up:
+                 // dropped, place filled
   };
   // Judges one message; `why` gets a one-line reason for anything but kAccepted/kStale.
   Verdict Offer(const proto::FragmentBatch& fragments, std::string* why);

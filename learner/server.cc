@@ -18,6 +18,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "common/hash.h"
@@ -238,17 +239,32 @@ std::string JoinCells(const std::vector<std::string>& cells) {
 // A progress.csv of an older copo, with other columns, is carried over to today's by name
 // (a column it lacks left empty), so that the rows the resumed run appends line up.
 Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
+  auto damaged = [&](const std::string& what) {
+    return Status::Corrupt("cannot resume: " + path.string() + " " + what +
+                           "; the checkpoint is at iteration " + std::to_string(iteration) +
+                           " (restore the file from a copy: a resume would leave its rows out)");
+  };
   std::ifstream in(path);
-  if (!in) return Status::Ok();
+  if (!in) {
+    if (iteration == 0) return Status::Ok();
+    return damaged("is missing");
+  }
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  in.close();
   std::vector<std::string> kept;
-  std::string line;
   bool header = csv;
+  size_t header_cells = 0;
   const std::vector<std::string>& columns = ProgressColumns();
   std::vector<int> source;  // per column of today's, its index in the file's; empty: same
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
+  int64_t expected = 1;     // the rows up to the checkpoint: 1, 2, ... each once
+  for (size_t l = 0; l < lines.size(); ++l) {
+    std::string line = lines[l];
+    const bool last = l + 1 == lines.size();
     if (header) {
       const std::vector<std::string> old = CsvCells(line);
+      header_cells = old.size();
       if (old != columns) {
         for (const std::string& c : columns) {
           const auto at = std::find(old.begin(), old.end(), c);
@@ -261,9 +277,15 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
     }
     int64_t it = -1;
     if (csv) {
+      const std::vector<std::string> cells = CsvCells(line);
+      if (cells.size() != header_cells) {
+        // A learner killed while it wrote its last row leaves it cut: that row is after the
+        // checkpoint and goes. A cut row anywhere else is damage.
+        if (last) break;
+        return damaged("has a cut row (line " + std::to_string(l + 1) + ")");
+      }
       it = std::strtoll(line.c_str(), nullptr, 10);
       if (!source.empty()) {
-        const std::vector<std::string> cells = CsvCells(line);
         std::vector<std::string> mapped;
         for (int k : source)
           mapped.push_back(k >= 0 && k < static_cast<int>(cells.size()) ? cells[k] : "");
@@ -273,11 +295,23 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
       proto::IterationMetrics row;
       google::protobuf::util::JsonParseOptions jopt;
       jopt.ignore_unknown_fields = true;
-      if (google::protobuf::util::JsonStringToMessage(line, &row, jopt).ok()) it = row.iteration();
+      if (google::protobuf::util::JsonStringToMessage(line, &row, jopt).ok())
+        it = row.iteration();
+      else if (last)
+        break;  // cut by a kill, as above
+      else
+        return damaged("has a line that is not a row (line " + std::to_string(l + 1) + ")");
     }
-    if (it >= 1 && it <= iteration) kept.push_back(line);
+    if (it < 1 || it > iteration) continue;
+    if (it != expected)
+      return damaged("has iteration " + std::to_string(it) + " where " +
+                     std::to_string(expected) + " belongs");
+    ++expected;
+    kept.push_back(line);
   }
-  in.close();
+  if (expected != iteration + 1)
+    return damaged(expected == 1 ? "holds no rows"
+                                 : "ends at iteration " + std::to_string(expected - 1));
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);
@@ -289,6 +323,45 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
   if (ec) return Status::IoError("cannot rewrite " + path.string() + ": " + ec.message());
   return Status::Ok();
 }
+
+// The parts of an algorithm that hold a non-finite number, as a phrase; empty when none.
+std::string NonFinite(const Algorithm& algo) {
+  auto bad = [](std::span<const float> p) {
+    int64_t n = 0;
+    for (float v : p) n += !std::isfinite(v);
+    return n;
+  };
+  std::string what;
+  auto add = [&](const char* name, std::span<const float> p) {
+    if (const int64_t n = bad(p))
+      what += (what.empty() ? "" : ", ") + std::string(name) + " (" + std::to_string(n) + " of " +
+              std::to_string(p.size()) + " parameters)";
+  };
+  add("the policy", algo.policy().params());
+  const char* critics[] = {"the individual critic", "the neighbourhood critic",
+                           "the global critic"};
+  for (int k = 0; k < 3; ++k)
+    if (const nn::Mlp* c = algo.critic(k)) add(critics[k], c->params());
+  if (!std::isfinite(algo.lcf().p) || !std::isfinite(algo.lcf().q))
+    what += (what.empty() ? "" : ", ") + std::string("the LCF distribution");
+  return what;
+}
+
+// The losses of an update that are not finite, as a phrase; empty when none.
+std::string NonFinite(const UpdateStats& s) {
+  std::string what;
+  const std::pair<const char*, double> losses[] = {
+      {"policy loss", s.policy_loss}, {"KL", s.kl},
+      {"entropy", s.entropy},         {"individual value loss", s.value_loss[0]},
+      {"neighbourhood value loss", s.value_loss[1]}, {"global value loss", s.value_loss[2]}};
+  for (const auto& [name, v] : losses)
+    if (!std::isfinite(v)) what += (what.empty() ? "" : ", ") + std::string(name);
+  return what;
+}
+
+// A worker's Hello sends the batch back to the checkpoint: one identity gets that at most
+// once in this many seconds, so that a flood of them cannot hold the trial there.
+constexpr double kRollbackSpacingS = 5.0;
 
 // Iterations behind success_rate: about the span of the 20-episode window when episodes
 // run their full 1000 steps over 2 streams of 512 steps a batch.
@@ -348,6 +421,9 @@ struct LearnerServer::Impl {
   std::string trial_id, experiment_id, config_json;
   std::unique_ptr<EventsWriter> events;  // TensorBoard
   std::unordered_set<std::string> refused_workers;
+  std::unordered_map<std::string, Clock::time_point> last_rollback;  // per worker identity
+  int64_t hellos_deferred = 0;
+  std::string last_drop;  // why the latest span was dropped
   proto::Checkpoint window;  // the latest checkpoint: where a rollback goes
   std::ofstream progress, results;
 
@@ -399,6 +475,9 @@ struct LearnerServer::Impl {
   Status Restore(const proto::Checkpoint& ckpt) {
     if (Status s = algo->Load(ckpt); !s.ok())
       return Status::Invalid("cannot resume from " + trial.out_dir() + ": " + s.message());
+    if (const std::string bad = NonFinite(*algo); !bad.empty())
+      return Status::Corrupt("the checkpoint of iteration " + std::to_string(ckpt.iteration()) +
+                             " in " + trial.out_dir() + " holds non-finite numbers in " + bad);
     iteration = ckpt.iteration();
     env_steps = ckpt.env_steps();
     version = ckpt.policy_version();
@@ -466,6 +545,16 @@ struct LearnerServer::Impl {
     return events->Write(ScalarsEvent(UnixTime(), row.env_steps(), scalars));
   }
 
+  // Tell the workers, a few times over: a SUB that is reconnecting may miss one.
+  void TellStop() {
+    proto::Envelope stop;
+    stop.mutable_control()->set_kind(proto::Control::STOP);
+    for (int i = 0; i < 3; ++i) {
+      (void)pub->Send(stop);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+
   // A worker cannot continue its streams exactly: every stream starts again from the
   // latest checkpoint, under a new generation, so the batch stays what it would have been.
   Status Rollback() {
@@ -521,32 +610,20 @@ StatusOr<std::unique_ptr<LearnerServer>> LearnerServer::Create(const proto::Tria
   const fs::path out(trial.out_dir());
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (options.resume) {
-    auto ckpt = ReadLatestCheckpoint(trial.out_dir());
-    if (!ckpt.ok()) return ckpt.status();
-    if (Status s = impl->Restore(ckpt.value()); !s.ok()) return s;
-  } else {
-    if (fs::exists(out / "checkpoints" / "latest") ||
-        (fs::exists(out / "progress.csv") && fs::file_size(out / "progress.csv", ec) > 0))
-      return Status::Invalid("results folder " + out.string() +
-                             " already has results; resume it (--resume) or use another folder");
-    // Iteration 0 is a checkpoint too, so that a restart always has one to go back to.
-    if (Status s = impl->OpenResults(); !s.ok()) return s;
-    if (Status s = impl->Checkpoint(0); !s.ok()) return s;
-  }
-  if (!options.record_path.empty()) {
-    // A restart appends to its trial's record; a new trial starts a new one.
-    if (!options.resume) fs::remove(options.record_path, ec);
-    auto w = transport::StreamWriter::Open(options.record_path);
-    if (!w.ok()) return w.status();
-    impl->recorder = std::move(w.value());
-  }
+  if (!options.resume &&
+      (fs::exists(out / "checkpoints" / "latest") ||
+       (fs::exists(out / "progress.csv") && fs::file_size(out / "progress.csv", ec) > 0)))
+    return Status::Invalid("results folder " + out.string() +
+                           " already has results; resume it (--resume) or use another folder");
 
+  // What may be refused (the address, the keys, a busy record) is tried before any result
+  // is written, so that a refused start leaves the folder as it was.
   const std::string host = options.bind_host.empty() ? trial.learner_address() : options.bind_host;
   const std::string port0 = trial.learner_port() ? std::to_string(trial.learner_port()) : "*";
   const std::string port1 = trial.learner_port() ? std::to_string(trial.learner_port() + 1) : "*";
   transport::ChannelOptions copt;
-  copt.max_frame_bytes = static_cast<std::size_t>(std::max<int64_t>(1, trial.max_message_bytes()));
+  copt.max_frame_bytes = static_cast<std::size_t>(
+      std::max<int64_t>(1, std::min(trial.max_message_bytes(), MaxFragmentMessageBytes(trial))));
   auto pull = transport::Channel::Bind(ctx, transport::SocketKind::kPull, host + ":" + port0,
                                        options.security, copt);
   if (!pull.ok()) return pull.status();
@@ -556,6 +633,22 @@ StatusOr<std::unique_ptr<LearnerServer>> LearnerServer::Create(const proto::Tria
   if (!pub.ok()) return pub.status();
   impl->pull = std::move(pull.value());
   impl->pub = std::move(pub.value());
+  if (!options.record_path.empty()) {
+    // A restart appends to its trial's record; a new trial starts it over, once it holds
+    // the file's lock (a record another trial is writing is refused as busy).
+    auto w = transport::StreamWriter::Open(options.record_path, /*fresh=*/!options.resume);
+    if (!w.ok()) return w.status();
+    impl->recorder = std::move(w.value());
+  }
+  if (options.resume) {
+    auto ckpt = ReadLatestCheckpoint(trial.out_dir());
+    if (!ckpt.ok()) return ckpt.status();
+    if (Status s = impl->Restore(ckpt.value()); !s.ok()) return s;
+  } else {
+    // Iteration 0 is a checkpoint too, so that a restart always has one to go back to.
+    if (Status s = impl->OpenResults(); !s.ok()) return s;
+    if (Status s = impl->Checkpoint(0); !s.ok()) return s;
+  }
   return std::unique_ptr<LearnerServer>(new LearnerServer(std::move(impl)));
 }
 
@@ -594,6 +687,20 @@ Status LearnerServer::Run() {
       }
       // Nothing to redo at a window start: the broadcast restarts the streams anyway.
       if (m.iteration != m.window.iteration()) {
+        if (m.last_rollback.size() > 4096) m.last_rollback.clear();  // ids made up by a flood
+        Clock::time_point& last = m.last_rollback[h.id()];
+        if (last != Clock::time_point() && Since(last) < kRollbackSpacingS) {
+          if (++m.hellos_deferred == 1 || m.hellos_deferred % 100 == 0)
+            std::fprintf(stderr,
+                         "learner: %s asked to go back again within %.0f s; not yet (%lld such "
+                         "requests so far)\n",
+                         h.id().c_str(), kRollbackSpacingS,
+                         static_cast<long long>(m.hellos_deferred));
+          if (Status s = m.Publish(); !s.ok()) return s;
+          last_publish = Clock::now();
+          continue;
+        }
+        last = Clock::now();
         if (Status s = m.Rollback(); !s.ok()) return s;
         transport_s = wait_s = 0;
         iteration_start = Clock::now();
@@ -623,6 +730,7 @@ Status LearnerServer::Run() {
         break;
       default:
         ++m.dropped;
+        m.last_drop = why;
         // The first few in full, then now and then: a flood must not fill the log.
         if (++reported <= 10 || reported % 1000 == 0)
           std::fprintf(stderr, "learner: dropped fragments from %s (%lld so far): %s\n",
@@ -636,12 +744,31 @@ Status LearnerServer::Run() {
     BatchAssembler::Assembled a = m.assembler->Take();
     const double sample_s = Since(iteration_start);
     const auto t_learn = Clock::now();
-    StatusOr<UpdateStats> stats = Status::Invalid("every fragment of the batch was dropped");
-    if (a.batch.size() > 0) stats = m.algo->Update(a.batch);
+    // A batch with nothing to train on, or an update that leaves a number non-finite, ends
+    // the trial here (exit 8), before anything of it is written, published or checkpointed:
+    // a trial must never end "done" with a policy that did not train.
+    const std::string at = "iteration " + std::to_string(m.iteration + 1) + ": ";
+    const std::string kept = "; the checkpoint of iteration " +
+                             std::to_string(m.window.iteration()) + " is intact";
+    if (a.batch.size() == 0) {
+      m.TellStop();
+      return Status::Corrupt(at + "every span of the batch was dropped (the last: " + m.last_drop +
+                             "); nothing to train on" + kept);
+    }
+    StatusOr<UpdateStats> stats = m.algo->Update(a.batch);
     const double learn_s = Since(t_learn);
-    if (!stats.ok())
-      std::fprintf(stderr, "learner: batch rejected (%s); weights kept\n",
-                   stats.status().message().c_str());
+    if (!stats.ok()) {
+      m.TellStop();
+      return Status::Corrupt(at + "the update refused its batch: " + stats.status().message() +
+                             kept);
+    }
+    std::string non_finite = NonFinite(*m.algo);
+    if (const std::string losses = NonFinite(stats.value()); !losses.empty())
+      non_finite += (non_finite.empty() ? "" : "; ") + std::string("its ") + losses;
+    if (!non_finite.empty()) {
+      m.TellStop();
+      return Status::Corrupt(at + "the update made " + non_finite + " non-finite" + kept);
+    }
     m.env_steps += a.env_steps;
     ++m.iteration;
     ++m.version;
@@ -738,13 +865,7 @@ Status LearnerServer::Run() {
     if (Status s = m.Publish(); !s.ok()) return s;
     last_publish = Clock::now();
   }
-  // Tell the workers, a few times over: a SUB that is reconnecting may miss one.
-  proto::Envelope stop;
-  stop.mutable_control()->set_kind(proto::Control::STOP);
-  for (int i = 0; i < 3; ++i) {
-    (void)m.pub->Send(stop);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  m.TellStop();
   if (m.recorder)
     if (Status s = m.recorder->Close(); !s.ok()) return s;
   if (m.env_steps < m.trial.total_env_steps())

@@ -3,6 +3,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -28,7 +29,15 @@ class FirstError : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& path) {
+StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& given) {
+  // A results folder stands for its trial.
+  std::string path = given;
+  std::error_code ec;
+  if (std::filesystem::is_directory(given, ec)) {
+    path = (std::filesystem::path(given) / "params.txtpb").string();
+    if (!std::filesystem::exists(path, ec))
+      return Status::NotFound(given + " is a folder with no params.txtpb; give a trial file");
+  }
   std::ifstream f(path);
   if (!f) return Status::NotFound("cannot read trial file " + path);
   std::stringstream text;

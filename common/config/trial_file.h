@@ -10,6 +10,7 @@
 
 namespace copo::config {
 
+// `path` may also be a results folder: its params.txtpb.
 StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& path);
 Status WriteTrialFile(const std::string& path, const proto::TrialConfig& trial);
 

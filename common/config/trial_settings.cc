@@ -413,8 +413,9 @@ Status ValidateTrial(const proto::TrialConfig& t) {
       {"total_env_steps", static_cast<double>(t.total_env_steps()), 1, 1e12},
       {"train_batch_env_steps", static_cast<double>(t.train_batch_env_steps()), 16, 1e6},
       {"fragment_env_steps", static_cast<double>(t.fragment_env_steps()), 1, 1e6},
+      // Each stream is a simulator in a worker: 1024 is the CLI's and the sweep's limit too.
       {"rollout_streams", static_cast<double>(t.rollout_streams()), 1,
-       static_cast<double>(t.train_batch_env_steps())},
+       std::min(1024.0, static_cast<double>(t.train_batch_env_steps()))},
       {"workers", static_cast<double>(t.workers()), 1, 64},
       {"checkpoint_every", static_cast<double>(t.checkpoint_every()), 1, 1e5},
       {"keep_checkpoints", static_cast<double>(t.keep_checkpoints()), 0, 1e6},
@@ -452,6 +453,15 @@ Status ValidateTrial(const proto::TrialConfig& t) {
       {"algorithm.threads", static_cast<double>(a.threads()), 1, 64},
       {"algorithm.neighbour_ablation_radius_m", a.neighbour_ablation_radius_m(), 0, 1e6},
   };
+  // The learner binds two TCP ports (learner_port and the next): another transport would
+  // bind nothing the workers can find.
+  const std::string& address = t.learner_address();
+  const std::string host = address.rfind("tcp://", 0) == 0 ? address.substr(6) : "";
+  const bool bracketed = !host.empty() && host.front() == '[' && host.back() == ']';
+  if (host.empty() || (!bracketed && host.find_first_of(":/[]") != std::string::npos))
+    return Status::Invalid("learner_address '" + t.learner_address() +
+                           "' must be tcp://HOST (an address or interface, no port: the "
+                           "learner binds learner_port and the one after it)");
   for (const Range& r : ranges)
     if (!(r.value >= r.lo && r.value <= r.hi)) {
       std::ostringstream msg;

@@ -6,6 +6,7 @@
 #include <zmq.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -103,6 +104,63 @@ Status GenerateKeyPair(const std::string& dir, const std::string& name) {
   if (!s.ok()) {
     fs::remove(base + ".key", ec);
     return s;
+  }
+  return Status::Ok();
+}
+
+bool IsKeyName(const std::string& name) {
+  if (name.empty() || name.size() > 64 || name[0] == '.' || name == "learner") return false;
+  for (unsigned char c : name)
+    if (!std::isalnum(c) && c != '-' && c != '_' && c != '.') return false;
+  return true;
+}
+
+Status GenerateKeysDir(const std::string& dir, const std::vector<std::string>& clients) {
+  for (size_t i = 0; i < clients.size(); ++i) {
+    if (!IsKeyName(clients[i]))
+      return Status::Invalid("client name '" + clients[i] +
+                             "' must be a plain name (letters, digits, '-', '_', '.'; not "
+                             "'learner', not starting with '.')");
+    for (size_t j = 0; j < i; ++j)
+      if (clients[j] == clients[i])
+        return Status::Invalid("client name '" + clients[i] + "' is given twice");
+  }
+  const fs::path root(dir);
+  std::error_code ec;
+  if (fs::exists(root / "learner.key", ec) || fs::exists(root / "learner.pub", ec))
+    return Status::Invalid("keys directory " + dir + " holds keys already; not overwriting them");
+  // Only what this call makes is taken back on failure.
+  std::vector<fs::path> made;
+  for (fs::path p = root; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    made.insert(made.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  auto undo = [&](Status s) {
+    for (auto it = made.rbegin(); it != made.rend(); ++it) fs::remove(*it, ec);
+    return s;
+  };
+  const fs::path authorised = root / kAuthorisedDir;
+  for (const fs::path& p : {root, authorised}) {
+    if (fs::exists(p, ec)) continue;
+    fs::create_directories(p, ec);
+    if (ec) return undo(Status::IoError("cannot create " + p.string() + ": " + ec.message()));
+    if (std::find(made.begin(), made.end(), p) == made.end()) made.push_back(p);
+  }
+  // The secrets are 0600 already; 0700 keeps even their names from other users.
+  ::chmod(root.c_str(), 0700);
+  auto pair = [&](const std::string& name) -> Status {
+    if (Status s = GenerateKeyPair(dir, name); !s.ok()) return s;
+    made.push_back(root / (name + ".key"));
+    made.push_back(root / (name + ".pub"));
+    return Status::Ok();
+  };
+  if (Status s = pair("learner"); !s.ok()) return undo(s);
+  for (const std::string& c : clients) {
+    if (Status s = pair(c); !s.ok()) return undo(s);
+    const fs::path to = authorised / (c + ".pub");
+    fs::copy_file(root / (c + ".pub"), to, ec);
+    if (ec) return undo(Status::IoError("cannot authorise " + c + ": " + ec.message()));
+    made.push_back(to);
   }
   return Status::Ok();
 }

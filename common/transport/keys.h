@@ -29,6 +29,17 @@ inline constexpr const char* kAuthorisedDir = "authorized";
 // name with a '/', and overwriting an existing key.
 Status GenerateKeyPair(const std::string& dir, const std::string& name);
 
+// A client key name `copo keygen --client` accepts: letters, digits, '-', '_' and '.', not
+// first, and not "learner" (the server's pair).
+bool IsKeyName(const std::string& name);
+
+// A whole keys directory: learner.key/.pub and one pair per client, each client's public
+// key authorised. Every name is checked before anything is written, and a failure takes
+// back whatever this call created, so a refused command leaves nothing in the way of the
+// corrected one. `dir` must not hold keys already; it is created with mode 0700 (only its
+// owner may read the secrets in it).
+Status GenerateKeysDir(const std::string& dir, const std::vector<std::string>& clients);
+
 // {public, secret} from dir/name.pub and dir/name.key; checks that they belong together.
 StatusOr<std::pair<std::string, std::string>> LoadKeyPair(const std::string& dir,
                                                           const std::string& name);

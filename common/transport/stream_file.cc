@@ -72,7 +72,7 @@ ssize_t PreadAll(int fd, void* data, std::size_t n, uint64_t at) {
 
 }  // namespace
 
-StatusOr<std::unique_ptr<StreamWriter>> StreamWriter::Open(const std::string& path) {
+StatusOr<std::unique_ptr<StreamWriter>> StreamWriter::Open(const std::string& path, bool fresh) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) return Status::IoError("cannot create stream file " + path + ": " + Errno());
   std::unique_ptr<StreamWriter> w(new StreamWriter(fd, path));  // closes fd on every return
@@ -89,7 +89,7 @@ StatusOr<std::unique_ptr<StreamWriter>> StreamWriter::Open(const std::string& pa
   if (::fstat(fd, &st) != 0) return io_error("cannot read");
   if (!S_ISREG(st.st_mode))
     return Status::Invalid("stream file " + path + " is not a regular file");
-  const uint64_t size = static_cast<uint64_t>(st.st_size);
+  uint64_t size = static_cast<uint64_t>(st.st_size);
   const std::string header = Header();
   std::string head(std::min<uint64_t>(size, kStreamHeaderBytes), '\0');
   if (PreadAll(fd, head.data(), head.size(), 0) != static_cast<ssize_t>(head.size()))
@@ -98,6 +98,13 @@ StatusOr<std::unique_ptr<StreamWriter>> StreamWriter::Open(const std::string& pa
                    std::min<std::size_t>(head.size(), 8)) != 0)
     return Status::Invalid(path + " is not a copo stream file (no COPOSTR1 header); not " +
                            "appending to it");
+  // A stream (of any version) is emptied only once its lock is ours: a second trial
+  // recording to the file is refused above, before it could take the first one's record.
+  if (fresh && size > 0) {
+    if (::ftruncate(fd, 0) != 0) return io_error("cannot truncate");
+    size = 0;
+    head.clear();
+  }
   if (size < kStreamHeaderBytes) {
     // New, or a header torn by a kill: start the file over.
     if (header.compare(0, head.size(), head) != 0)
@@ -228,7 +235,7 @@ StatusOr<std::unique_ptr<StreamReader>> StreamReader::Open(const std::string& pa
     return Status::Invalid(path + " is not a copo stream file (no COPOSTR1 header)");
   }
   if (got < sizeof header) {
-    return Status::Invalid(path + ": truncated stream header at byte offset " +
+    return Status::Corrupt(path + ": truncated stream header at byte offset " +
                            std::to_string(got));
   }
   uint32_t version = 0;
@@ -246,8 +253,9 @@ StreamReader::~StreamReader() {
 
 StatusOr<bool> StreamReader::Next(proto::Envelope* out) {
   const uint64_t start = offset_;
+  // Damage, not a wrong argument (common/status.h: exit 8).
   auto at = [&](const std::string& what) {
-    return Status::Invalid(path_ + ": " + what + " at byte offset " + std::to_string(start));
+    return Status::Corrupt(path_ + ": " + what + " at byte offset " + std::to_string(start));
   };
   uint64_t length = 0;
   int shift = 0;

@@ -27,8 +27,9 @@ class StreamWriter {
   // schema version, so that a restarted learner keeps what it recorded. A torn last record
   // (the writer was killed mid-write) is cut off first; a foreign file, one of another
   // schema version, or one that is damaged before its end is refused, naming it. One
-  // writer at a time: a file another process is writing is Busy.
-  static StatusOr<std::unique_ptr<StreamWriter>> Open(const std::string& path);
+  // writer at a time: a file another process is writing is Busy. `fresh`: start the file
+  // over (a new trial's record), once its lock is held.
+  static StatusOr<std::unique_ptr<StreamWriter>> Open(const std::string& path, bool fresh = false);
   ~StreamWriter();  // closes if Close was not called; errors then go unreported
   StreamWriter(const StreamWriter&) = delete;
   StreamWriter& operator=(const StreamWriter&) = delete;
