@@ -409,10 +409,10 @@ Status RunTrial(const TrainOptions& opt) {
     return (out / "logs" / ("worker_" + std::to_string(i) + ".log")).string();
   };
   auto start_worker = [&](int i) -> Status {
-    std::vector<std::string> argv = {bin + "/copo-worker", "--trial",   params.string(),
-                                     "--endpoints",        endpoints, "--index",
-                                     std::to_string(i)};
+    std::vector<std::string> argv = {bin + "/copo-worker", "--trial", params.string(),
+                                     "--endpoints", endpoints};
     argv.insert(argv.end(), keys_arg.begin(), keys_arg.end());
+    argv.insert(argv.end(), {"--index", std::to_string(i)});  // last: scripts look for it there
     auto pid = Spawn(argv, worker_log(i));
     if (!pid.ok()) return pid.status();
     workers[i] = pid.value();

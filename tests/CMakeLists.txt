@@ -107,6 +107,11 @@ set_tests_properties(cli_settings PROPERTIES TIMEOUT 300)
 add_test(NAME cli_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# issue 26's faults: strangers at the sockets, Hello floods, non-finite networks, folders
+# left before checkpoint 0, a record shared by two trials, damaged progress, refusals.
+add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_faults PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
          $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 

@@ -39,7 +39,7 @@ fi
 tmp=$(mktemp); trap 'rm -f "$tmp"' EXIT
 head -c 100000 "$data/copo_bottleneck.stream" > "$tmp"
 out=$("$copo" replay "$tmp" --trial "$data/copo_bottleneck.txtpb" 2>&1); rc=$?
-[ $rc -ne 0 ] && echo "$out" | grep -q "offset" && ok "a truncated stream is refused naming the offset" \
+[ $rc -eq 8 ] && echo "$out" | grep -q "offset" && ok "a truncated stream is corrupt data (exit 8), naming the offset" \
   || bad "truncated stream: rc=$rc $out"
 echo "$passed passed, $failed failed"
 [ $failed -eq 0 ]

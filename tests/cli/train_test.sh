@@ -89,23 +89,14 @@ else
   bad "killed learner: $(tail -3 "$work/c.log")"
 fi
 
-# 6. Random bytes, empty and multi-part frames at the learner's fragment socket: dropped
-#    and counted, the learner keeps going.
+# 6. Random bytes, empty and multi-part frames at the learner's fragment socket, from a
+#    peer with the trial's keys (copo train makes them in OUT/keys): dropped and counted,
+#    the learner keeps going.
 "$copo" train "${common[@]}" --workers 2 --algo ipo --steps 2048 --out "$work/d" > "$work/d.log" 2>&1 &
 run=$!
 wait_rows "$work/d" 1
 ep=$(awk '$1 == "fragments" { print $2 }' "$work/d/learner.endpoints")
-$py - "$ep" <<'PY'
-import os, sys, time, zmq
-s = zmq.Context().socket(zmq.PUSH)
-s.connect(sys.argv[1])
-for i in range(50):
-    s.send(os.urandom(1 + i * 37))
-s.send(b"")
-s.send_multipart([b"a", b"b"])
-s.send(b"\x08\x03\x52\x05\x0a\x03abc")  # an envelope cut short
-time.sleep(0.5)
-PY
+$py "$(dirname "$0")/peer.py" "$work/d/keys" "$ep" noise
 if wait $run; then
   d=$(col "$work/d" dropped_messages)
   [ "${d:-0}" -ge 50 ] && ok "hostile frames dropped and counted ($d)" || bad "dropped: $d"

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "learner/batch_assembler.h"
@@ -374,6 +375,114 @@ TEST(LearnerServer, ReplayOfARecordWithBadFragmentsDoesWhatTheLearnerDid) {
   EXPECT_EQ(replay->iterations, 3);
   EXPECT_EQ(replay->dropped, 4);  // the three bad headers and the NaN; the stale one is not kept
   EXPECT_EQ(replay->policy_hash, live);
+  fs::remove_all(out);
+}
+
+// Every number a fragment carries is bounded (learner/batch_assembler.cc): one that is finite
+// but out of the simulator's range is dropped like a NaN, and the genuine span that comes
+// after it is then a duplicate: never trained on either way.
+TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
+  const proto::TrialConfig t = SmallTrial("");
+  const Tag tag{0, 0, 0, 0, 10};
+  using Edit = std::function<void(proto::FragmentBatch*)>;
+  const std::vector<std::pair<std::string, Edit>> edits = {
+      {"reward 3e38", [](proto::FragmentBatch* f) { f->set_reward(2, 3e38f); }},
+      {"neighbourhood reward -1e9", [](proto::FragmentBatch* f) { f->set_reward_neighbour(0, -1e9f); }},
+      {"global reward 101", [](proto::FragmentBatch* f) { f->set_reward_global(4, 101.f); }},
+      {"observation 1.5", [](proto::FragmentBatch* f) { f->set_obs(7, 1.5f); }},
+      {"observation -0.01", [](proto::FragmentBatch* f) { f->set_obs(0, -0.01f); }},
+      {"bootstrap observation 2", [](proto::FragmentBatch* f) { f->set_bootstrap_obs(1, 2.f); }},
+      {"LCF 1.5", [](proto::FragmentBatch* f) { f->set_lcf(3, 1.5f); }},
+      {"action 1e6", [](proto::FragmentBatch* f) { f->set_actions(1, 1e6f); }},
+      {"log-std 50", [](proto::FragmentBatch* f) { f->set_behaviour_dist(2, 50.f); }},
+      {"a log-probability that is not its action's",
+       [](proto::FragmentBatch* f) { f->set_behaviour_logp(5, f->behaviour_logp(5) + 30); }},
+      {"ended and cut short", [](proto::FragmentBatch* f) {
+         f->set_terminated(9, true);
+         f->set_truncated(9, true);
+       }}};
+  for (const auto& [what, edit] : edits) {
+    BatchAssembler a(t);
+    a.Begin(0, 0);
+    proto::Envelope e = Fragments(t, tag);
+    edit(e.mutable_fragments());
+    std::string why;
+    EXPECT_EQ(a.Offer(e.fragments(), &why), BatchAssembler::Verdict::kBadData) << what;
+    EXPECT_FALSE(why.empty()) << what;
+    EXPECT_EQ(a.Offer(Fragments(t, tag).fragments(), &why), BatchAssembler::Verdict::kDuplicate)
+        << what;
+  }
+  // The same fragments unedited are accepted: the bounds hold for what a worker sends.
+  BatchAssembler a(t);
+  a.Begin(0, 0);
+  std::string why;
+  EXPECT_EQ(a.Offer(Fragments(t, tag).fragments(), &why), BatchAssembler::Verdict::kAccepted) << why;
+  // The socket refuses frames beyond the largest message a worker of the trial can send.
+  EXPECT_GT(MaxFragmentMessageBytes(t), Fragments(t, tag).ByteSizeLong());
+  EXPECT_LT(MaxFragmentMessageBytes(t), 1 << 20);
+}
+
+// A batch in which every span was dropped (here: spans with no rows) has nothing to train
+// on: the trial stops naming the iteration (exit 8), rather than go on untrained to "done".
+TEST(LearnerServer, ABatchWithNothingToTrainOnStopsTheTrial) {
+  const fs::path out = fs::temp_directory_path() / "copo_empty_test";
+  fs::remove_all(out);
+  Harness h(SmallTrial(out.string()));
+  const uint64_t g = WaitForWeights(*h.sub, 0).generation();
+  for (int stream = 0; stream < 2; ++stream) {
+    proto::Envelope e;
+    proto::FragmentBatch* f = e.mutable_fragments();
+    f->set_obs_dim(5);
+    f->set_act_dim(2);
+    f->set_generation(g);
+    f->set_stream(stream);
+    f->set_env_steps(10);
+    h.Send(e);
+  }
+  const Status s = h.Join();
+  EXPECT_EQ(s.code(), Status::Code::kCorrupt) << s.message();
+  EXPECT_NE(s.message().find("iteration 1: every span of the batch was dropped"),
+            std::string::npos)
+      << s.message();
+  EXPECT_EQ(h.server->iteration(), 0);
+  EXPECT_EQ(Lines(out / "progress.csv").size(), 1u);  // no row for an update that did not run
+  fs::remove_all(out);
+}
+
+// A worker's Hello sends the batch back to the checkpoint; a flood of them from one worker
+// identity gets that once in five seconds, not once per Hello past the checkpoint.
+TEST(LearnerServer, AFloodOfHellosFromOneWorkerGoesBackOnce) {
+  const fs::path out = fs::temp_directory_path() / "copo_flood_test";
+  fs::remove_all(out);
+  proto::TrialConfig t = SmallTrial(out.string());
+  t.set_checkpoint_every(100);
+  t.set_total_env_steps(1000);
+  Harness h(t);
+  uint64_t g = WaitForWeights(*h.sub, 0).generation();
+  proto::Envelope hello;
+  hello.mutable_hello()->set_id("worker-0");
+  hello.mutable_hello()->set_role("worker");
+  hello.mutable_hello()->set_obs_dim(5);
+  hello.mutable_hello()->set_scenario("bottleneck");
+  auto iterate = [&](int64_t version) {
+    h.Send(Fragments(t, {version, g, 0, 0, 10}));
+    h.Send(Fragments(t, {version, g, 1, 0, 10}));
+    return WaitForWeights(*h.sub, version + 1).policy_version() == version + 1;
+  };
+  // Past the checkpoint (iteration 0), a Hello goes back to it: a new generation.
+  ASSERT_TRUE(iterate(0));
+  h.Send(hello);
+  proto::Weights back = WaitForWeights(*h.sub, 0);
+  for (int i = 0; i < 30 && back.generation() == g; ++i) back = WaitForWeights(*h.sub, 0);
+  ASSERT_NE(back.generation(), g);
+  ASSERT_EQ(back.policy_version(), 0);
+  g = back.generation();
+  // Past it again, ten more from the same identity within the second: none goes back.
+  ASSERT_TRUE(iterate(0));
+  for (int i = 0; i < 10; ++i) h.Send(hello);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(iterate(1));  // the batch of version 1 in the same generation still trains
+  EXPECT_EQ(h.server->rollbacks(), 1);
   fs::remove_all(out);
 }
 
