@@ -1,8 +1,8 @@
 #include "coordinator/trial_runner.h"
 
+#include <fcntl.h>
 #include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/message_differencer.h>
-#include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -436,8 +436,10 @@ Status RunTrial(const TrainOptions& opt) {
       if (++learner_restarts > 5)
         return Status::Unavailable("the learner failed " + std::to_string(learner_restarts) +
                                    " times; see " + learner_log.string());
-      std::fprintf(stderr, "\ncopo train: the learner exited while starting (%s); starting it "
-                   "again\n", ExitKind(start_code).c_str());
+      std::fprintf(stderr,
+                   "\ncopo train: the learner exited while starting (%s); starting it "
+                   "again\n",
+                   ExitKind(start_code).c_str());
       forget_rows();
     }
     for (int i = 0; i < trial.workers() && !StopSignal(); ++i)

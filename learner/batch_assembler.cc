@@ -90,14 +90,14 @@ Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
     return Status::Ok();
   };
   const int d = b.obs_dim;
-  for (Status s : {range(b.obs, 0, 1, "an observation", d),
-                   range(b.bootstrap_obs, 0, 1, "a bootstrap observation", d),
-                   range(b.reward, -kMaxAbsReward, kMaxAbsReward, "a reward", 1),
-                   range(b.reward_neighbour, -kMaxAbsReward, kMaxAbsReward,
-                         "a neighbourhood reward", 1),
-                   range(b.reward_global, -kMaxAbsReward, kMaxAbsReward, "a global reward", 1),
-                   range(b.lcf, -1, 1, "an LCF", 1),
-                   range(b.actions, -kMaxAbsAction, kMaxAbsAction, "an action", 2)})
+  for (Status s :
+       {range(b.obs, 0, 1, "an observation", d),
+        range(b.bootstrap_obs, 0, 1, "a bootstrap observation", d),
+        range(b.reward, -kMaxAbsReward, kMaxAbsReward, "a reward", 1),
+        range(b.reward_neighbour, -kMaxAbsReward, kMaxAbsReward, "a neighbourhood reward", 1),
+        range(b.reward_global, -kMaxAbsReward, kMaxAbsReward, "a global reward", 1),
+        range(b.lcf, -1, 1, "an LCF", 1),
+        range(b.actions, -kMaxAbsAction, kMaxAbsAction, "an action", 2)})
     if (!s.ok()) return s;
   for (size_t i = 0; i < b.terminated.size(); ++i)
     if (b.terminated[i] > 1 || b.truncated[i] > 1 || (b.terminated[i] && b.truncated[i]))
@@ -123,8 +123,8 @@ Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
     const double got = b.behaviour_logp[i];
     if (!(std::fabs(got - logp) <= 1e-3 * (1 + std::fabs(logp)) + slack))
       return Status::Invalid("row " + std::to_string(i) + ": behaviour log-probability " +
-                             std::to_string(got) + " is not its action's (" +
-                             std::to_string(logp) + ")");
+                             std::to_string(got) + " is not its action's (" + std::to_string(logp) +
+                             ")");
   }
   // MFPO's extras: neighbours' observations in [0, 1] and their actions.
   const int e = b.extra_dim;
@@ -155,7 +155,8 @@ Status CheckCounts(const proto::EpisodeMetrics& e, const char* what, bool whole_
   if (e.agents() < 0 || e.successes() < 0 || e.crash_vehicle() < 0 || e.crash_object() < 0 ||
       e.out_of_road() < 0 || e.horizon() < 0 || e.steps() < 0 || ended > e.agents() ||
       !std::isfinite(e.reward_sum()) ||
-      std::fabs(e.reward_sum()) > kMaxAbsReward * std::max(1, e.steps()) * std::max(1, e.agents()) ||
+      std::fabs(e.reward_sum()) >
+          kMaxAbsReward * std::max(1, e.steps()) * std::max(1, e.agents()) ||
       (whole_episode && e.steps() < 1))
     return Status::Invalid(std::string("impossible counts for ") + what);
   return Status::Ok();

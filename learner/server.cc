@@ -304,8 +304,8 @@ Status CutRows(const fs::path& path, bool csv, int64_t iteration) {
     }
     if (it < 1 || it > iteration) continue;
     if (it != expected)
-      return damaged("has iteration " + std::to_string(it) + " where " +
-                     std::to_string(expected) + " belongs");
+      return damaged("has iteration " + std::to_string(it) + " where " + std::to_string(expected) +
+                     " belongs");
     ++expected;
     kept.push_back(line);
   }
@@ -350,10 +350,12 @@ std::string NonFinite(const Algorithm& algo) {
 // The losses of an update that are not finite, as a phrase; empty when none.
 std::string NonFinite(const UpdateStats& s) {
   std::string what;
-  const std::pair<const char*, double> losses[] = {
-      {"policy loss", s.policy_loss}, {"KL", s.kl},
-      {"entropy", s.entropy},         {"individual value loss", s.value_loss[0]},
-      {"neighbourhood value loss", s.value_loss[1]}, {"global value loss", s.value_loss[2]}};
+  const std::pair<const char*, double> losses[] = {{"policy loss", s.policy_loss},
+                                                   {"KL", s.kl},
+                                                   {"entropy", s.entropy},
+                                                   {"individual value loss", s.value_loss[0]},
+                                                   {"neighbourhood value loss", s.value_loss[1]},
+                                                   {"global value loss", s.value_loss[2]}};
   for (const auto& [name, v] : losses)
     if (!std::isfinite(v)) what += (what.empty() ? "" : ", ") + std::string(name);
   return what;
@@ -423,7 +425,7 @@ struct LearnerServer::Impl {
   std::unordered_set<std::string> refused_workers;
   std::unordered_map<std::string, Clock::time_point> last_rollback;  // per worker identity
   int64_t hellos_deferred = 0;
-  std::string last_drop;  // why the latest span was dropped
+  std::string last_drop;     // why the latest span was dropped
   proto::Checkpoint window;  // the latest checkpoint: where a rollback goes
   std::ofstream progress, results;
 
@@ -748,8 +750,8 @@ Status LearnerServer::Run() {
     // the trial here (exit 8), before anything of it is written, published or checkpointed:
     // a trial must never end "done" with a policy that did not train.
     const std::string at = "iteration " + std::to_string(m.iteration + 1) + ": ";
-    const std::string kept = "; the checkpoint of iteration " +
-                             std::to_string(m.window.iteration()) + " is intact";
+    const std::string kept =
+        "; the checkpoint of iteration " + std::to_string(m.window.iteration()) + " is intact";
     if (a.batch.size() == 0) {
       m.TellStop();
       return Status::Corrupt(at + "every span of the batch was dropped (the last: " + m.last_drop +

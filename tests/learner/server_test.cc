@@ -387,7 +387,8 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
   using Edit = std::function<void(proto::FragmentBatch*)>;
   const std::vector<std::pair<std::string, Edit>> edits = {
       {"reward 3e38", [](proto::FragmentBatch* f) { f->set_reward(2, 3e38f); }},
-      {"neighbourhood reward -1e9", [](proto::FragmentBatch* f) { f->set_reward_neighbour(0, -1e9f); }},
+      {"neighbourhood reward -1e9",
+       [](proto::FragmentBatch* f) { f->set_reward_neighbour(0, -1e9f); }},
       {"global reward 101", [](proto::FragmentBatch* f) { f->set_reward_global(4, 101.f); }},
       {"observation 1.5", [](proto::FragmentBatch* f) { f->set_obs(7, 1.5f); }},
       {"observation -0.01", [](proto::FragmentBatch* f) { f->set_obs(0, -0.01f); }},
@@ -416,7 +417,8 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
   BatchAssembler a(t);
   a.Begin(0, 0);
   std::string why;
-  EXPECT_EQ(a.Offer(Fragments(t, tag).fragments(), &why), BatchAssembler::Verdict::kAccepted) << why;
+  EXPECT_EQ(a.Offer(Fragments(t, tag).fragments(), &why), BatchAssembler::Verdict::kAccepted)
+      << why;
   // The socket refuses frames beyond the largest message a worker of the trial can send.
   EXPECT_GT(MaxFragmentMessageBytes(t), Fragments(t, tag).ByteSizeLong());
   EXPECT_LT(MaxFragmentMessageBytes(t), 1 << 20);
@@ -441,8 +443,7 @@ TEST(LearnerServer, ABatchWithNothingToTrainOnStopsTheTrial) {
   }
   const Status s = h.Join();
   EXPECT_EQ(s.code(), Status::Code::kCorrupt) << s.message();
-  EXPECT_NE(s.message().find("iteration 1: every span of the batch was dropped"),
-            std::string::npos)
+  EXPECT_NE(s.message().find("iteration 1: every span of the batch was dropped"), std::string::npos)
       << s.message();
   EXPECT_EQ(h.server->iteration(), 0);
   EXPECT_EQ(Lines(out / "progress.csv").size(), 1u);  // no row for an update that did not run
