@@ -250,7 +250,44 @@ Status RunExperiment(const ExperimentOptions& opt) {
     }
   std::printf("experiment %s, profile %s (%s): %s\n", plan.name.c_str(), plan.profile.c_str(),
               plan.file.c_str(), plan.title.c_str());
-  if (Status s = RunSweepPlan(plan.sweep, opt.dry_run, /*resume=*/true); !s.ok()) return s;
+  if (opt.launch.launcher != "local") {
+    ClusterPlan cluster;
+    cluster.name = plan.name + "-" + plan.profile;
+    cluster.results = plan.out;
+    cluster.trials = trials;
+    const std::string out = fs::absolute(plan.out).lexically_normal().string();
+    // The image ships the experiments (share/copo): a pod names the experiment; a node of
+    // a Slurm cluster reads the file this command read (it must be on shared storage too).
+    const std::string file = fs::absolute(plan.file).lexically_normal().string();
+    const bool shipped =
+        fs::path(file).parent_path() == fs::absolute(DefaultExperimentDir()).lexically_normal();
+    cluster.report_args = {"experiment", opt.launch.launcher == "k8s" && shipped ? plan.name : file,
+                           "--profile",  opt.profile,
+                           "--out",      out,
+                           "--no-train"};
+    for (const auto& [flag, values] :
+         {std::pair{"--algorithms", &opt.only_algorithms},
+          std::pair{"--scenarios", &opt.only_scenarios}, std::pair{"--seeds", &opt.only_seeds}})
+      if (!values->empty()) {
+        std::string list;
+        for (const auto& v : *values) list += (list.empty() ? "" : ",") + v;
+        cluster.report_args.insert(cluster.report_args.end(), {flag, list});
+      }
+    cluster.command = plan.sweep.resume_command + " --launcher " + opt.launch.launcher;
+    return opt.launch.launcher == "slurm" ? LaunchOnSlurm(cluster, opt.launch, opt.dry_run)
+                                          : PrintKubernetesJobs(cluster, opt.launch, opt.dry_run);
+  }
+  if (opt.no_train) {
+    std::vector<std::string> unfinished;
+    for (const TrainOptions& t : trials)
+      if (StepsDone(t.out) < t.steps) unfinished.push_back(t.label);
+    if (!unfinished.empty())
+      return Status::NotFound(std::to_string(unfinished.size()) + " of " +
+                              std::to_string(trials.size()) + " trials are not trained yet (" +
+                              JoinNames(unfinished) + "); nothing is tested before all are");
+  } else if (Status s = RunSweepPlan(plan.sweep, opt.dry_run, /*resume=*/true); !s.ok()) {
+    return s;
+  }
   std::vector<std::string> test_names;
   for (const auto& t : plan.tests) test_names.push_back(t.name);
   std::printf("tests of every population, %d episodes each: %s\n", plan.episodes,
@@ -302,7 +339,12 @@ Status RunExperiment(const ExperimentOptions& opt) {
   }
   const std::string report = (fs::path(plan.out) / ("report_" + plan.name + ".md")).string();
   const std::string figures = (fs::path(plan.out) / ("figures_" + plan.name)).string();
-  return RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)", test_names);
+  if (Status s = RunPlot(dirs, figures, report, plan.title + " (" + plan.profile + " profile)",
+                         test_names);
+      !s.ok())
+    return s;
+  std::printf("wrote the report %s\n", report.c_str());
+  return Status::Ok();
 }
 
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,

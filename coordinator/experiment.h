@@ -25,6 +25,7 @@
 
 #include "common/status.h"
 #include "coordinator/commands.h"
+#include "coordinator/launcher.h"
 #include "coordinator/sweep.h"
 
 namespace copo::coordinator {
@@ -65,6 +66,11 @@ struct ExperimentOptions {
   std::vector<std::string> only_seeds;
   bool dry_run = false;  // list trials and tests, run nothing
   bool retest = false;   // rerun tests that already have results
+  // Where the trials run (coordinator/launcher.h): here, or on a cluster's scheduler.
+  LaunchOptions launch;
+  // Train nothing: test what is trained and write the report; NotFound (exit 4), naming
+  // them, while some trial is unfinished (the cluster's report job).
+  bool no_train = false;
 };
 Status RunExperiment(const ExperimentOptions& opt);
 

@@ -22,6 +22,7 @@
 #include "coordinator/bench_train.h"
 #include "coordinator/commands.h"
 #include "coordinator/experiment.h"
+#include "coordinator/launcher.h"
 #include "coordinator/sweep.h"
 #include "coordinator/transplant.h"
 #include "coordinator/trial_runner.h"
@@ -138,6 +139,25 @@ void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
                   "before 2021-07-29: straight broken lines unbroken) or metadrive (both "
                   "worlds' default); auto: the population's")
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
+}
+
+// Where the trials of an experiment or a sweep run (coordinator/launcher.h).
+void AddLaunchOptions(CLI::App* cmd, copo::coordinator::LaunchOptions* l) {
+  cmd->add_option("--launcher", l->launcher,
+                  "local (here, the default), slurm (a job array of the trials not yet done, "
+                  "then a report job) or k8s (an Indexed Job, printed with --dry-run); "
+                  "docs/deploy.md")
+      ->check(CLI::IsMember(copo::coordinator::LauncherNames()));
+  cmd->add_option("--partition", l->partition, "slurm: the partition of every job");
+  cmd->add_option("--max-concurrent", l->max_concurrent,
+                  "slurm, k8s: trials running at once (0: as many as the cluster gives)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--time", l->time_limit, "slurm: each task's time limit (sbatch --time)");
+  cmd->add_option("--slurm-arg", l->slurm_args,
+                  "slurm: one more sbatch option for the trials, e.g. --slurm-arg=--mem=8G "
+                  "(repeatable)");
+  cmd->add_option("--image", l->image, "k8s: the container image (deploy/Dockerfile)");
+  cmd->add_option("--claim", l->claim, "k8s: the shared results PersistentVolumeClaim");
 }
 
 // Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
@@ -390,11 +410,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(copo::coordinator::WorldVersionNames()));
 
   std::string sweep_file;
-  bool sweep_dry = false, sweep_resume = false;
+  bool sweep_dry = false, sweep_resume = false, sweep_no_train = false;
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "a grid of trials from a YAML file");
   sweep_cmd->add_option("file", sweep_file, "sweep file (.yaml)")->required();
-  sweep_cmd->add_flag("--dry-run", sweep_dry, "list the trials and stop");
+  sweep_cmd->add_flag("--dry-run", sweep_dry,
+                      "list the trials and stop (with --launcher: print the jobs instead)");
   sweep_cmd->add_flag("--resume", sweep_resume, "continue unfinished trials, skip finished ones");
+  sweep_cmd->add_flag("--no-train", sweep_no_train,
+                      "train nothing: tell which trials are done (exit 4 while some are not)");
+  LaunchOptions sweep_launch;
+  AddLaunchOptions(sweep_cmd, &sweep_launch);
 
   ExperimentOptions experiment;
   CLI::App* experiment_cmd = app.add_subcommand(
@@ -417,6 +442,10 @@ int main(int argc, char** argv) {
   experiment_cmd->add_flag("--dry-run", experiment.dry_run,
                            "list the trials and tests, run nothing");
   experiment_cmd->add_flag("--retest", experiment.retest, "rerun tests that have results");
+  experiment_cmd->add_flag("--no-train", experiment.no_train,
+                           "train nothing: test the trained populations and write the report "
+                           "(exit 4 while a trial is unfinished)");
+  AddLaunchOptions(experiment_cmd, &experiment.launch);
 
   std::vector<std::string> plot_dirs;
   std::string plot_out, plot_report, plot_title;
@@ -512,7 +541,7 @@ int main(int argc, char** argv) {
     train.sets.insert(train.sets.end(), train_sets.begin(), train_sets.end());
     status = RunTrial(train);
   } else if (*sweep_cmd)
-    status = RunSweep(sweep_file, sweep_dry, sweep_resume);
+    status = RunSweep(sweep_file, sweep_dry, sweep_resume, sweep_launch, sweep_no_train);
   else if (*experiment_cmd)
     status = RunExperiment(experiment);
   else if (*plot_cmd)

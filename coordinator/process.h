@@ -29,6 +29,16 @@ std::string Tail(const std::string& path, int lines);
 // A failure of the kind a child's exit code stands for (common/status.h's ExitCode);
 // 1, 127 and deaths by signal have no kind of their own and read as unavailable.
 Status StatusOfExit(int code, const std::string& message);
+// Runs a command (argv[0] looked up on PATH) to its end, stdin from /dev/null; its exit
+// status (128 + signal; -1 when it could not start), stdout and stderr.
+struct CommandResult {
+  int code = -1;
+  std::string out, err;
+};
+CommandResult RunCommand(const std::vector<std::string>& argv);
+// The full path of a program on PATH, or "" when there is none.
+std::string FindOnPath(const std::string& program);
+
 // A word for a shell command line: quoted when it holds anything but safe characters.
 std::string ShellQuote(const std::string& word);
 

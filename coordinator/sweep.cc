@@ -26,6 +26,38 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
+std::vector<std::string> TrainArgv(const TrainOptions& t, const std::string& copo) {
+  std::vector<std::string> argv = {copo,
+                                   "train",
+                                   "--env",
+                                   t.scenario,
+                                   "--algo",
+                                   t.algorithm,
+                                   "--seed",
+                                   std::to_string(t.seed),
+                                   "--steps",
+                                   std::to_string(t.steps),
+                                   "--workers",
+                                   std::to_string(t.workers),
+                                   "--agents",
+                                   std::to_string(t.agents),
+                                   "--batch-steps",
+                                   std::to_string(t.batch_steps),
+                                   "--episode-steps",
+                                   std::to_string(t.episode_steps),
+                                   "--checkpoint-every",
+                                   std::to_string(t.checkpoint_every),
+                                   "--learner-threads",
+                                   std::to_string(t.learner_threads),
+                                   "--rollout-streams",
+                                   std::to_string(t.rollout_streams),
+                                   "--out",
+                                   t.out};
+  if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
+  for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
+  return argv;
+}
+
 int64_t StepsDone(const std::string& out_dir) {
   const fs::path out(out_dir);
   std::ifstream f(out / "progress.csv");
@@ -141,6 +173,7 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
   const fs::path base = fs::path(dir) / root["out"].as<std::string>();
   plan.concurrent = static_cast<int>(concurrent);
+  plan.out = base.lexically_normal().string();
   // `set`: settings of every trial; `grid`: settings whose values are crossed with the
   // rest (common/config/trial_settings.h paths, e.g. algorithm.lcf_learning_rate).
   auto scalar = [](const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : std::string(); };
@@ -231,9 +264,38 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   return plan;
 }
 
-Status RunSweep(const std::string& path, bool dry_run, bool resume) {
+Status RunSweep(const std::string& path, bool dry_run, bool resume, const LaunchOptions& launch,
+                bool no_train) {
   auto plan = ReadSweepFile(path);
   if (!plan.ok()) return plan.status();
+  if (launch.launcher != "local") {
+    ClusterPlan cluster;
+    cluster.name = plan->name;
+    cluster.results = plan->out;
+    cluster.trials = plan->trials;
+    cluster.report_args = {"sweep", fs::absolute(path).lexically_normal().string(), "--no-train"};
+    cluster.command = "copo sweep " + ShellQuote(path) + " --launcher " + launch.launcher;
+    return launch.launcher == "slurm" ? LaunchOnSlurm(cluster, launch, dry_run)
+                                      : PrintKubernetesJobs(cluster, launch, dry_run);
+  }
+  if (no_train) {
+    size_t done = 0;
+    for (const TrainOptions& t : plan->trials) {
+      const bool finished = StepsDone(t.out) >= t.steps;
+      done += finished;
+      std::printf("  %-36s %s\n", t.label.c_str(),
+                  finished ? "done"
+                           : (std::to_string(StepsDone(t.out)) + " of " + std::to_string(t.steps) +
+                              " env steps")
+                                 .c_str());
+    }
+    if (done < plan->trials.size())
+      return Status::NotFound(std::to_string(plan->trials.size() - done) + " of " +
+                              std::to_string(plan->trials.size()) + " trials of sweep " +
+                              plan->name + " are not done");
+    std::printf("sweep %s: all %zu trials done\n", plan->name.c_str(), plan->trials.size());
+    return Status::Ok();
+  }
   return RunSweepPlan(plan.value(), dry_run, resume);
 }
 
@@ -290,34 +352,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     const bool started = fs::exists(fs::path(t.out) / "params.txtpb");
     if (started && !resume)
       return Status::Invalid("trial folder " + t.out + " already has results; use --resume");
-    std::vector<std::string> argv = {copo,
-                                     "train",
-                                     "--env",
-                                     t.scenario,
-                                     "--algo",
-                                     t.algorithm,
-                                     "--seed",
-                                     std::to_string(t.seed),
-                                     "--steps",
-                                     std::to_string(t.steps),
-                                     "--workers",
-                                     std::to_string(t.workers),
-                                     "--agents",
-                                     std::to_string(t.agents),
-                                     "--batch-steps",
-                                     std::to_string(t.batch_steps),
-                                     "--episode-steps",
-                                     std::to_string(t.episode_steps),
-                                     "--checkpoint-every",
-                                     std::to_string(t.checkpoint_every),
-                                     "--learner-threads",
-                                     std::to_string(t.learner_threads),
-                                     "--rollout-streams",
-                                     std::to_string(t.rollout_streams),
-                                     "--out",
-                                     t.out};
-    if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
-    for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
+    std::vector<std::string> argv = TrainArgv(t, copo);
     if (started) argv.push_back("--resume");
     auto pid = Spawn(argv, (fs::path(t.out) / "train.log").string());
     if (!pid.ok()) return pid.status();

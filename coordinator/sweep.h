@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "common/status.h"
+#include "coordinator/launcher.h"
 #include "coordinator/trial_runner.h"
 
 namespace copo::coordinator {
@@ -43,6 +44,7 @@ struct SweepPlan {
   std::vector<TrainOptions> trials;
   std::vector<std::string> fixed_sets;  // `set:`, every trial's settings (path=value)
   std::string resume_command;  // what continues it after an interruption ("copo sweep ...")
+  std::string out;             // the folder all its trials are under
 };
 
 StatusOr<SweepPlan> ReadSweepFile(const std::string& path);
@@ -54,8 +56,15 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
                                const std::string& dir, const std::set<std::string>& other_keys);
 
 // dry_run: list the trials and stop. resume: continue unfinished trials, skip finished ones.
-Status RunSweep(const std::string& path, bool dry_run, bool resume);
+// launch: where the trials run (coordinator/launcher.h). no_train: only tell which trials are
+// done; NotFound (exit 4) while some are not.
+Status RunSweep(const std::string& path, bool dry_run, bool resume,
+                const LaunchOptions& launch = {}, bool no_train = false);
 Status RunSweepPlan(const SweepPlan& plan, bool dry_run, bool resume);
+
+// The `copo train` command line of one trial of a grid (without --resume), for a child
+// process here or a task on a cluster.
+std::vector<std::string> TrainArgv(const TrainOptions& t, const std::string& copo);
 
 // The last env_steps value of a trial folder's progress.csv (0 when none).
 int64_t StepsDone(const std::string& out);

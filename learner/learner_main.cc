@@ -32,6 +32,11 @@ int main(int argc, char** argv) {
   app.add_option("--trial", trial_path, "trial file (params.txtpb)")->required();
   app.add_option("--bind", bind, "address to bind, e.g. tcp://0.0.0.0 (default: the trial's)");
   app.add_option("--keys", keys, "CURVE keys directory (required beyond loopback)");
+  std::string advertise;
+  app.add_option("--advertise", advertise,
+                 "the host name or address the workers reach this learner by, written into "
+                 "OUT/learner.endpoints (default: the bound address; give it when binding "
+                 "tcp://0.0.0.0)");
   app.add_option("--record", record, "tee accepted fragments to this stream file");
   app.add_flag("--resume", resume, "continue from the results folder's latest checkpoint");
   app.add_option("--lock-fd", lock_fd,
@@ -88,8 +93,15 @@ int main(int argc, char** argv) {
   {
     // Where the workers find us: written after binding, renamed into place atomically.
     const std::string path = trial->out_dir() + "/learner.endpoints";
-    std::ofstream(path + ".tmp") << "fragments " << server.value()->fragments_endpoint() << "\n"
-                                 << "weights " << server.value()->weights_endpoint() << "\n";
+    // tcp://HOST:PORT with HOST as the workers know it.
+    auto reachable = [&](const std::string& bound) {
+      if (advertise.empty()) return bound;
+      return "tcp://" + advertise + bound.substr(bound.rfind(':'));
+    };
+    std::ofstream(path + ".tmp") << "fragments " << reachable(server.value()->fragments_endpoint())
+                                 << "\n"
+                                 << "weights " << reachable(server.value()->weights_endpoint())
+                                 << "\n";
     std::rename((path + ".tmp").c_str(), path.c_str());
   }
   std::printf("copo-learner: %s on %s, %s; fragments at %s, weights at %s%s\n",

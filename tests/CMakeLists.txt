@@ -125,7 +125,7 @@ set_tests_properties(deploy_k8s PROPERTIES LABELS long TIMEOUT 120 SKIP_RETURN_C
 add_test(NAME deploy_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_check.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 add_executable(learner_server_test learner/server_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)

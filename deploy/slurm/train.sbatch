@@ -2,20 +2,22 @@
 # One copo trial across a Slurm allocation: the learner on the first node, the rollout
 # workers on the other nodes (on the first one too when the allocation has one node).
 #
-#   copo keygen --out /shared/copo-keys                      (once; a folder every node sees)
-#   COPO_KEYS=/shared/copo-keys sbatch deploy/slurm/train.sbatch /shared/trials/roundabout.txtpb
+#   sbatch deploy/slurm/train.sbatch /shared/trials/roundabout.txtpb
 #
 # The trial file is a resolved TrialConfig (params.txtpb of a short `copo train`, or by
 # hand with obs_dim); this script writes its own copy, out_dir/trial.txtpb, with out_dir,
-# learner_port, keys_dir and workers set for the job. Settings, from the environment:
-#   COPO_KEYS      keys directory on a shared filesystem (required)
+# learner_port, keys_dir and workers set for the job. The results folder is what the nodes
+# share: the trial's own CURVE keys are made there (OUT/keys, 0700) unless COPO_KEYS names
+# others, and the learner writes where it listens into OUT/learner.endpoints, which the
+# workers read. Settings, from the environment:
 #   COPO_OUT       results folder, shared (default: $SLURM_SUBMIT_DIR/results/copo-$SLURM_JOB_ID)
-#   COPO_BIN       folder with copo-learner and copo-worker (default: $SLURM_SUBMIT_DIR/build/bin)
-#   COPO_PORT      fragments port, weights on COPO_PORT + 1 (default 5555)
+#   COPO_BIN       folder with copo, copo-learner and copo-worker (default: $SLURM_SUBMIT_DIR/build/bin)
+#   COPO_KEYS      keys directory to use instead of the trial's own (copo keygen --out DIR)
+#   COPO_PORT      fragments port, weights on COPO_PORT + 1 (default 0: any free pair)
 #   COPO_WORKERS   worker processes (default: every task slot not on the learner's node)
 #   COPO_LEARNER_CPUS  CPUs for the learner (default 2, for algorithm threads: 2)
 #   COPO_LEARNER_HOST  the name or address the workers connect to (default: the first
-#                  node's hostname, as Slurm lists it)
+#                  node's NodeAddr, as Slurm knows it, else its name)
 # A requeued job (same job id, same results folder) resumes from the last checkpoint.
 # Needs Slurm 20.11 or newer (srun --exact).
 #
@@ -31,16 +33,18 @@
 set -euo pipefail
 
 trial_in="${1:?usage: sbatch train.sbatch TRIAL.txtpb}"
-keys="${COPO_KEYS:?set COPO_KEYS to the shared keys directory (copo keygen --out DIR)}"
 submit="${SLURM_SUBMIT_DIR:-$PWD}"
 out="${COPO_OUT:-$submit/results/copo-${SLURM_JOB_ID}}"
 bin="${COPO_BIN:-$submit/build/bin}"
-port="${COPO_PORT:-5555}"
+keys="${COPO_KEYS:-$out/keys}"
+port="${COPO_PORT:-0}"
 learner_cpus="${COPO_LEARNER_CPUS:-2}"
 
 mapfile -t nodes < <(scontrol show hostnames "$SLURM_JOB_NODELIST")
 first="${nodes[0]}"
-learner_host="${COPO_LEARNER_HOST:-$first}"
+# (|| true: under set -e a scontrol that cannot show nodes would end this shell)
+addr=$(scontrol show node "$first" 2> /dev/null | grep -o 'NodeAddr=[^ ]*' | cut -d= -f2) || true
+learner_host="${COPO_LEARNER_HOST:-${addr:-$first}}"
 per_node=$((${SLURM_NTASKS:-$SLURM_JOB_NUM_NODES} / SLURM_JOB_NUM_NODES))
 worker_nodes=()
 if [ "${#nodes[@]}" -gt 1 ]; then
@@ -49,12 +53,16 @@ if [ "${#nodes[@]}" -gt 1 ]; then
 else
   workers="${COPO_WORKERS:-$((per_node > learner_cpus ? per_node - learner_cpus : 1))}"
 fi
+mkdir -p "$out/logs"
+# The trial's own keys, made once in the results folder and kept for its requeues.
+if [ -z "${COPO_KEYS:-}" ] && [ ! -e "$keys/learner.key" ]; then
+  "$bin/copo" keygen --out "$keys" > /dev/null || { echo "copo: cannot make keys in $keys" >&2; exit 5; }
+fi
 for f in learner.key learner.pub worker.key worker.pub; do
   [ -r "$keys/$f" ] || { echo "copo: $keys/$f is missing (copo keygen --out $keys)" >&2; exit 2; }
 done
 
 # The job's trial: the template without the settings this job decides, then those.
-mkdir -p "$out/logs"
 trial="$out/trial.txtpb"
 grep -vE '^(out_dir|learner_address|learner_port|keys_dir|workers):' "$trial_in" > "$trial.tmp"
 cat >> "$trial.tmp" << EOF
@@ -70,12 +78,13 @@ resume=()
 rm -f "$out/learner.endpoints"
 
 worker_hosts="${nodes[*]:1}"
-echo "copo: learner on $first (workers connect to $learner_host:$port), $workers workers on" \
+echo "copo: learner on $first (workers connect to $learner_host), $workers workers on" \
   "${worker_hosts:-$first}; results in $out${resume:+, resuming}"
 srun --nodes=1 --ntasks=1 --cpus-per-task="$learner_cpus" --exact --nodelist="$first" \
   --job-name=copo-learner \
   --output="$out/logs/learner.log" --open-mode=append \
-  "$bin/copo-learner" --trial "$trial" --bind tcp://0.0.0.0 --keys "$keys" "${resume[@]}" &
+  "$bin/copo-learner" --trial "$trial" --bind tcp://0.0.0.0 --advertise "$learner_host" \
+  --keys "$keys" "${resume[@]}" &
 learner=$!
 
 # Shortly before the time limit (--signal above): stop the learner and requeue; the next
@@ -113,8 +122,8 @@ fi
 # One task per worker; Slurm's task rank is the worker index (it seeds its random streams).
 srun --ntasks="$workers" --cpus-per-task=1 --exact "${worker_nodes[@]}" \
   --output="$out/logs/worker_%t.log" --open-mode=append \
-  bash -c 'exec "$0" --trial "$1" --fragments "$2" --weights "$3" --keys "$4" --index "$SLURM_PROCID"' \
-  "$bin/copo-worker" "$trial" "tcp://$learner_host:$port" "tcp://$learner_host:$((port + 1))" "$keys" &
+  bash -c 'exec "$0" --trial "$1" --endpoints "$2" --keys "$3" --index "$SLURM_PROCID"' \
+  "$bin/copo-worker" "$trial" "$out/learner.endpoints" "$keys" &
 workers_step=$!
 
 rc=0
