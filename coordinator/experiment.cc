@@ -248,8 +248,9 @@ Status RunExperiment(const ExperimentOptions& opt) {
       for (const auto& v : *values) list += (list.empty() ? "" : ",") + v;
       plan.sweep.resume_command += std::string(" ") + flag + " " + ShellQuote(list);
     }
-  std::printf("experiment %s, profile %s (%s): %s\n", plan.name.c_str(), plan.profile.c_str(),
-              plan.file.c_str(), plan.title.c_str());
+  // (As a YAML comment when the output is the Kubernetes manifests.)
+  std::printf("%sexperiment %s, profile %s (%s): %s\n", opt.launch.launcher == "k8s" ? "# " : "",
+              plan.name.c_str(), plan.profile.c_str(), plan.file.c_str(), plan.title.c_str());
   if (opt.launch.launcher != "local") {
     ClusterPlan cluster;
     cluster.name = plan.name + "-" + plan.profile;

@@ -8,7 +8,8 @@ pkgs=(build-essential cmake pkg-config
       zlib1g-dev libcairo2-dev libcli11-dev libyaml-cpp-dev libopenblas-dev ffmpeg
       python3 python3-numpy python3-zmq python3-yaml python3-matplotlib python3-pandas iproute2 procps
       pybind11-dev python3-dev python3-pytest
-      slurmctld slurmd slurm-client munge)  # the last four: the test under a real Slurm
+      slurmctld slurmd slurm-client munge  # the test under a real Slurm
+      python3-jsonschema)  # the Kubernetes Jobs checked against the API schema (tests/deploy)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

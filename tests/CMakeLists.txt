@@ -122,6 +122,8 @@ add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns
 set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_k8s COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_check.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_k8s PROPERTIES LABELS long TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME deploy_k8s_jobs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_jobs_check.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_k8s_jobs PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_check.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
