@@ -1,4 +1,4 @@
-// Trials of an experiment or a sweep on a cluster's scheduler (docs/deploy.md):
+// Trials of an experiment or a sweep on a cluster's scheduler (deploy/README.md):
 //   slurm: the trials not yet done (and not queued already) as one job array, each task one
 //          `copo train` of one trial in its own folder, resumed from its checkpoint when the
 //          task is requeued (--requeue; USR1 five minutes before the time limit); then a job

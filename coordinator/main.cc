@@ -146,7 +146,7 @@ void AddLaunchOptions(CLI::App* cmd, copo::coordinator::LaunchOptions* l) {
   cmd->add_option("--launcher", l->launcher,
                   "local (here, the default), slurm (a job array of the trials not yet done, "
                   "then a report job) or k8s (an Indexed Job, printed with --dry-run); "
-                  "docs/deploy.md")
+                  "deploy/README.md")
       ->check(CLI::IsMember(copo::coordinator::LauncherNames()));
   cmd->add_option("--partition", l->partition, "slurm: the partition of every job");
   cmd->add_option("--max-concurrent", l->max_concurrent,

@@ -332,8 +332,8 @@ Status RunTrial(const TrainOptions& opt) {
   const std::string bin = ExecutableDir();
   const std::string endpoints = (out / "learner.endpoints").string();
   bool resume_learner = opt.resume && !unstarted;
-  // Who may connect (docs/deploy.md, "Security"): the user's keys, or keys of this run's
-  // own, made afresh in a folder only its owner can read, so that on a shared box no other
+  // Who may connect (deploy/README.md, "Security on one box"): the user's keys, or keys of this
+  // run's own, made afresh in a folder only its owner can read, so that on a shared box no other
   // user's process can read the weights or push fragments, even over loopback.
   std::vector<std::string> keys_arg;
   const fs::path run_keys = out / "keys";

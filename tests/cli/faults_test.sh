@@ -125,14 +125,15 @@ grep -q "exited while starting" "$work/d3.log" && ok "the second kill landed whi
   --record "$work/e.stream" > "$work/e1.log" 2>&1 &
 run=$!
 wait_rows "$work/e1" 2
-size=$(stat -c %s "$work/e.stream")
+size=$(stat -c %s "$work/e.stream"); inode=$(stat -c %i "$work/e.stream")
 "$copo" train "${common[@]}" --steps 2560 --out "$work/e2" --record "$work/e.stream" > "$work/e2.log" 2>&1
 rc=$?
 [ $rc -eq 9 ] && grep -q "being written by another trial" "$work/e2.log" && [ ! -e "$work/e2/params.txtpb" ] \
   && ok "a second trial recording to the same file is refused as busy, writing nothing" \
   || bad "second --record: exit $rc: $(tail -1 "$work/e2.log")"
-[ "$(stat -c %s "$work/e.stream")" -ge "$size" ] && ok "the first trial's record is intact" \
-  || bad "the record shrank from $size to $(stat -c %s "$work/e.stream")"
+[ "$(stat -c %i "$work/e.stream")" = "$inode" ] && [ "$(stat -c %s "$work/e.stream")" -ge "$size" ] \
+  && ok "the first trial's record is intact" \
+  || bad "the record was replaced or shrank: inode $inode -> $(stat -c %i "$work/e.stream"), $size -> $(stat -c %s "$work/e.stream") bytes"
 wait $run
 "$copo" replay "$work/e.stream" --trial "$work/e1" --compare "$work/e1" > "$work/e3.log" 2>&1 \
   && ok "the first record replays to its trial's policy (--trial takes the results folder)" \
@@ -203,7 +204,7 @@ wait $run; rc=$?
 
 # (i) A damaged stream is corrupt data (exit 8).
 head -c 3000 "$work/e.stream" > "$work/i.stream"
-"$copo" replay "$work/i.stream" --trial "$work/e1" > "$work/i.log" 2>&1
+"$copo" replay "$work/i.stream" --trial "$work/e1/params.txtpb" > "$work/i.log" 2>&1
 rc=$?
 [ $rc -eq 8 ] && grep -q "offset" "$work/i.log" && ok "a damaged stream: copo replay exits 8 naming the offset" \
   || bad "damaged stream: exit $rc: $(tail -1 "$work/i.log")"
