@@ -176,5 +176,28 @@ expect_error "/nonexistent: no such folder" plot /nonexistent
 mkdir -p "$work/broken"; echo "a,b" > "$work/broken/progress.csv"
 expect_error "broken/progress.csv: no 'env_steps' column" plot "$work/broken"
 
+# 4. On a cluster (coordinator/launcher.h), as printed: the paper's Table 1 (160 trials) as a
+#    Slurm array of 160 tasks, at most 40 at once, and a report job after it; the same
+#    sweep as a Kubernetes Indexed Job of 160 completions; without sbatch on PATH, refused.
+"$copo" experiment table1 --profile full --launcher slurm --dry-run --max-concurrent 40 --partition big \
+  --out "$work/t1" > "$work/slurm.log" 2>&1
+grep -q '^#SBATCH --array=0-159%40$' "$work/slurm.log" && grep -q '^#SBATCH --partition=big$' "$work/slurm.log" \
+  && [ "$(grep -c '^  [0-9]*) out=' "$work/slurm.log")" = 160 ] && grep -q 'afterany' "$work/slurm.log" \
+  && grep -q -- "experiment .*table1.yaml --profile full --out $work/t1 --no-train" "$work/slurm.log" \
+  && [ ! -e "$work/t1" ] \
+  && ok "table1 full on Slurm: an array of 160 tasks, 40 at once, then the report job; nothing written" \
+  || bad "slurm dry run: $(head -5 "$work/slurm.log")"
+printf 'algorithms: [ipo, copo]\nscenarios: [roundabout]\nseeds: [0, 1, 2]\nsteps: 1000\nout: grid\n' \
+  > "$work/grid.yaml"
+"$copo" sweep "$work/grid.yaml" --launcher k8s --dry-run --max-concurrent 4 > "$work/k8s.log" 2>&1
+grep -q '^  completionMode: Indexed$' "$work/k8s.log" && grep -q '^  completions: 6$' "$work/k8s.log" \
+  && grep -q '^  parallelism: 4$' "$work/k8s.log" && grep -q "copo sweep .*grid.yaml --no-train" "$work/k8s.log" \
+  && ok "a sweep of 6 trials as a Kubernetes Indexed Job, 4 at once, and its report Job" \
+  || bad "k8s sweep: $(head -5 "$work/k8s.log")"
+PATH=/nonexistent "$copo" sweep "$work/grid.yaml" --launcher slurm > "$work/nosb.log" 2>&1
+rc=$?
+[ $rc -eq 4 ] && grep -q "sbatch is not on PATH" "$work/nosb.log" && ok "no sbatch: refused, exit 4" \
+  || bad "no sbatch: exit $rc: $(cat "$work/nosb.log")"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

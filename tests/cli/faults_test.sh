@@ -190,6 +190,11 @@ rc=$?
 [ $rc -ne 0 ] && [ ! -e "$work/g5/params.txtpb" ] && ok "keys that let no worker in are refused before the folder is written (exit $rc)" \
   || bad "bad keys: exit $rc, left $(ls "$work/g5" 2>&1 | tr '\n' ' ')"
 
+"$copo" train "${common[@]}" --steps 512 --keys "$work/no-such-keys" --out "$work/g6" > "$work/g6.log" 2>&1
+rc=$?
+[ $rc -eq 4 ] && [ ! -e "$work/g6" ] && ok "a missing keys folder is refused before the folder is written (exit 4)" \
+  || bad "missing keys: exit $rc, left $(ls "$work/g6" 2>&1 | tr '\n' ' ')"
+
 # (h) 60 MiB frames, with the run's keys, under max_message_bytes (64 MiB).
 "$copo" train "${common[@]}" --steps 5120 --checkpoint-every 5 --out "$work/h" > "$work/h.log" 2>&1 &
 run=$!
