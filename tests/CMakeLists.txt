@@ -41,16 +41,19 @@ target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
 
 add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
-  learner/npz_policy_test.cc learner/meta_gradient_test.cc)
+  learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc)
 target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
 gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
 
-# Whole-update goldens under a pinned OpenBLAS kernel (Prescott runs on any x86-64).
+# Whole-update goldens, once per pinned OpenBLAS kernel (Prescott runs on any x86-64,
+# Haswell needs AVX2 and skips without it).
 add_executable(update_golden_test learner/update_golden_test.cc)
 target_link_libraries(update_golden_test PRIVATE copo_learner GTest::gtest_main)
-gtest_discover_tests(update_golden_test DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=Prescott")
+foreach(kernel Prescott Haswell)
+  gtest_discover_tests(update_golden_test DISCOVERY_TIMEOUT 60 TEST_PREFIX "${kernel}."
+    PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=${kernel}")
+endforeach()
 
 add_executable(checkpoint_test learner/checkpoint_test.cc)
 target_link_libraries(checkpoint_test PRIVATE copo_learner copo_transport GTest::gtest_main)
@@ -78,6 +81,13 @@ gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
+add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/links_test.py
+         ${CMAKE_SOURCE_DIR})
+add_test(NAME tools_seed_intervals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/seed_intervals_test.sh
+         ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
+add_test(NAME cli_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh
+         $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR}/scripts/demo.sh)
+set_tests_properties(cli_demo PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME cli_tune_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_logs_test.sh
          $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py)
 set_tests_properties(cli_tune_logs PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
@@ -129,7 +139,7 @@ set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN
 add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-add_executable(learner_server_test learner/server_test.cc)
+add_executable(learner_server_test learner/server_test.cc learner/training_success_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)
 gtest_discover_tests(learner_server_test DISCOVERY_TIMEOUT 60)
 

@@ -64,14 +64,14 @@ grep -q "tests of every population, 20 episodes each: default, checkpoint=best$"
   && ok "intersection_1m tests the final and the best checkpoint" || bad "intersection_1m tests"
 # The one-change profiles change exactly the setting they name, on top of the reference's.
 "$copo" experiment intersection_1m --dry-run --profile reference_lcf_per_sample > "$work/ps.log" 2>&1
-grep -q "settings reference: .*algorithm.lcf_per_sample=false" "$work/ps.log" \
+grep -q "settings reference: the defaults" "$work/ps.log" \
   && grep -q "set in every trial: algorithm.lcf_per_sample=true$" "$work/ps.log" \
   && ok "reference_lcf_per_sample: the reference settings with the per-sample estimator" \
   || bad "reference_lcf_per_sample: $(cat "$work/ps.log")"
 grep -q "set in every trial: env.neighbour_radius_m=10$" \
   <("$copo" experiment intersection_1m --dry-run --profile reference_radius10 2>&1) \
   && ok "reference_radius10: the reference settings with a 10 m neighbourhood" || bad "reference_radius10"
-# Restricting the grid, as the README's run does.
+# Restricting the grid, as the runs of docs/results do.
 n=$("$copo" experiment table1 --dry-run --algorithms ipo,copo --scenarios intersection | grep -c " steps, ")
 [ "$n" -eq 6 ] && ok "--algorithms ipo,copo --scenarios intersection: 6 trials" || bad "restricted: $n"
 
@@ -168,6 +168,34 @@ grep -q "^| ipo | 2 | [^|]* | [^|]* | [^|]* | 65.0 ± 5.0 | 55.0 ± 5.0 |" "$wor
 grep -q "^| roundabout | ipo | 2 | 85.0 ± 5.0 |" "$work/best/report.md" \
   && ok "report's best-checkpoint table = mean ± std of the seeds' tests" \
   || bad "best-checkpoint table: $(grep -A6 'best checkpoint' "$work/best/report.md")"
+
+# The measures M1 - M3 (docs/spec.md 3.2) with every seed's value, and CoPO's difference
+# with its Welch interval. By hand: IPO M2 maxima 0.6 / 0.7, M1 tests 0.5 / 0.6, M3 tests
+# 0.62 / 0.68; CoPO 0.8 / 0.76, 0.7 / 0.74, 0.75 / 0.81. M1 difference +17.0, its Welch
+# interval from plot/seed_stats.py (checked against scipy in tools_seed_intervals).
+m="$work/measures"
+row() { printf 'env_steps,success_rate,success_rate_smoothed\n1000,0.1,\n2000,0.2,%s\n3000,0.3,%s\n' "$1" "$2"; }
+test_json() { printf '{"summary": {"test": "%s", "success_rate_mean": %s, "efficiency_mean": 0, "safety_mean": 1, "episodes": 20}}' "$1" "$2"; }
+i=0
+for spec in "ipo 0 0.6 0.5 0.62" "ipo 1 0.7 0.6 0.68" "copo 0 0.8 0.7 0.75" "copo 1 0.76 0.74 0.81"; do
+  set -- $spec
+  d="$m/intersection/$1/seed_$2"; mkdir -p "$d/eval"
+  row 0.3 "$3" > "$d/progress.csv"
+  test_json default "$4" > "$d/eval/default.json"
+  test_json checkpoint=best "$5" > "$d/eval/best.json"
+done
+"$copo" plot "$m" --out "$m" --report "$m/report.md" > "$m/plot.log" 2>&1 || bad "measures plot: $(tail -3 "$m/plot.log")"
+grep -qF "| intersection | ipo | 2 | 55.0 ± 5.0 (50.0, 60.0) | 65.0 ± 5.0 (60.0, 70.0) | 65.0 ± 3.0 (62.0, 68.0) |" "$m/report.md" \
+  && grep -qF "| intersection | copo | 2 | 72.0 ± 2.0 (70.0, 74.0) | 78.0 ± 2.0 (80.0, 76.0) | 78.0 ± 3.0 (75.0, 81.0) |" "$m/report.md" \
+  && ok "report's measures M1 - M3: mean ± std and every seed's value" \
+  || bad "measures table: $(grep -A8 'Measures M1' "$m/report.md")"
+want=$(/usr/bin/python3 -c "
+import sys; sys.path.insert(0, '$root/plot'); from seed_stats import welch
+for a, b in (([50, 60], [70, 74]), ([60, 70], [80, 76]), ([62, 68], [75, 81])):
+    d, lo, hi, _ = welch(a, b); print(f'{d:+.1f} [{lo:+.1f}, {hi:+.1f}]', end=' | ')")
+grep -qF "| intersection | ipo | ${want% | } |" "$m/report.md" && grep -qF "+17.0 [" "$m/report.md" \
+  && ok "report's CoPO - IPO with Welch intervals ($want)" \
+  || bad "differences, want $want: $(grep -A4 'CoPO minus' "$m/report.md")"
 
 # 4. Bad plot input.
 mkdir -p "$work/empty/trial"
