@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   }
   auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return Fail(trial.status());
+  if (trial->out_dir().empty())  // before the lock, which would land in the working folder
+    return Fail(copo::Status::Invalid(trial_path + " has no out_dir (the results folder)"));
   // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.
   copo::coordinator::ResultsLock lock;

@@ -752,26 +752,26 @@ Status LearnerServer::Run() {
     // the trial here (exit 8), before anything of it is written, published or checkpointed:
     // a trial must never end "done" with a policy that did not train.
     const std::string at = "iteration " + std::to_string(m.iteration + 1) + ": ";
-    const std::string kept =
+    const std::string intact =
         "; the checkpoint of iteration " + std::to_string(m.window.iteration()) + " is intact";
     if (a.batch.size() == 0) {
       m.TellStop();
       return Status::Corrupt(at + "every span of the batch was dropped (the last: " + m.last_drop +
-                             "); nothing to train on" + kept);
+                             "); nothing to train on" + intact);
     }
     StatusOr<UpdateStats> stats = m.algo->Update(a.batch);
     const double learn_s = Since(t_learn);
     if (!stats.ok()) {
       m.TellStop();
       return Status::Corrupt(at + "the update refused its batch: " + stats.status().message() +
-                             kept);
+                             intact);
     }
     std::string non_finite = NonFinite(*m.algo);
     if (const std::string losses = NonFinite(stats.value()); !losses.empty())
       non_finite += (non_finite.empty() ? "" : "; ") + std::string("its ") + losses;
     if (!non_finite.empty()) {
       m.TellStop();
-      return Status::Corrupt(at + "the update made " + non_finite + " non-finite" + kept);
+      return Status::Corrupt(at + "the update made " + non_finite + " non-finite" + intact);
     }
     m.env_steps += a.env_steps;
     ++m.iteration;
