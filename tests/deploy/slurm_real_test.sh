@@ -270,7 +270,6 @@ for s in 2 3 4; do
 done
 before=$(md5sum < "$exp_out/bottleneck/ipo/seed_1/progress.csv")
 
-jobs_before=$(squeue -h | wc -l)
 PATH=/nonexistent "$bin/copo" experiment "$work/exp/small.yaml" --profile small --launcher slurm \
   > "$work/r1.log" 2>&1
 rc=$?
@@ -285,8 +284,9 @@ experiment --out "$work/local/exp" > "$work/r3.log" 2>&1
 rc=$?
 [ $rc -eq 3 ] && grep -q "is not on storage the nodes share" "$work/r3.log" && [ -z "$(ls "$work/local/exp/slurm"/array-* 2> /dev/null)" ] \
   && ok "a results folder the nodes cannot see: refused (exit 3)" || bad "unshared folder: exit $rc: $(cat "$work/r3.log")"
-[ "$(squeue -h | wc -l)" = "$jobs_before" ] && ok "and nothing was submitted by the three" \
-  || bad "jobs were left: $(squeue -h)"
+# (The marker check's one-minute step has ended by then; nothing else may be there.)
+[ "$(squeue -h -o %j | grep -c '^copo-small')" = 0 ] && ok "and nothing was submitted by the three" \
+  || bad "jobs were left: $(squeue -h -o '%i %j %T')"
 
 t0=$SECONDS
 experiment --max-concurrent 3 --time 15 --slurm-arg=--exclusive > "$work/e1.log" 2>&1 \
