@@ -118,6 +118,9 @@ void ForgetUnstarted(const fs::path& out) {
     fs::remove(out / f, ec);
 }
 
+// Marks OUT/keys as made by a run of copo train, for the next run to replace.
+constexpr const char* kRunKeysMark = ".made-by-copo-train";
+
 // What the learner would refuse at its start, refused before the results folder is touched:
 // a record file it cannot write or that another trial is writing, keys that let no worker in.
 Status CheckBeforeWriting(const TrainOptions& opt, const proto::TrialConfig& trial) {
@@ -139,6 +142,12 @@ Status CheckBeforeWriting(const TrainOptions& opt, const proto::TrialConfig& tri
                             " is being written by another trial; record to another file");
     }
   }
+  // The run's own keys go to OUT/keys (RunTrial): keys someone else put there stay.
+  const fs::path run_keys = fs::path(trial.out_dir()) / "keys";
+  if (trial.keys_dir().empty() && fs::exists(run_keys, ec) &&
+      !fs::exists(run_keys / kRunKeysMark, ec))
+    return Status::Invalid(run_keys.string() + " holds keys copo train did not make; give them " +
+                           "with --keys " + run_keys.string() + ", or move them");
   const std::string& keys = trial.keys_dir();  // --keys, or the stored trial's
   if (!keys.empty()) {
     auto server = config::ServerSecurity(keys);
@@ -345,8 +354,10 @@ Status RunTrial(const TrainOptions& opt) {
     }
   } keys_guard;
   if (opt.keys.empty() && trial.keys_dir().empty()) {
-    fs::remove_all(run_keys, ec);
+    fs::remove_all(run_keys, ec);  // a killed run's (CheckBeforeWriting saw the mark)
     if (Status s = transport::GenerateKeysDir(run_keys.string(), {"worker"}); !s.ok()) return s;
+    std::ofstream(run_keys / kRunKeysMark)
+        << "keys of one run of copo train, removed when it ends\n";
     keys_guard.dir = run_keys;
     keys_arg = {"--keys", run_keys.string()};
   }

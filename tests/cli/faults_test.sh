@@ -195,6 +195,13 @@ rc=$?
 [ $rc -eq 4 ] && [ ! -e "$work/g6" ] && ok "a missing keys folder is refused before the folder is written (exit 4)" \
   || bad "missing keys: exit $rc, left $(ls "$work/g6" 2>&1 | tr '\n' ' ')"
 
+mkdir -p "$work/g7" && "$copo" keygen --out "$work/g7/keys" > /dev/null
+"$copo" train "${common[@]}" --steps 512 --out "$work/g7" > "$work/g7.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] && grep -q "holds keys copo train did not make" "$work/g7.log" && [ -s "$work/g7/keys/learner.key" ] \
+  && [ ! -e "$work/g7/params.txtpb" ] && ok "keys a user put in OUT/keys are neither replaced nor removed" \
+  || bad "OUT/keys of a user: exit $rc: $(tail -1 "$work/g7.log")"
+
 # (h) 60 MiB frames, with the run's keys, under max_message_bytes (64 MiB).
 "$copo" train "${common[@]}" --steps 5120 --checkpoint-every 5 --out "$work/h" > "$work/h.log" 2>&1 &
 run=$!
