@@ -6,6 +6,7 @@ add_executable(sim_test
   sim/geometry_test.cc
   sim/lidar_test.cc
   sim/env_rules_test.cc
+  sim/metadrive_rules_test.cc
   sim/spawn_test.cc
   sim/conformance_test.cc
   sim/scenario_test.cc
@@ -16,7 +17,7 @@ add_executable(sim_test
   sim/pgdrive_2021_vehicle_test.cc
   sim/pgdrive_2021_rules_test.cc
 )
-target_link_libraries(sim_test PRIVATE copo_sim GTest::gtest_main)
+target_link_libraries(sim_test PRIVATE copo_sim copo_config GTest::gtest_main)
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)
 
 add_executable(driver_test sim/heuristic_driver_test.cc)
@@ -65,6 +66,7 @@ gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long
 
 add_executable(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.cc)
 target_link_libraries(worker_test PRIVATE copo_worker GTest::gtest_main)
+target_compile_definitions(worker_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
 
 # TensorBoard event files: CRC-32C, framing, encoding, and tools/read_tfevents.py on a
