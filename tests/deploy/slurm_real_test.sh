@@ -339,14 +339,14 @@ reports=$(cat "$exp_out"/slurm/report-*.out 2> /dev/null | grep -c "^wrote the r
 t0=$SECONDS
 wide="$work/wide"
 for _ in $(seq 100); do idle && break; sleep 0.2; done
-template 2560 'rollout_streams: 4'
-job=$(cd "$work" && env COPO_BIN="$bin" COPO_OUT="$wide" sbatch --parsable --nodes=3 \
-  --ntasks-per-node=2 --time=15 "$sbatch_script" "$work/trial-2560.txtpb") \
-  || { logs; echo "FAIL: sbatch refused the three-node job"; exit 1; }
-state=$(wait_done "$job" 150)
+# The trial as copo train resolves it (every setting written out), run on one box first.
 "$bin/copo" train --env bottleneck --agents 5 --episode-steps 100 --batch-steps 256 --algo ipo --seed 1 \
   --learner-threads 1 --rollout-streams 4 --workers 2 --checkpoint-every 1 --steps 2560 --no-picture \
   --out "$work/wide_ref" > /dev/null 2>&1 || bad "the one-box run of the wide trial"
+job=$(cd "$work" && env COPO_BIN="$bin" COPO_OUT="$wide" sbatch --parsable --nodes=3 \
+  --ntasks-per-node=2 --time=15 "$sbatch_script" "$work/wide_ref/params.txtpb") \
+  || { logs; echo "FAIL: sbatch refused the three-node job"; exit 1; }
+state=$(wait_done "$job" 150)
 [ "$state" = COMPLETED ] && [ "$(iterations "$wide")" = "$(seq -s ' ' 1 10) " ] \
   && ok "job $job across three nodes: iterations 1..10 once ($((SECONDS - t0)) s)" \
   || { bad "job $job: $state, iterations '$(iterations "$wide")'"; logs "$wide/logs/learner.log" "$wide/logs/worker_0.log"; }
