@@ -12,7 +12,8 @@
 #   (f) progress.csv cut or deleted: --resume refuses, naming the file (exit 8).
 #   (g) Refused before anything is written: an ipc:// learner_address, --record into a
 #       missing folder, rollout_streams beyond 1024, a hand-started learner's bind beyond
-#       loopback without keys, keys that let no worker in; keygen --client ../evil.
+#       loopback without keys, keys that let no worker in, a missing keys folder, keys a
+#       user put in OUT/keys (kept); keygen --client ../evil makes nothing.
 #   (h) 60 MiB frames do not grow the learner: its socket refuses frames beyond the largest
 #       fragment message the trial can send.
 #   (i) A damaged stream makes copo replay exit 8; --trial takes a results folder.
