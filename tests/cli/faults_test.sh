@@ -119,7 +119,7 @@ wait $run; rc=$?
   && ok "two kills in a row: the trial completes iterations 1..12 once each" \
   || bad "two kills: exit $rc, iterations $(iterations "$work/d3"): $(tail -2 "$work/d3.log")"
 grep -q "exited while starting" "$work/d3.log" && ok "the second kill landed while the learner started" \
-  || echo "note: the second learner came up before its kill; the start path was not exercised"
+  || bad "the second kill did not land while the learner started: $(grep 'copo train:' "$work/d3.log" | tr '\n' '|')"
 
 # (e) Two trials, one record file.
 "$copo" train "${common[@]}" --steps 2560 --checkpoint-every 1 --out "$work/e1" \
