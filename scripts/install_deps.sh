@@ -10,7 +10,8 @@ pkgs=(build-essential cmake pkg-config
       pybind11-dev python3-dev python3-pytest
       python3-tk  # copo.ParallelEnv(render_mode="human")'s window
       python3-cloudpickle python3-typing-extensions xvfb xauth python3-pil  # tests: Gymnasium, Xvfb
-      slurmctld slurmd slurm-client munge)  # the last four: the test under a real Slurm
+      slurmctld slurmd slurm-client munge  # the test under a real Slurm
+      python3-jsonschema)  # the Kubernetes Jobs checked against the API schema (tests/deploy)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
