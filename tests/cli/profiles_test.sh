@@ -52,7 +52,8 @@ out=$("$copo" sweep "$work/s.yaml" --dry-run 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "settings: unknown settings profile 'nope'" \
   && ok "a sweep's unknown settings profile is refused at --dry-run" || bad "sweep settings: rc=$rc $out"
 
-cd "$src"
+# From a copy of experiments/: the dry runs read no trial of the checkout's results folder.
+mkdir -p "$work/tree" && cp -r "$src/experiments" "$work/tree/" && cd "$work/tree"
 out=$("$copo" experiment intersection_1m --profile reference --dry-run 2>&1); rc=$?
 n=$(echo "$out" | grep -c " steps, 2 workers -> .*intersection-1m-reference/.*(settings reference)$")
 [ $rc -eq 0 ] && [ "$n" -eq 6 ] && ok "intersection_1m reference: 6 trials with the reference settings" \
