@@ -28,8 +28,9 @@ while read -r name profile trials evals; do
     bad "$name/$profile dry run: $(tail -2 "$work/dry.log")"
   fi
 done <<'TABLE'
-table1 full 160 160
-table1 reduced 24 24
+table1 full 160 320
+table1 reduced 24 48
+table1 local_1m 160 320
 table2 full 160 160
 table2 reduced 12 12
 generalisation full 80 320
