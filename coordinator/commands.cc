@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -226,9 +227,18 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     };
   sim::EpisodeRecorder recorder;
   worker::EpisodeHooks hooks;
-  hooks.after_reset = [&](const sim::MultiAgentEnv& e) { recorder.Begin(e); };
-  hooks.after_step = [&](const sim::MultiAgentEnv& e) { recorder.Record(e); };
+  int episode = 0;
+  const bool table = !opt.agents_csv.empty();
+  hooks.after_reset = [&](const sim::MultiAgentEnv& e) {
+    recorder.Begin(e);
+    if (table) out.agents.Begin(e, episode, opt.seed + episode);
+  };
+  hooks.after_step = [&](const sim::MultiAgentEnv& e) {
+    recorder.Record(e);
+    if (table) out.agents.Record(e);
+  };
   for (int i = 0; i < opt.episodes; ++i) {
+    episode = i;
     const worker::EpisodeResult r = worker::RunEpisode(env, *setup->policy, opt.seed + i, hooks);
     evaluation::EpisodeScore s =
         evaluation::Score(evaluation::CountLog(recorder.Take(), is_heuristic));
@@ -250,6 +260,9 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
 }
 
 Status RunEval(const EvalOptions& opt) {
+  // Refuse an unwritable table before the episodes run, not after.
+  if (!opt.agents_csv.empty() && !std::ofstream(opt.agents_csv))
+    return Status::IoError("--agents-csv: cannot write " + opt.agents_csv);
   auto result = Evaluate(opt, [&](const evaluation::EpisodeScore& s) {
     const std::string line = opt.json ? evaluation::EpisodeJson(s) : evaluation::EpisodeText(s);
     std::printf("%s\n", line.c_str());
@@ -264,6 +277,10 @@ Status RunEval(const EvalOptions& opt) {
   if (!opt.csv.empty()) {
     if (Status st = evaluation::WriteCsv(opt.csv, r.scores, r.summary); !st.ok()) return st;
     if (!opt.json) std::printf("wrote %s\n", opt.csv.c_str());
+  }
+  if (!opt.agents_csv.empty()) {
+    if (Status st = r.agents.WriteCsv(opt.agents_csv); !st.ok()) return st;
+    if (!opt.json) std::printf("wrote %s\n", opt.agents_csv.c_str());
   }
   return Status::Ok();
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/status.h"
+#include "evaluation/agent_table.h"
 #include "evaluation/metrics.h"
 #include "proto/env_config.pb.h"
 
@@ -72,13 +73,17 @@ struct EvalOptions : PopulationSource {
   int agents = 0;
   bool json = false;
   std::string csv;  // also write the episodes and their mean / std here
+  // Also write one row per agent here (evaluation/agent_table.h): where it spawned, its
+  // route, how, when and where it ended, and a crash's nearest other car.
+  std::string agents_csv;
   // Print how often MetaDrive's reference lane differs from the route road's nearest lane,
   // and where (sim::MultiAgentEnv::ReferenceStats).
   bool reference_stats = false;
 };
 
 struct EvalResult {
-  std::string reference_stats;  // with EvalOptions::reference_stats: its report
+  std::string reference_stats;    // with EvalOptions::reference_stats: its report
+  evaluation::AgentTable agents;  // with EvalOptions::agents_csv: every agent of every episode
   evaluation::EvalLabel label;
   std::vector<evaluation::EpisodeScore> scores;
   evaluation::EvalSummary summary;

@@ -245,6 +245,9 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--agents", eval.agents, "num_agents (0: the scenario's default)");
   eval_cmd->add_flag("--json", eval.json, "one JSON object per episode and a summary");
   eval_cmd->add_option("--csv", eval.csv, "also write one row per episode, then mean and std");
+  eval_cmd->add_option("--agents-csv", eval.agents_csv,
+                       "also write one row per agent: spawn, route, end event, place and step, "
+                       "and a crash's nearest other car");
   eval_cmd->add_flag("--reference-stats", eval.reference_stats,
                      "also print how often MetaDrive's reference lane is not the route road's "
                      "nearest lane, and which lanes it takes");
