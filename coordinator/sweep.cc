@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/config/profiles.h"
+#include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
 #include "common/strings.h"
 #include "coordinator/process.h"
@@ -25,6 +26,38 @@ namespace {
 namespace fs = std::filesystem;
 
 }  // namespace
+
+std::vector<std::string> TrainArgv(const TrainOptions& t, const std::string& copo) {
+  std::vector<std::string> argv = {copo,
+                                   "train",
+                                   "--env",
+                                   t.scenario,
+                                   "--algo",
+                                   t.algorithm,
+                                   "--seed",
+                                   std::to_string(t.seed),
+                                   "--steps",
+                                   std::to_string(t.steps),
+                                   "--workers",
+                                   std::to_string(t.workers),
+                                   "--agents",
+                                   std::to_string(t.agents),
+                                   "--batch-steps",
+                                   std::to_string(t.batch_steps),
+                                   "--episode-steps",
+                                   std::to_string(t.episode_steps),
+                                   "--checkpoint-every",
+                                   std::to_string(t.checkpoint_every),
+                                   "--learner-threads",
+                                   std::to_string(t.learner_threads),
+                                   "--rollout-streams",
+                                   std::to_string(t.rollout_streams),
+                                   "--out",
+                                   t.out};
+  if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
+  for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
+  return argv;
+}
 
 int64_t StepsDone(const std::string& out_dir) {
   const fs::path out(out_dir);
@@ -141,6 +174,7 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   if (!root["out"]) return Status::Invalid(path + ": 'out' is required");
   const fs::path base = fs::path(dir) / root["out"].as<std::string>();
   plan.concurrent = static_cast<int>(concurrent);
+  plan.out = base.lexically_normal().string();
   // `set`: settings of every trial; `grid`: settings whose values are crossed with the
   // rest (common/config/trial_settings.h paths, e.g. algorithm.lcf_learning_rate).
   auto scalar = [](const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : std::string(); };
@@ -231,9 +265,38 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   return plan;
 }
 
-Status RunSweep(const std::string& path, bool dry_run, bool resume) {
+Status RunSweep(const std::string& path, bool dry_run, bool resume, const LaunchOptions& launch,
+                bool no_train) {
   auto plan = ReadSweepFile(path);
   if (!plan.ok()) return plan.status();
+  if (launch.launcher != "local") {
+    ClusterPlan cluster;
+    cluster.name = plan->name;
+    cluster.results = plan->out;
+    cluster.trials = plan->trials;
+    cluster.report_args = {"sweep", fs::absolute(path).lexically_normal().string(), "--no-train"};
+    cluster.command = "copo sweep " + ShellQuote(path) + " --launcher " + launch.launcher;
+    return launch.launcher == "slurm" ? LaunchOnSlurm(cluster, launch, dry_run)
+                                      : PrintKubernetesJobs(cluster, launch, dry_run);
+  }
+  if (no_train) {
+    size_t done = 0;
+    for (const TrainOptions& t : plan->trials) {
+      const bool finished = StepsDone(t.out) >= t.steps;
+      done += finished;
+      std::printf("  %-36s %s\n", t.label.c_str(),
+                  finished ? "done"
+                           : (std::to_string(StepsDone(t.out)) + " of " + std::to_string(t.steps) +
+                              " env steps")
+                                 .c_str());
+    }
+    if (done < plan->trials.size())
+      return Status::NotFound(std::to_string(plan->trials.size() - done) + " of " +
+                              std::to_string(plan->trials.size()) + " trials of sweep " +
+                              plan->name + " are not done");
+    std::printf("sweep %s: all %zu trials done\n", plan->name.c_str(), plan->trials.size());
+    return Status::Ok();
+  }
   return RunSweepPlan(plan.value(), dry_run, resume);
 }
 
@@ -258,6 +321,21 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
   }
   if (!plan->fixed_sets.empty())
     std::printf("  set in every trial: %s\n", JoinNames(plan->fixed_sets).c_str());
+  // A trial already in its folder, finished or not, must be the one asked for: one trained
+  // in another world or with other settings is never mixed into the results.
+  for (const TrainOptions& t : plan->trials) {
+    const fs::path params = fs::path(t.out) / "params.txtpb";
+    if (!fs::exists(params)) continue;
+    auto stored = config::ReadStoredTrial(params.string());
+    if (!stored.ok()) return stored.status();
+    auto asked = ResolveTrial(t);
+    if (!asked.ok()) return asked.status();
+    if (const auto differ = SettingsThatDiffer(stored.value(), asked.value()); !differ.empty())
+      return Status::Invalid("trial " + t.label + " in " + t.out + " was trained with " +
+                             JoinNames(differ) + " other than " + plan->name +
+                             " asks (another world or settings profile); move it away or "
+                             "give the sweep another out folder");
+  }
   if (dry_run) return Status::Ok();
 
   // A signal stops the running trials (each `copo train` stops its learner and workers and
@@ -290,34 +368,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     const bool started = fs::exists(fs::path(t.out) / "params.txtpb");
     if (started && !resume)
       return Status::Invalid("trial folder " + t.out + " already has results; use --resume");
-    std::vector<std::string> argv = {copo,
-                                     "train",
-                                     "--env",
-                                     t.scenario,
-                                     "--algo",
-                                     t.algorithm,
-                                     "--seed",
-                                     std::to_string(t.seed),
-                                     "--steps",
-                                     std::to_string(t.steps),
-                                     "--workers",
-                                     std::to_string(t.workers),
-                                     "--agents",
-                                     std::to_string(t.agents),
-                                     "--batch-steps",
-                                     std::to_string(t.batch_steps),
-                                     "--episode-steps",
-                                     std::to_string(t.episode_steps),
-                                     "--checkpoint-every",
-                                     std::to_string(t.checkpoint_every),
-                                     "--learner-threads",
-                                     std::to_string(t.learner_threads),
-                                     "--rollout-streams",
-                                     std::to_string(t.rollout_streams),
-                                     "--out",
-                                     t.out};
-    if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
-    for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
+    std::vector<std::string> argv = TrainArgv(t, copo);
     if (started) argv.push_back("--resume");
     auto pid = Spawn(argv, (fs::path(t.out) / "train.log").string());
     if (!pid.ok()) return pid.status();

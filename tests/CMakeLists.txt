@@ -122,6 +122,11 @@ set_tests_properties(cli_settings PROPERTIES TIMEOUT 300)
 add_test(NAME cli_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# issue 26's faults: strangers at the sockets, Hello floods, non-finite networks, folders
+# left before checkpoint 0, a record shared by two trials, damaged progress, refusals.
+add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_faults PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
          $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
@@ -132,10 +137,12 @@ add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns
 set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_k8s COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_check.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_k8s PROPERTIES LABELS long TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_test(NAME deploy_k8s_jobs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_jobs_check.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy_k8s_jobs PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_check.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN_CODE 77)
 add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 add_executable(learner_server_test learner/server_test.cc learner/training_success_test.cc)
 target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)

@@ -11,6 +11,7 @@
 
 namespace copo::config {
 
+// `path` may also be a results folder: its params.txtpb.
 StatusOr<proto::TrialConfig> ReadTrialFile(const std::string& path);
 
 // A trial that was stored (a results folder's params.txtpb): as ReadTrialFile, and a field
