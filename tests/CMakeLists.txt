@@ -36,7 +36,7 @@ add_executable(render_test render/render_test.cc)
 target_link_libraries(render_test PRIVATE copo_render copo_worker PkgConfig::CAIRO GTest::gtest_main)
 gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)
 
-add_executable(evaluation_test evaluation/metrics_test.cc)
+add_executable(evaluation_test evaluation/metrics_test.cc evaluation/agent_table_test.cc)
 target_link_libraries(evaluation_test PRIVATE copo_evaluation copo_worker GTest::gtest_main)
 gtest_discover_tests(evaluation_test DISCOVERY_TIMEOUT 60)
 
