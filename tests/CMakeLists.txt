@@ -90,6 +90,8 @@ add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/do
          ${CMAKE_SOURCE_DIR})
 add_test(NAME tools_seed_intervals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/seed_intervals_test.sh
          ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
+add_test(NAME tools_crash_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/crash_table_test.sh
+         ${CMAKE_SOURCE_DIR}/tools/crash_table.py)
 add_test(NAME cli_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh
          $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR}/scripts/demo.sh)
 set_tests_properties(cli_demo PROPERTIES LABELS long TIMEOUT 600)
