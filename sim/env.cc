@@ -108,6 +108,16 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   if (config.lidar_beams() < 1 || config.lidar_beams() > 720)
     return range_error("lidar_beams", "1 .. 720", config.lidar_beams());
 
+  // A car that drives on after its crash needs contacts that let it move.
+  if (!config.crash_done() && config.dynamics() == proto::EnvConfig::KINEMATIC)
+    return Status::Invalid(
+        "crash_done = false needs dynamics RAYCAST: the kinematic car "
+        "freezes at a crash (dynamics = KINEMATIC)");
+  if (!config.crash_done() && config.freeze_on_contact())
+    return Status::Invalid(
+        "crash_done = false cannot hold with freeze_on_contact = true: a "
+        "car freezes at its crash");
+
   std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
   env->config_ = config;
   env->config_.set_num_agents(agents);
@@ -1005,6 +1015,10 @@ void MultiAgentEnv::ScoreAgents() {
         config_.success_before_failure()
             ? road_penalty || v.hit_vehicle
             : e == Event::kCrashVehicle || (e == Event::kOutOfRoad && road_penalty);
+    // crash_done false (multi_agent_metadrive.py:120-125): a crash alone, without a
+    // success or the road left, does not end the agent; it keeps the crash's reward.
+    if (!config_.crash_done() && (e == Event::kCrashVehicle || e == Event::kCrashObject))
+      e = v.steps >= config_.horizon() || hard_cap ? Event::kHorizon : Event::kNone;
     double r;
     if (e == Event::kSuccess) {
       r = 10.0;

@@ -233,5 +233,58 @@ TEST(MetaDriveDying, AWreckLeavesBeforeTheNextStepSoItBlocksOneRespawnLonger) {
   EXPECT_EQ(metadrive.respawn_after, 25);
 }
 
+// crash_done false: A at 10 m/s runs into B, which stands 10 m ahead; neither ends, both
+// are paid the crash's -10, and A, still driving, goes on along the lane after the crash.
+TEST(MetaDriveCrashDone, WithoutCrashDoneACrashedCarDrivesOn) {
+  auto env = Env(
+      "roundabout", 2, /*respawn=*/false, proto::EnvConfig::RAYCAST,
+      +[](proto::EnvConfig* c) { c->set_crash_done(false); });
+  ASSERT_NE(env, nullptr);
+  const int lane = LaneOf(*env, "arm0_in", 0);
+  const int dest = RoadByName(*env, "arm2_out");
+  const PlacedVehicle placed[] = {{lane, 5, 0, 10, 0, dest}, {lane, 15, 0, 0, 0, dest}};
+  ASSERT_TRUE(env->ResetWith(1, placed).ok());
+  int crash_step = -1;
+  for (int t = 0; t < 30 && crash_step < 0; ++t) {
+    const float a[4] = {0, 0.3f, 0, -1};
+    const StepBatch& b = env->Step(a);
+    EXPECT_EQ(EventOf(b, 0), Event::kNone);
+    EXPECT_EQ(EventOf(b, 1), Event::kNone);
+    if (Find(*env, 0)->hit_vehicle) {
+      crash_step = env->episode_step();
+      EXPECT_FLOAT_EQ(b.reward[0], -10.0f);
+      EXPECT_FLOAT_EQ(b.reward[1], -10.0f);
+    }
+  }
+  ASSERT_GT(crash_step, 0);
+  ASSERT_EQ(env->agent_ids().size(), 2u);
+  // A steers out beside B and drives on: a wreck would lie static.
+  const Vec2 a0 = Find(*env, 0)->state.pos;
+  for (int t = 0; t < 10; ++t) {
+    const float a[4] = {0.2f, 0.5f, 0, -1};
+    env->Step(a);
+  }
+  ASSERT_NE(Find(*env, 0), nullptr);
+  EXPECT_FALSE(Find(*env, 0)->dead);
+  EXPECT_GT((Find(*env, 0)->state.pos - a0).Norm(), 1.0);
+  EXPECT_EQ(env->agent_ids().size(), 2u);
+}
+
+TEST(MetaDriveCrashDone, RefusedWhereACrashedCarFreezes) {
+  for (const bool kinematic : {true, false}) {
+    proto::EnvConfig c;
+    c.set_scenario("intersection");
+    c.set_crash_done(false);
+    c.set_dynamics(kinematic ? proto::EnvConfig::KINEMATIC : proto::EnvConfig::RAYCAST);
+    c.set_freeze_on_contact(!kinematic);
+    auto env = MultiAgentEnv::Create(c);
+    ASSERT_FALSE(env.ok());
+    EXPECT_NE(env.status().message().find("crash_done"), std::string::npos);
+    EXPECT_NE(env.status().message().find(kinematic ? "KINEMATIC" : "freeze_on_contact"),
+              std::string::npos)
+        << env.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace copo::sim
