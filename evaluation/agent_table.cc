@@ -55,6 +55,9 @@ void AgentTable::Record(const sim::MultiAgentEnv& env) {
     if (it == index_.end()) continue;
     AgentRecord& r = rows_[it->second];
     const sim::AgentInfo& info = b.info[a];
+    if (const sim::Vehicle* v = env.FindVehicle(r.id); v != nullptr && v->hit_vehicle) {
+      if (r.car_contact_steps++ == 0) r.first_contact_step = env.episode_step();
+    }
     if (info.event == sim::Event::kNone) continue;
     r.end_step = env.episode_step();
     r.event = info.event;
@@ -91,15 +94,18 @@ Status AgentTable::WriteCsv(const std::string& path) const {
   std::ofstream out(path);
   if (!out) return Status::IoError("cannot write " + path);
   out << "episode,seed,agent,spawn_step,spawn_x,spawn_y,spawn_lane,route,end_step,event,x,y,"
-         "heading,speed,end_road,end_lane,partner,partner_distance\n";
+         "heading,speed,end_road,end_lane,partner,partner_distance,car_contact_steps,"
+         "first_contact_step\n";
   char buf[512];
   for (const AgentRecord& r : rows_) {
-    std::snprintf(buf, sizeof(buf),
-                  "%d,%llu,%lld,%d,%.3f,%.3f,%d,%s,%d,%s,%.3f,%.3f,%.4f,%.3f,%s,%s,%lld,%.3f\n",
-                  r.episode, static_cast<unsigned long long>(r.seed), static_cast<long long>(r.id),
-                  r.spawn_step, r.spawn_x, r.spawn_y, r.spawn_lane, r.route.c_str(), r.end_step,
-                  sim::EventName(r.event), r.x, r.y, r.heading, r.speed, r.end_road.c_str(),
-                  r.end_lane.c_str(), static_cast<long long>(r.partner), r.partner_distance);
+    std::snprintf(
+        buf, sizeof(buf),
+        "%d,%llu,%lld,%d,%.3f,%.3f,%d,%s,%d,%s,%.3f,%.3f,%.4f,%.3f,%s,%s,%lld,%.3f,%d,%d\n",
+        r.episode, static_cast<unsigned long long>(r.seed), static_cast<long long>(r.id),
+        r.spawn_step, r.spawn_x, r.spawn_y, r.spawn_lane, r.route.c_str(), r.end_step,
+        sim::EventName(r.event), r.x, r.y, r.heading, r.speed, r.end_road.c_str(),
+        r.end_lane.c_str(), static_cast<long long>(r.partner), r.partner_distance,
+        r.car_contact_steps, r.first_contact_step);
     out << buf;
   }
   out.flush();

@@ -30,6 +30,11 @@ struct AgentRecord {
   // Crash into a car: the nearest other vehicle (live or a wreck) at the end of the step.
   sim::AgentId partner = -1;
   double partner_distance = -1;  // between the centres, metres
+  // Steps in which it touched another car, and the first of them (-1: none); not the
+  // step it arrives in, whose vehicle is gone when the step is read. With env.crash_done
+  // false a crash does not end the agent, so these count the crashes it drove on from.
+  int car_contact_steps = 0;
+  int first_contact_step = -1;
 };
 
 // Fed by the episode runner's hooks:

@@ -14,11 +14,14 @@ were still driving; and the crashes into a car by kind:
 - crossing: it ended in the same step at a larger angle (cars of crossing or opposite
   paths);
 
-and the spawn cadence of each spawn road: agents that appeared there per episode, and the
-mean gap in steps between two respawns there. Standard library only.
+the spawn cadence of each spawn road: agents that appeared there per episode, and the
+mean gap in steps between two respawns there; and, where the table counts car contacts
+(with env.crash_done false a crash does not end the agent), the agents that touched a car
+and how they ended. FILE may be gzipped (.gz). Standard library only.
 """
 import argparse
 import csv
+import gzip
 import math
 import sys
 from collections import defaultdict
@@ -28,9 +31,10 @@ EVENTS = ["success", "crash_vehicle", "crash_object", "out_of_road", "horizon", 
 
 def read(path):
     try:
-        with open(path, newline="") as f:
+        opener = gzip.open if path.endswith(".gz") else open
+        with opener(path, "rt", newline="") as f:
             rows = list(csv.DictReader(f))
-    except OSError as e:
+    except (OSError, EOFError) as e:
         sys.exit(f"crash_table: error: {e}")
     need = {"episode", "agent", "spawn_step", "route", "end_step", "event", "heading", "end_road",
             "partner"}
@@ -117,6 +121,18 @@ def main(argv):
             gaps += [b - a_ for a_, b in zip(later, later[1:])]
         print("| %s | %.1f | %.1f | %s |" % (road, agents / len(episodes), respawned / len(episodes),
                                               "%.1f" % (sum(gaps) / len(gaps)) if gaps else "-"))
+
+    if "car_contact_steps" in rows[0]:
+        touched = [r for r in rows if int(r["car_contact_steps"]) > 0]
+        n = defaultdict(int)
+        for r in touched:
+            n[r["event"]] += 1
+        t = len(touched)
+        print("\n%d agents (%s %%) touched a car; of them %s %% arrived, %s %% crashed, %s %% left "
+              "the road, %s %% did not end; %.1f contact steps each" % (
+                  t, pct(t, len(rows)), pct(n["success"], t), pct(n["crash_vehicle"], t),
+                  pct(n["out_of_road"], t), pct(n["horizon"] + n["none"], t),
+                  sum(int(r["car_contact_steps"]) for r in touched) / t if t else 0))
 
 
 if __name__ == "__main__":

@@ -68,12 +68,16 @@ TEST(AgentTable, ACrashNamesItsPartnerAndWhereItHappened) {
     EXPECT_GT(rows[k].partner_distance, 0);
     EXPECT_LT(rows[k].partner_distance, 6);
     EXPECT_EQ(rows[k].end_road, "arm0_in");
+    EXPECT_EQ(rows[k].car_contact_steps, 1);  // it ended at its first contact
+    EXPECT_EQ(rows[k].first_contact_step, crash_step);
   }
   // A ended where it was at the end of the crash step, a few metres past its start.
   EXPECT_GT(std::hypot(rows[0].x - start_a.x, rows[0].y - start_a.y), 2);
   EXPECT_EQ(rows[2].event, Event::kNone);
   EXPECT_EQ(rows[2].end_step, -1);
   EXPECT_EQ(rows[2].partner, -1);
+  EXPECT_EQ(rows[2].car_contact_steps, 0);
+  EXPECT_EQ(rows[2].first_contact_step, -1);
 }
 
 // Random actions on the kinematic car, with respawns: every agent the runner counted has

@@ -34,6 +34,20 @@ grep -qF "| a_in | 2.5 | 1.0 | 10.0 |" <<< "$out" && ok "spawn cadence" || bad "
 out=$(/usr/bin/python3 "$tool" "$dir/a.csv" --by end_road)
 grep -qF "| b_left | 2 | 0.0 | 50.0 | 0.0 | 50.0 | 0.0 | 0.0 / 0.0 / 100.0 |" <<< "$out" \
   && ok "--by end_road" || bad "end_road: $out"
+# With the contact columns (crash_done false): 0 and 1 touched a car and drove on; 0
+# arrived, 1 left the road. Gzipped.
+{
+  echo "$h,car_contact_steps,first_contact_step"
+  echo "0,0,0,0,0,0,0,a_in a_left b_out,90,success,0,0,0.00,1,b_out,b_out.0,-1,-1,3,20"
+  echo "0,0,1,0,0,0,0,a_in a_left b_out,70,out_of_road,0,0,0.00,1,a_left,a_left.0,-1,-1,1,20"
+  echo "0,0,2,0,0,0,0,b_in b_left c_out,80,success,0,0,0.00,1,c_out,c_out.0,-1,-1,0,-1"
+  echo "0,0,3,0,0,0,0,b_in b_left c_out,-1,none,0,0,0.00,1,b_in,b_in.0,-1,-1,0,-1"
+} | gzip > "$dir/c.csv.gz"
+out=$(/usr/bin/python3 "$tool" "$dir/c.csv.gz")
+grep -qF "2 agents (50.0 %) touched a car; of them 50.0 % arrived, 0.0 % crashed, 50.0 % left the road, 0.0 % did not end; 2.0 contact steps each" <<< "$out" \
+  && ok "contacts, gzipped" || bad "contacts: $out"
+grep -qF "touched a car" <<< "$(/usr/bin/python3 "$tool" "$dir/a.csv")" && bad "contacts line without the columns" \
+  || ok "no contacts line without the columns"
 echo "x,y" > "$dir/bad.csv"
 /usr/bin/python3 "$tool" "$dir/bad.csv" > /dev/null 2> "$dir/err"; rc=$?
 [ $rc -ne 0 ] && grep -q "crash_table: error: .* is not a" "$dir/err" && ok "another table refused" \
