@@ -1,6 +1,6 @@
 # The user-facing `copo` command (later also the trial coordinator process).
 add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc process.cc
-  trial_runner.cc sweep.cc bench_train.cc experiment.cc transplant.cc launcher.cc)
+  trial_runner.cc sweep.cc bench_train.cc experiment.cc transplant.cc launcher.cc shorthands.cc)
 # Where `copo plot` and `copo experiment` find plot/ and experiments/ when not installed.
 target_compile_definitions(copo_coordinator PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(yaml-cpp REQUIRED)

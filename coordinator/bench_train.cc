@@ -20,14 +20,21 @@ Status RunBenchTrain(const BenchTrainOptions& opt) {
       fs::temp_directory_path() / ("copo_bench_train_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   TrainOptions t;
-  t.scenario = opt.scenario;
-  t.algorithm = opt.algorithm;
-  t.steps = opt.steps;
-  t.workers = opt.workers;
+  // Only the last checkpoint in a bench run (checkpoint_every's largest value).
+  t.shorthands = {{"--env", "intersection"},
+                  {"--algo", "copo"},
+                  {"--steps", "10240"},
+                  {"--workers", "2"},
+                  {"--checkpoint-every", "100000"}};
+  t.shorthands.insert(t.shorthands.end(), opt.shorthands.begin(), opt.shorthands.end());
   t.out = dir.string();
   t.progress = false;
   t.picture = false;
-  t.checkpoint_every = 100000;  // the largest allowed: only the last one in a bench run
+  auto trial = ResolveTrial(t);
+  if (!trial.ok()) return trial.status();
+  const std::string& scenario = trial->env().scenario();
+  const std::string& algorithm = trial->algorithm().name();
+  const int workers = trial->workers();
   const auto t0 = std::chrono::steady_clock::now();
   if (Status s = RunTrial(t); !s.ok()) return s;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -82,11 +89,11 @@ Status RunBenchTrain(const BenchTrainOptions& opt) {
         "\"env_steps\":%.0f,\"iterations\":%d,\"env_steps_per_s\":%.1f,\"wall_s\":%.1f,"
         "\"share_sampling\":%.4f,\"share_learning\":%.4f,\"share_transport\":%.4f,"
         "\"hours_per_1m_steps\":%.3f,\"sgemm_gflops_1t\":%.1f}\n",
-        opt.scenario.c_str(), opt.algorithm.c_str(), opt.workers, last_steps, rows, rate, wall,
-        sample / total, learn / total, transport / total, hours_1m, gemm);
+        scenario.c_str(), algorithm.c_str(), workers, last_steps, rows, rate, wall, sample / total,
+        learn / total, transport / total, hours_1m, gemm);
   } else {
     std::printf("bench train: %s on %s, %d workers, %.0f env steps in %d iterations (%.0f s)\n",
-                opt.algorithm.c_str(), opt.scenario.c_str(), opt.workers, last_steps, rows, wall);
+                algorithm.c_str(), scenario.c_str(), workers, last_steps, rows, wall);
     std::printf(
         "  end to end (after the first iteration): %.0f env steps/s = %.2f h per 1M steps\n", rate,
         hours_1m);

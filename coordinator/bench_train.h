@@ -3,18 +3,23 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/status.h"
 
 namespace copo::coordinator {
 
 struct BenchTrainOptions {
-  std::string scenario = "intersection";
-  std::string algorithm = "copo";
-  int64_t steps = 10240;  // 10 iterations of 1024 env steps
-  int workers = 2;
+  // Shorthands of copo train (coordinator/shorthands.h: --env, --algo, --steps, --workers),
+  // over the bench's own trial: CoPO on the Intersection for 10240 env steps (10 iterations
+  // of the default batch), 2 workers.
+  std::vector<std::pair<std::string, std::string>> shorthands;
   bool json = false;
 };
+
+// The shorthands of copo train that copo bench train takes too.
+inline const char* const kBenchTrainShorthands[] = {"--env", "--algo", "--steps", "--workers"};
 
 Status RunBenchTrain(const BenchTrainOptions& opt);
 

@@ -93,8 +93,8 @@ StatusOr<ExperimentTest> ParseTest(const YAML::Node& n, const std::string& where
 }
 
 // Keeps the trials whose field is in `only`; every value of `only` must occur.
-Status Restrict(std::vector<TrainOptions>* trials, const std::vector<std::string>& only,
-                const char* what, std::string (*field)(const TrainOptions&)) {
+Status Restrict(std::vector<SweepTrial>* trials, const std::vector<std::string>& only,
+                const char* what, std::string (*field)(const SweepTrial&)) {
   if (only.empty()) return Status::Ok();
   std::set<std::string> present;
   for (const auto& t : *trials) present.insert(field(t));
@@ -103,20 +103,20 @@ Status Restrict(std::vector<TrainOptions>* trials, const std::vector<std::string
       return Status::Invalid("--" + std::string(what) + " " + v + " is not in this profile (" +
                              JoinNames(std::vector<std::string>(present.begin(), present.end())) +
                              ")");
-  std::erase_if(*trials, [&](const TrainOptions& t) {
+  std::erase_if(*trials, [&](const SweepTrial& t) {
     return std::find(only.begin(), only.end(), field(t)) == only.end();
   });
   return Status::Ok();
 }
 
-std::string EvalPath(const TrainOptions& t, const ExperimentTest& test, const char* ext) {
+std::string EvalPath(const SweepTrial& t, const ExperimentTest& test, const char* ext) {
   return (fs::path(t.out) / "eval" / (test.name + ext)).string();
 }
 
 // A test result is current when it is newer than the population it tested (the trial's
 // latest checkpoint); or, once the trial has finished and its checkpoints were removed (an
 // archived trial: progress.csv, settings and test results kept), whatever result it has.
-bool TestIsCurrent(const TrainOptions& t, const ExperimentTest& test) {
+bool TestIsCurrent(const SweepTrial& t, const ExperimentTest& test) {
   std::error_code ec;
   const auto result = fs::last_write_time(EvalPath(t, test, ".json"), ec);
   if (ec) return false;
@@ -126,7 +126,7 @@ bool TestIsCurrent(const TrainOptions& t, const ExperimentTest& test) {
   return !ec && result >= ckpt;
 }
 
-bool TestApplies(const ExperimentTest& test, const TrainOptions& t) {
+bool TestApplies(const ExperimentTest& test, const SweepTrial& t) {
   return test.scenarios.empty() || std::find(test.scenarios.begin(), test.scenarios.end(),
                                              t.scenario) != test.scenarios.end();
 }
@@ -211,15 +211,15 @@ Status RunExperiment(const ExperimentOptions& opt) {
   ExperimentPlan& plan = read.value();
   auto& trials = plan.sweep.trials;
   if (Status s = Restrict(&trials, opt.only_algorithms, "algorithms",
-                          [](const TrainOptions& t) { return t.algorithm; });
+                          [](const SweepTrial& t) { return t.algorithm; });
       !s.ok())
     return s;
   if (Status s = Restrict(&trials, opt.only_scenarios, "scenarios",
-                          [](const TrainOptions& t) { return t.scenario; });
+                          [](const SweepTrial& t) { return t.scenario; });
       !s.ok())
     return s;
   if (Status s = Restrict(&trials, opt.only_seeds, "seeds",
-                          [](const TrainOptions& t) { return std::to_string(t.seed); });
+                          [](const SweepTrial& t) { return std::to_string(t.seed); });
       !s.ok())
     return s;
   // A test the scenario cannot hold (too many agents) fails now, not hours into the run.
@@ -280,7 +280,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
   }
   if (opt.no_train) {
     std::vector<std::string> unfinished;
-    for (const TrainOptions& t : trials)
+    for (const SweepTrial& t : trials)
       if (StepsDone(t.out) < t.steps) unfinished.push_back(t.label);
     if (!unfinished.empty())
       return Status::NotFound(std::to_string(unfinished.size()) + " of " +
@@ -302,7 +302,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
   if (opt.dry_run) return Status::Ok();
 
   std::vector<std::string> dirs;
-  for (const TrainOptions& t : trials) {
+  for (const SweepTrial& t : trials) {
     dirs.push_back(t.out);
     std::error_code ec;
     fs::create_directories(fs::path(t.out) / "eval", ec);

@@ -53,7 +53,7 @@ std::string ShellLine(const std::vector<std::string>& argv) {
 std::vector<size_t> Unfinished(const ClusterPlan& plan, const std::set<std::string>& queued) {
   std::vector<size_t> todo;
   for (size_t i = 0; i < plan.trials.size(); ++i) {
-    const TrainOptions& t = plan.trials[i];
+    const SweepTrial& t = plan.trials[i];
     if (StepsDone(t.out) >= t.steps || queued.count(Absolute(t.out))) continue;
     todo.push_back(i);
   }

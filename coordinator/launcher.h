@@ -19,6 +19,15 @@
 
 namespace copo::coordinator {
 
+// One trial of a grid (a sweep, an experiment): the copo train it runs, and what that trial
+// resolves to.
+struct SweepTrial : TrainOptions {
+  std::string scenario, algorithm;
+  uint64_t seed = 0;
+  int64_t steps = 0;  // its budget (total_env_steps)
+  int workers = 0, learner_threads = 0;
+};
+
 struct LaunchOptions {
   std::string launcher = "local";  // local | slurm | k8s
   std::string partition;           // slurm: --partition (empty: the cluster's default)
@@ -31,9 +40,9 @@ struct LaunchOptions {
 
 // One experiment or sweep, as a cluster runs it.
 struct ClusterPlan {
-  std::string name;                  // for job names: copo-NAME
-  std::string results;               // the results folder all trials are under
-  std::vector<TrainOptions> trials;  // all of them; done ones are not submitted
+  std::string name;                // for job names: copo-NAME
+  std::string results;             // the results folder all trials are under
+  std::vector<SweepTrial> trials;  // all of them; done ones are not submitted
   // What tests the populations and writes the report, as arguments of copo (the local
   // executable under Slurm; the image's copo under Kubernetes).
   std::vector<std::string> report_args;

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -23,6 +22,7 @@
 #include "coordinator/commands.h"
 #include "coordinator/experiment.h"
 #include "coordinator/launcher.h"
+#include "coordinator/shorthands.h"
 #include "coordinator/sweep.h"
 #include "coordinator/transplant.h"
 #include "coordinator/trial_runner.h"
@@ -102,8 +102,6 @@ CLI::Validator IntegerIn(int64_t lo, uint64_t hi) {
       "INT in " + std::to_string(lo) + " .. " + std::to_string(hi));
 }
 constexpr uint64_t kMaxSeed = std::numeric_limits<uint64_t>::max();
-// Env steps of a trial: far beyond any run (the paper's are 1e6 .. 2e6), far below int64.
-constexpr int64_t kMaxSteps = 1000000000000;
 
 // --policy-npz and its LCF settings, shared by eval and render.
 void AddNpzOptions(CLI::App* cmd, copo::coordinator::PopulationSource* src) {
@@ -286,95 +284,14 @@ int main(int argc, char** argv) {
       "train",
       "one trial: learner and workers on this box. Any setting of the trial (see "
       "docs/settings.md) with --set PATH=VALUE or --config FILE; --resume needs only --out");
-  // Each flag below is a shorthand for settings of the trial; those given on the command
-  // line are applied after --config, as --set would be.
-  std::vector<std::pair<CLI::Option*, std::function<std::vector<std::string>()>>> shorthands;
-  auto shorthand = [&](CLI::Option* o, std::function<std::vector<std::string>()> sets) {
-    shorthands.push_back({o, std::move(sets)});
-    return o;
-  };
-  shorthand(train_cmd
-                ->add_option("--env", train.scenario,
-                             "scenario: roundabout, intersection, tollgate, bottleneck, "
-                             "parkinglot")
-                ->capture_default_str(),
-            [&] { return std::vector<std::string>{"env.scenario=" + train.scenario}; });
-  shorthand(train_cmd
-                ->add_option("--algo", train.algorithm,
-                             "algorithm: ipo, copo, mfpo, cl, copo_fixed_lcf, ipo_global, "
-                             "ipo_neighbour, ipo_lcf_sweep")
-                ->capture_default_str(),
-            [&] { return std::vector<std::string>{"algorithm.name=" + train.algorithm}; });
-  shorthand(
-      train_cmd->add_option("--seed", train.seed, "trial seed")
-          ->check(IntegerIn(0, kMaxSeed))
-          ->capture_default_str(),
-      [&] { return std::vector<std::string>{"algorithm.seed=" + std::to_string(train.seed)}; });
-  shorthand(
-      train_cmd->add_option("--steps", train.steps, "env steps to train for")
-          ->check(IntegerIn(1, kMaxSteps))
-          ->capture_default_str(),
-      [&] { return std::vector<std::string>{"total_env_steps=" + std::to_string(train.steps)}; });
-  shorthand(train_cmd->add_option("--workers", train.workers, "rollout worker processes")
-                ->capture_default_str(),
-            [&] { return std::vector<std::string>{"workers=" + std::to_string(train.workers)}; });
-  shorthand(
-      train_cmd->add_option("--agents", train.agents, "num_agents (0: the scenario's default)")
-          ->capture_default_str(),
-      [&] { return std::vector<std::string>{"env.num_agents=" + std::to_string(train.agents)}; });
-  shorthand(train_cmd->add_option("--batch-steps", train.batch_steps, "env steps per train batch")
-                ->check(CLI::Range(16, 1000000))
-                ->capture_default_str(),
-            [&] {
-              return std::vector<std::string>{"train_batch_env_steps=" +
-                                              std::to_string(train.batch_steps)};
-            });
-  shorthand(train_cmd
-                ->add_option("--episode-steps", train.episode_steps,
-                             "cap episodes at this many env steps (0: the scenario's 1000 / 5000)")
-                ->check(CLI::Range(0, 100000))
-                ->capture_default_str(),
-            [&] {
-              if (train.episode_steps == 0) return std::vector<std::string>{};
-              const std::string n = std::to_string(train.episode_steps);
-              return std::vector<std::string>{"env.max_episode_steps=" + n,
-                                              "env.respawn_until_step=" + n};
-            });
-  shorthand(train_cmd->add_option("--checkpoint-every", train.checkpoint_every, "iterations")
-                ->check(CLI::Range(1, 100000))
-                ->capture_default_str(),
-            [&] {
-              return std::vector<std::string>{"checkpoint_every=" +
-                                              std::to_string(train.checkpoint_every)};
-            });
-  shorthand(
-      train_cmd
-          ->add_option("--rollout-streams", train.rollout_streams,
-                       "environment streams that sample each batch, spread over the "
-                       "workers; the trial is the same for any --workers (more workers "
-                       "than streams idle)")
-          ->check(CLI::Range(1, 1024))
-          ->capture_default_str(),
-      [&] {
-        return std::vector<std::string>{"rollout_streams=" + std::to_string(train.rollout_streams)};
-      });
-  shorthand(train_cmd
-                ->add_option("--keep-checkpoints", train.keep_checkpoints,
-                             "newest checkpoints kept on disk (0: all)")
-                ->check(CLI::Range(0, 1000000))
-                ->capture_default_str(),
-            [&] {
-              return std::vector<std::string>{"keep_checkpoints=" +
-                                              std::to_string(train.keep_checkpoints)};
-            });
-  shorthand(
-      train_cmd->add_option("--learner-threads", train.learner_threads, "threads of the update")
-          ->check(CLI::Range(1, 2))
-          ->capture_default_str(),
-      [&] {
-        return std::vector<std::string>{"algorithm.threads=" +
-                                        std::to_string(train.learner_threads)};
-      });
+  // Each shorthand (coordinator/shorthands.h) stands for settings of the trial; those given
+  // are applied after --config, as --set would be, with the schema's defaults and ranges.
+  std::vector<std::pair<const Shorthand*, std::string>> shorthand_values;
+  shorthand_values.reserve(Shorthands().size());
+  for (const Shorthand& s : Shorthands()) {
+    shorthand_values.push_back({&s, ""});
+    train_cmd->add_option(s.flag, shorthand_values.back().second, s.help);
+  }
   train_cmd->add_option("--set", train_sets,
                         "PATH=VALUE: any setting of the trial, e.g. env.neighbour_radius_m=40, "
                         "algorithm.lcf_learning_rate=3e-4 (repeatable; after --config)");
@@ -520,12 +437,12 @@ int main(int argc, char** argv) {
 
   BenchTrainOptions bench_train;
   CLI::App* bench_train_cmd = bench_cmd->add_subcommand("train", "a real training run, end to end");
-  bench_train_cmd->add_option("--env", bench_train.scenario, "scenario name");
-  bench_train_cmd->add_option("--algo", bench_train.algorithm, "algorithm name");
-  bench_train_cmd->add_option("--steps", bench_train.steps, "env steps")
-      ->check(CLI::Range(2048, 100000000));
-  bench_train_cmd->add_option("--workers", bench_train.workers, "rollout workers")
-      ->check(CLI::Range(1, 64));
+  std::vector<std::pair<std::string, std::string>> bench_train_values;
+  bench_train_values.reserve(std::size(kBenchTrainShorthands));
+  for (const char* flag : kBenchTrainShorthands) {
+    bench_train_values.push_back({flag, ""});
+    bench_train_cmd->add_option(flag, bench_train_values.back().second, FindShorthand(flag)->help);
+  }
   bench_train_cmd->add_flag("--json", bench_train.json, "print one JSON object");
 
   const int kUsage = copo::ExitCode(copo::Status::Invalid(""));
@@ -560,10 +477,10 @@ int main(int argc, char** argv) {
   else if (*transplant_cmd)
     status = RunTransplant(transplant);
   else if (*train_cmd) {
-    for (const auto& [option, sets] : shorthands)
-      if (option->count() > 0)
-        for (std::string& a : sets()) train.sets.push_back(std::move(a));
-    train.sets.insert(train.sets.end(), train_sets.begin(), train_sets.end());
+    for (const auto& [shorthand, value] : shorthand_values)
+      if (train_cmd->get_option(shorthand->flag)->count() > 0)
+        train.shorthands.push_back({shorthand->flag, value});
+    train.sets = train_sets;
     status = RunTrial(train);
   } else if (*sweep_cmd)
     status = RunSweep(sweep_file, sweep_dry, sweep_resume, sweep_launch, sweep_no_train);
@@ -581,8 +498,12 @@ int main(int argc, char** argv) {
     status = RunBenchSim(bench);
   else if (*bench_learner_cmd)
     status = RunBenchLearner(bench_learner);
-  else if (*bench_train_cmd)
+  else if (*bench_train_cmd) {
+    for (const auto& [flag, value] : bench_train_values)
+      if (bench_train_cmd->get_option(flag)->count() > 0)
+        bench_train.shorthands.push_back({flag, value});
     status = RunBenchTrain(bench_train);
+  }
   if (!status.ok()) {
     std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
     return copo::ExitCode(status);

@@ -17,6 +17,7 @@
 #include "common/config/trial_settings.h"
 #include "common/strings.h"
 #include "coordinator/process.h"
+#include "coordinator/shorthands.h"
 #include "learner/algorithm.h"
 #include "sim/scenario.h"
 
@@ -28,32 +29,9 @@ namespace fs = std::filesystem;
 }  // namespace
 
 std::vector<std::string> TrainArgv(const TrainOptions& t, const std::string& copo) {
-  std::vector<std::string> argv = {copo,
-                                   "train",
-                                   "--env",
-                                   t.scenario,
-                                   "--algo",
-                                   t.algorithm,
-                                   "--seed",
-                                   std::to_string(t.seed),
-                                   "--steps",
-                                   std::to_string(t.steps),
-                                   "--workers",
-                                   std::to_string(t.workers),
-                                   "--agents",
-                                   std::to_string(t.agents),
-                                   "--batch-steps",
-                                   std::to_string(t.batch_steps),
-                                   "--episode-steps",
-                                   std::to_string(t.episode_steps),
-                                   "--checkpoint-every",
-                                   std::to_string(t.checkpoint_every),
-                                   "--learner-threads",
-                                   std::to_string(t.learner_threads),
-                                   "--rollout-streams",
-                                   std::to_string(t.rollout_streams),
-                                   "--out",
-                                   t.out};
+  std::vector<std::string> argv = {copo, "train"};
+  for (const auto& [flag, value] : t.shorthands) argv.insert(argv.end(), {flag, value});
+  argv.insert(argv.end(), {"--out", t.out});
   if (!t.settings.empty()) argv.insert(argv.end(), {"--settings", t.settings});
   for (const std::string& a : t.sets) argv.insert(argv.end(), {"--set", a});
   return argv;
@@ -99,50 +77,35 @@ StatusOr<SweepPlan> ReadSweepFile(const std::string& path) {
 StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
                                const std::string& dir, const std::set<std::string>& other_keys) {
   if (!root.IsMap()) return Status::Invalid(path + ": expected a mapping of settings");
-  static const std::set<std::string> kKeys = {"algorithms",
-                                              "scenarios",
-                                              "seeds",
-                                              "steps",
-                                              "concurrent",
-                                              "workers",
-                                              "out",
-                                              "agents",
-                                              "batch_steps",
-                                              "episode_steps",
-                                              "checkpoint_every",
-                                              "learner_threads",
-                                              "rollout_streams",
-                                              "set",
-                                              "grid",
-                                              "settings"};
+  // The sweep's own keys, then the shorthands of the trial's settings (coordinator/shorthands.h):
+  // three as the grid's lists, the others as one value for every trial.
+  std::set<std::string> keys = {"concurrent", "out", "set", "grid", "settings"};
+  for (const Shorthand& s : Shorthands())
+    keys.insert(s.sweep_list.empty() ? s.SweepKey() : s.sweep_list);
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
-    if (!kKeys.count(key) && !other_keys.count(key))
+    if (!keys.count(key) && !other_keys.count(key))
       return Status::Invalid(path + ": unknown key '" + key + "' (line " +
                              std::to_string(kv.first.Mark().line + 1) + ")");
   }
-  auto list = [&](const char* key, std::vector<std::string>* out) -> Status {
+  auto list = [&](const std::string& key, std::vector<std::string>* out) -> Status {
     const YAML::Node n = root[key];
     if (!n || !n.IsSequence() || n.size() == 0)
       return Status::Invalid(path + ": '" + key + "' must be a non-empty list");
     for (const auto& v : n) out->push_back(v.as<std::string>());
     return Status::Ok();
   };
-  auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t* out) -> Status {
-    const YAML::Node n = root[key];
-    if (!n) return Status::Ok();
-    try {
-      *out = n.as<int64_t>();
-    } catch (const YAML::Exception&) {
-      return Status::Invalid(path + ": '" + key + "' must be an integer");
-    }
-    if (*out < lo || *out > hi)
-      return Status::Invalid(path + ": '" + key + "' = " + std::to_string(*out) +
-                             " is out of range " + std::to_string(lo) + " .. " +
-                             std::to_string(hi));
-    return Status::Ok();
-  };
   SweepPlan plan;
+  // The shorthands with one value for the whole grid, each checked now, naming its key.
+  std::vector<std::pair<std::string, std::string>> fixed_shorthands;
+  for (const Shorthand& s : Shorthands()) {
+    const YAML::Node n = root[s.SweepKey()];
+    if (!s.sweep_list.empty() || !n) continue;
+    if (!n.IsScalar()) return Status::Invalid(path + ": '" + s.SweepKey() + "' must be one value");
+    if (auto sets = ShorthandSets(s, n.Scalar(), s.SweepKey()); !sets.ok())
+      return Status::Invalid(path + ": " + sets.status().message());
+    fixed_shorthands.push_back({s.flag, n.Scalar()});
+  }
   std::vector<std::string> algorithms, scenarios, seeds;
   for (Status s :
        {list("algorithms", &algorithms), list("scenarios", &scenarios), list("seeds", &seeds)})
@@ -154,16 +117,19 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   for (const auto& s : scenarios)
     if (std::find(names.begin(), names.end(), s) == names.end())
       return Status::Invalid(path + ": unknown scenario '" + s + "'");
-  int64_t steps = 1000000, concurrent = 1, workers = 2, agents = 0, batch = 1024, episode = 0,
-          every = 10, threads = 2;
-  for (Status s :
-       {integer("steps", 1, int64_t{1} << 40, &steps), integer("concurrent", 1, 64, &concurrent),
-        integer("workers", 1, 64, &workers), integer("agents", 0, 1000, &agents),
-        integer("batch_steps", 16, 1000000, &batch), integer("episode_steps", 0, 100000, &episode),
-        integer("checkpoint_every", 1, 100000, &every), integer("learner_threads", 1, 2, &threads)})
-    if (!s.ok()) return s;
-  int64_t streams = 2;
-  if (Status s = integer("rollout_streams", 1, 1024, &streams); !s.ok()) return s;
+  for (const auto& seed : seeds)
+    if (auto sets = ShorthandSets(*FindShorthand("--seed"), seed, "seeds"); !sets.ok())
+      return Status::Invalid(path + ": " + sets.status().message());
+  int64_t concurrent = 1;
+  if (const YAML::Node n = root["concurrent"]) {
+    try {
+      concurrent = n.as<int64_t>();
+    } catch (const YAML::Exception&) {
+      concurrent = 0;
+    }
+    if (concurrent < 1 || concurrent > 64)
+      return Status::Invalid(path + ": 'concurrent' must be a whole number in 1 .. 64");
+  }
   // `settings`: a settings profile (common/config/profiles.h) under every trial's settings.
   std::string settings;
   if (const YAML::Node n = root["settings"]) {
@@ -217,28 +183,10 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
     for (const auto& seed : seeds)
       for (const auto& [point, point_sets] : points)
         for (const auto& algo : algorithms) {
-          TrainOptions t;
-          t.scenario = scenario;
-          t.algorithm = algo;
-          try {
-            t.seed = YAML::Node(seed).as<uint64_t>();
-          } catch (const YAML::Exception&) {
-            return Status::Invalid(path + ": seed '" + seed + "' is not a non-negative integer");
-          }
-          t.steps = steps;
-          t.workers = static_cast<int>(workers);
-          t.agents = static_cast<int>(agents);
-          t.batch_steps = static_cast<int>(batch);
-          t.episode_steps = static_cast<int>(episode);
-          t.checkpoint_every = static_cast<int>(every);
-          t.learner_threads = static_cast<int>(threads);
-          t.rollout_streams = static_cast<int>(streams);
+          SweepTrial t;
+          t.shorthands = {{"--env", scenario}, {"--algo", algo}, {"--seed", seed}};
+          t.shorthands.insert(t.shorthands.end(), fixed_shorthands.begin(), fixed_shorthands.end());
           t.settings = settings;
-          if (!settings.empty()) {
-            // As on the child's command line (--agents, --batch-steps): above the profile.
-            t.sets.push_back("env.num_agents=" + std::to_string(t.agents));
-            t.sets.push_back("train_batch_env_steps=" + std::to_string(t.batch_steps));
-          }
           t.sets.insert(t.sets.end(), fixed.begin(), fixed.end());
           t.sets.insert(t.sets.end(), point_sets.begin(), point_sets.end());
           const fs::path folder =
@@ -251,10 +199,16 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   // refuse (more agents than the scenario holds) is refused now, and so that two entries
   // of the grid that are one trial (seeds 1 and 01, a name listed twice) are caught.
   std::vector<proto::TrialConfig> resolved;
-  for (const TrainOptions& t : plan.trials) {
+  for (SweepTrial& t : plan.trials) {
     auto trial = ResolveTrial(t);
     if (!trial.ok())
       return Status::Invalid(path + ": trial " + t.label + ": " + trial.status().message());
+    t.scenario = trial->env().scenario();
+    t.algorithm = trial->algorithm().name();
+    t.seed = trial->algorithm().seed();
+    t.steps = trial->total_env_steps();
+    t.workers = trial->workers();
+    t.learner_threads = trial->algorithm().threads();
     trial->clear_out_dir();
     for (size_t k = 0; k < resolved.size(); ++k)
       if (google::protobuf::util::MessageDifferencer::Equals(resolved[k], trial.value()))
@@ -281,7 +235,7 @@ Status RunSweep(const std::string& path, bool dry_run, bool resume, const Launch
   }
   if (no_train) {
     size_t done = 0;
-    for (const TrainOptions& t : plan->trials) {
+    for (const SweepTrial& t : plan->trials) {
       const bool finished = StepsDone(t.out) >= t.steps;
       done += finished;
       std::printf("  %-36s %s\n", t.label.c_str(),
@@ -323,7 +277,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     std::printf("  set in every trial: %s\n", JoinNames(plan->fixed_sets).c_str());
   // A trial already in its folder, finished or not, must be the one asked for: one trained
   // in another world or with other settings is never mixed into the results.
-  for (const TrainOptions& t : plan->trials) {
+  for (const SweepTrial& t : plan->trials) {
     const fs::path params = fs::path(t.out) / "params.txtpb";
     if (!fs::exists(params)) continue;
     auto stored = config::ReadStoredTrial(params.string());
@@ -362,7 +316,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     ~Guard() { f(); }
   } guard{stop_running};
   auto launch = [&](size_t i) -> Status {
-    const TrainOptions& t = plan->trials[i];
+    const SweepTrial& t = plan->trials[i];
     std::error_code ec;
     fs::create_directories(t.out, ec);
     const bool started = fs::exists(fs::path(t.out) / "params.txtpb");
@@ -378,7 +332,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
   auto last_print = std::chrono::steady_clock::now() - std::chrono::hours(1);
   while ((next < plan->trials.size() || !running.empty()) && !StopSignal()) {
     while (next < plan->trials.size() && static_cast<int>(running.size()) < plan->concurrent) {
-      const TrainOptions& t = plan->trials[next];
+      const SweepTrial& t = plan->trials[next];
       if (resume && StepsDone(t.out) >= t.steps) {
         std::printf("  %s: already done\n", t.label.c_str());
         ++next;
@@ -389,7 +343,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     for (size_t k = 0; k < running.size();) {
       int code;
       if (Exited(running[k].pid, &code)) {
-        const TrainOptions& t = plan->trials[running[k].trial];
+        const SweepTrial& t = plan->trials[running[k].trial];
         if (code != 0) {
           if (++failures == 1) first_failure = StatusOfExit(code, t.label + ": " + ExitKind(code));
           std::printf("  %s: FAILED (%s): %s\n", t.label.c_str(), ExitKind(code).c_str(),
@@ -405,7 +359,7 @@ Status RunSweepPlan(const SweepPlan& p, bool dry_run, bool resume) {
     // One progress line per running trial, every few seconds.
     if (std::chrono::steady_clock::now() - last_print > std::chrono::seconds(10)) {
       for (const auto& r : running) {
-        const TrainOptions& t = plan->trials[r.trial];
+        const SweepTrial& t = plan->trials[r.trial];
         std::printf("  %s: %lld / %lld env steps\n", t.label.c_str(),
                     static_cast<long long>(StepsDone(t.out)), static_cast<long long>(t.steps));
       }

@@ -7,16 +7,13 @@
 //   algorithms: [ipo, copo]     # required
 //   scenarios: [intersection]   # required
 //   seeds: [0, 1, 2]            # required
-//   steps: 300000               # env steps per trial
 //   concurrent: 1               # trials at once
-//   workers: 2                  # rollout workers per trial
 //   out: results/table1         # required (relative to the file's folder)
-//   agents: 0                   # optional trial settings passed to copo train
-//   batch_steps: 1024
-//   episode_steps: 0
-//   checkpoint_every: 10
-//   learner_threads: 2
-//   rollout_streams: 2
+//   steps: 300000               # any shorthand of copo train, by its flag's name
+//   workers: 2                  #   (coordinator/shorthands.h: steps, workers, agents,
+//   batch_steps: 1024           #   batch_steps, episode_steps, checkpoint_every,
+//   learner_threads: 2          #   rollout_streams, keep_checkpoints, learner_threads);
+//                               #   unset, a setting keeps the schema's default
 //   settings: reference         # a settings profile (common/config/profiles.h) under all
 //                               # of the trial's other settings: paper or reference
 //   set:                        # any trial setting, by its path (docs/settings.md)
@@ -41,7 +38,7 @@ namespace copo::coordinator {
 struct SweepPlan {
   std::string name;
   int concurrent = 1;
-  std::vector<TrainOptions> trials;
+  std::vector<SweepTrial> trials;
   std::vector<std::string> fixed_sets;  // `set:`, every trial's settings (path=value)
   std::string resume_command;  // what continues it after an interruption ("copo sweep ...")
   std::string out;             // the folder all its trials are under

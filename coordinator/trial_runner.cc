@@ -21,6 +21,7 @@
 #include "common/transport/keys.h"
 #include "coordinator/process.h"
 #include "coordinator/results_lock.h"
+#include "coordinator/shorthands.h"
 #include "learner/algorithm.h"
 #include "learner/checkpoint.h"
 #include "learner/server.h"
@@ -186,7 +187,8 @@ std::string CheckpointPlace(const proto::TrialConfig& trial) {
 
 namespace {
 
-// Over `trial`: the settings profile, the settings file, then the assignments; then what the
+// Over `trial`: the settings profile, the settings file, the shorthands, then the
+// assignments; then what the
 // scenario decides (its defaults, the observation size, the critic extras), every field written
 // out, and every range checked.
 StatusOr<proto::TrialConfig> Settle(proto::TrialConfig trial, const TrainOptions& opt) {
@@ -194,6 +196,7 @@ StatusOr<proto::TrialConfig> Settle(proto::TrialConfig trial, const TrainOptions
     if (Status s = config::MergeProfile(opt.settings, &trial); !s.ok()) return s;
   if (!opt.config.empty())
     if (Status s = config::MergeSettingsFile(opt.config, &trial); !s.ok()) return s;
+  if (Status s = ApplyShorthands(opt.shorthands, &trial); !s.ok()) return s;
   for (const std::string& a : opt.sets)
     if (Status s = config::SetField(&trial, a); !s.ok()) return s;
   if (Status s = config::ValidateTrial(trial); !s.ok()) return s;
@@ -216,22 +219,6 @@ StatusOr<proto::TrialConfig> Settle(proto::TrialConfig trial, const TrainOptions
 StatusOr<proto::TrialConfig> ResolveTrial(const TrainOptions& opt) {
   if (opt.out.empty()) return Status::Invalid("--out is required");
   proto::TrialConfig trial;
-  trial.mutable_env()->set_scenario(opt.scenario);
-  trial.mutable_env()->set_num_agents(opt.agents);
-  if (opt.episode_steps > 0) {
-    trial.mutable_env()->set_max_episode_steps(opt.episode_steps);
-    trial.mutable_env()->set_respawn_until_step(opt.episode_steps);
-  }
-  trial.set_train_batch_env_steps(opt.batch_steps);
-  proto::AlgorithmConfig* a = trial.mutable_algorithm();
-  a->set_name(opt.algorithm);
-  a->set_seed(opt.seed);
-  a->set_threads(opt.learner_threads);
-  trial.set_total_env_steps(opt.steps);
-  trial.set_workers(opt.workers);
-  trial.set_checkpoint_every(opt.checkpoint_every);
-  trial.set_rollout_streams(opt.rollout_streams);
-  trial.set_keep_checkpoints(opt.keep_checkpoints);
   trial.set_out_dir(fs::absolute(opt.out).lexically_normal().string());
   if (!opt.keys.empty()) trial.set_keys_dir(fs::absolute(opt.keys).lexically_normal().string());
   return Settle(std::move(trial), opt);

@@ -11,19 +11,9 @@
 
 namespace copo::coordinator {
 
+// How to run one trial. Its settings are all the schema's (docs/settings.md): nothing here
+// has a default of its own.
 struct TrainOptions {
-  std::string scenario = "intersection";
-  std::string algorithm = "copo";
-  uint64_t seed = 0;
-  int64_t steps = 100000;
-  int workers = 2;
-  int agents = 0;          // 0: the scenario's default
-  int batch_steps = 1024;  // env steps per train batch (docs/spec.md 2.2)
-  int episode_steps = 0;   // > 0: shorter episodes (respawn stops and the hard cap), for tests
-  int checkpoint_every = 10;
-  int rollout_streams = 2;   // env streams behind each batch; results do not depend on workers
-  int keep_checkpoints = 5;  // newest checkpoints kept on disk (0: all)
-  int learner_threads = 2;
   std::string out;
   std::string record;  // tee the fragment stream to this file
   std::string keys;    // CURVE keys directory (copo keygen): encrypt and authenticate
@@ -31,15 +21,15 @@ struct TrainOptions {
   bool progress = true;  // the live progress line
   bool picture = true;   // trajectories.png of one episode at the end
   std::string label;     // shown in the progress line (sweeps)
-  // The trial's settings beyond the fields above: a settings file, then PATH=VALUE
-  // assignments (common/config/trial_settings.h), applied in that order over them. The
-  // command line puts its explicitly given flags here too, so that they win over the file;
-  // on --resume, only what is here is compared with the stored trial.
-  std::string config;
-  std::vector<std::string> sets;
-  // A settings profile (common/config/profiles.h: "paper", "reference"), applied under
-  // everything above: profile < config < the command line's flags < sets.
+  // The trial's settings, applied in this order over the schema's defaults: a settings
+  // profile (common/config/profiles.h: "paper", "reference"), a settings file, the
+  // shorthands given (coordinator/shorthands.h: flag and value, "--steps", "2048"), then
+  // PATH=VALUE assignments (common/config/trial_settings.h). On --resume, only the
+  // shorthands and the assignments are compared with the stored trial.
   std::string settings;
+  std::string config;
+  std::vector<std::pair<std::string, std::string>> shorthands;
+  std::vector<std::string> sets;
 };
 
 // The resolved trial for these options (obs_dim and extras from the scenario), every field

@@ -3,7 +3,7 @@ add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc synthetic
   fragment_codec.cc npz_policy.cc checkpoint.cc batch_assembler.cc thread_pair.cc
   meta_gradient.cc published_lcf.cc)
 find_package(Threads REQUIRED)
-target_link_libraries(copo_learner PUBLIC copo_common copo_proto Threads::Threads)
+target_link_libraries(copo_learner PUBLIC copo_common copo_proto copo_setting_ranges Threads::Threads)
 
 # The learner process: the same algorithms behind sockets.
 add_library(copo_learner_service STATIC server.cc replay.cc training_success.cc)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "common/config/setting_ranges.h"
 #include "common/nn/gaussian.h"
 #include "common/nn/serialize.h"
 #include "common/strings.h"
@@ -83,20 +84,8 @@ StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmCon
   if (!traits.ok()) return traits.status();
   auto bad = [](const std::string& what) { return Status::Invalid(what); };
   if (obs_dim <= 0) return bad("obs_dim must be positive");
-  if (config.hidden_units() < 1 || config.hidden_layers() < 1)
-    return bad("hidden_units and hidden_layers must be at least 1");
-  if (config.sgd_epochs() < 1 || config.minibatch_size() < 1)
-    return bad("sgd_epochs and minibatch_size must be at least 1");
-  if (!(config.learning_rate() > 0) || !(config.lcf_learning_rate() > 0))
-    return bad("learning rates must be positive");
-  if (!(config.clip_epsilon() > 0 && config.clip_epsilon() < 1))
-    return bad("clip_epsilon must be in (0, 1)");
-  if (!(config.gae_lambda() >= 0 && config.gae_lambda() <= 1) ||
-      !(config.gamma() >= 0 && config.gamma() <= 1) ||
-      !(config.gamma_global() >= 0 && config.gamma_global() <= 1))
-    return bad("gamma, gamma_global and gae_lambda must be in [0, 1]");
-  if (!(config.lcf_sigma_initial() > 0) || std::fabs(config.lcf_mu_initial()) >= 1)
-    return bad("lcf_sigma_initial must be positive and |lcf_mu_initial| < 1");
+  // The schema's ranges (proto/algorithm_config.proto), as copo train checks them.
+  if (Status s = config::CheckRanges(config, "algorithm."); !s.ok()) return s;
 
   std::unique_ptr<Algorithm> a(new Algorithm());
   a->config_ = config;

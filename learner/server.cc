@@ -22,6 +22,7 @@
 #include <unordered_set>
 
 #include "common/config/trial_file.h"
+#include "common/config/trial_settings.h"
 #include "common/hash.h"
 #include "common/tfevents.h"
 #include "common/transport/stream_file.h"
@@ -590,11 +591,7 @@ StatusOr<std::unique_ptr<LearnerServer>> LearnerServer::Create(const proto::Tria
   if (trial.out_dir().empty()) return Status::Invalid("trial has no out_dir");
   if (trial.obs_dim() <= 0)
     return Status::Invalid("trial has no obs_dim (resolve it with copo train)");
-  if (trial.train_batch_env_steps() < 1 || trial.total_env_steps() < 1)
-    return Status::Invalid("train_batch_env_steps and total_env_steps must be positive");
-  if (trial.rollout_streams() < 1 || trial.rollout_streams() > trial.train_batch_env_steps())
-    return Status::Invalid("rollout_streams must be in 1 .. train_batch_env_steps");
-  if (trial.fragment_env_steps() < 1) return Status::Invalid("fragment_env_steps must be positive");
+  if (Status s = config::ValidateTrial(trial); !s.ok()) return s;
   auto impl = std::make_unique<Impl>();
   impl->trial = trial;
   impl->options = options;

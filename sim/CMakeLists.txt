@@ -15,4 +15,4 @@ add_library(copo_sim STATIC
   ${COPO_SCENARIO_SRCS}
 )
 
-target_link_libraries(copo_sim PUBLIC copo_common copo_proto PkgConfig::BULLET)
+target_link_libraries(copo_sim PUBLIC copo_common copo_proto copo_setting_ranges PkgConfig::BULLET)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/config/setting_ranges.h"
 #include "common/hash.h"
 #include "common/strings.h"
 #include "sim/collision.h"
@@ -79,34 +80,20 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   if (!map)
     return Status::Invalid("unknown scenario '" + config.scenario() +
                            "'; valid: " + JoinNames(ScenarioNames()));
-  auto range_error = [](const std::string& name, const std::string& range, double value) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%g", value);
-    return Status::Invalid(name + " = " + buf + " is out of range; allowed: " + range);
-  };
+  // What only the scenario decides, first (its capacity is the tighter bound on num_agents),
+  // then the ranges of the schema (proto/env_config.proto).
   const int capacity = map->SpawnCapacity();
   const int agents = config.num_agents() == 0 ? map->default_agents : config.num_agents();
   if (config.num_agents() < 0)
-    return range_error("num_agents", "1 .. " + std::to_string(capacity), agents);
+    return Status::Invalid("num_agents = " + std::to_string(agents) +
+                           " is out of range; allowed: 1 .. " + std::to_string(capacity));
   if (agents > capacity)
     return Status::Invalid("num_agents = " + std::to_string(agents) +
                            " exceeds the spawn capacity " + std::to_string(capacity) +
                            " of scenario '" + map->name + "'");
+  if (Status s = config::CheckRanges(config); !s.ok()) return s;
   const double range =
       config.lidar_range_m() == 0 ? map->default_lidar_range : config.lidar_range_m();
-  if (!(range > 0 && range <= 200)) return range_error("lidar_range_m", "(0, 200]", range);
-  if (config.horizon() < 1 || config.horizon() > 100000)
-    return range_error("horizon", "1 .. 100000", config.horizon());
-  if (config.respawn_until_step() < 0 || config.respawn_until_step() > 100000)
-    return range_error("respawn_until_step", "0 .. 100000", config.respawn_until_step());
-  if (config.max_episode_steps() < 1 || config.max_episode_steps() > 1000000)
-    return range_error("max_episode_steps", "1 .. 1000000", config.max_episode_steps());
-  if (!(config.dead_vehicle_time_s() >= 0 && config.dead_vehicle_time_s() <= 60))
-    return range_error("dead_vehicle_time_s", "[0, 60]", config.dead_vehicle_time_s());
-  if (!(config.neighbour_radius_m() > 0 && config.neighbour_radius_m() <= 1000))
-    return range_error("neighbour_radius_m", "(0, 1000]", config.neighbour_radius_m());
-  if (config.lidar_beams() < 1 || config.lidar_beams() > 720)
-    return range_error("lidar_beams", "1 .. 720", config.lidar_beams());
 
   std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
   env->config_ = config;

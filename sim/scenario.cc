@@ -6,13 +6,14 @@
 namespace copo::sim {
 namespace {
 
-std::map<std::string, ScenarioBuilder>& Registry() {
-  static auto* registry = new std::map<std::string, ScenarioBuilder>{
+// Every scenario, by the name settings and commands give it (a new one: add its line).
+const std::map<std::string, ScenarioBuilder>& Registry() {
+  static const auto* kScenarios = new std::map<std::string, ScenarioBuilder>{
       {"roundabout", BuildRoundabout}, {"intersection", BuildIntersection},
       {"tollgate", BuildTollgate},     {"bottleneck", BuildBottleneck},
       {"parkinglot", BuildParkingLot},
   };
-  return *registry;
+  return *kScenarios;
 }
 
 }  // namespace
@@ -22,10 +23,6 @@ int ScenarioMap::SpawnCapacity() const {
   for (const SpawnRoad& s : spawn_roads)
     n += s.slots_per_lane * static_cast<int>(net.road(s.road).lanes.size());
   return n;
-}
-
-void RegisterScenario(const std::string& name, ScenarioBuilder builder) {
-  Registry()[name] = std::move(builder);
 }
 
 std::vector<std::string> ScenarioNames() {

@@ -1,6 +1,9 @@
 // A scenario is data on the shared engine: its road network, where agents spawn and
-// where they may go, static obstacles, and a few rule switches (docs/spec.md 1.4). Scenarios
-// register themselves by name; the engine never branches on a scenario's name.
+// where they may go, static obstacles, and a few rule switches (docs/spec.md 1.4). The
+// scenarios are listed by name in one table, kScenarios in sim/scenario.cc, each with its
+// builder (sim/scenarios/NAME.cc, compiled by sim/CMakeLists.txt's glob); everything that
+// lists or checks scenario names (the CLI, sweeps, the Python module) reads ScenarioNames().
+// The engine never branches on a scenario's name: what differs is data in ScenarioMap.
 #pragma once
 
 #include <functional>
@@ -97,8 +100,7 @@ struct ScenarioMap {
 
 using ScenarioBuilder = std::function<std::unique_ptr<ScenarioMap>()>;
 
-// Registry of scenarios by name.
-void RegisterScenario(const std::string& name, ScenarioBuilder builder);
+// The names of kScenarios, sorted.
 std::vector<std::string> ScenarioNames();
 // Builds the named scenario; nullptr for an unknown name.
 std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name);

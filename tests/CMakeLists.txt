@@ -1,57 +1,91 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# copo_test(NAME SOURCE... [LIBS lib...] [ARGS arg...] [DEFINES def...] [LONG]
+#           [TIMEOUT seconds] [SKIP_RETURN_CODE code])
+# One line per test (docs/developer_guide.md):
+#  - C++ sources (.cc): a GoogleTest executable NAME built from them and linked with LIBS,
+#    each TEST in it a ctest test; DEFINES are its compile definitions.
+#  - a script (.sh run by bash, .py by /usr/bin/python3): one ctest test NAME, given ARGS.
+# LONG labels it `long` (the end-to-end tests that CI's sanitizer builds leave out);
+# SKIP_RETURN_CODE is the exit that means "cannot run here" (77 by convention).
+function(copo_test name)
+  cmake_parse_arguments(T "LONG" "TIMEOUT;SKIP_RETURN_CODE" "LIBS;ARGS;DEFINES" ${ARGN})
+  set(sources ${T_UNPARSED_ARGUMENTS})
+  list(GET sources 0 first)
+  set(properties)
+  if(T_LONG)
+    list(APPEND properties LABELS long)
+  endif()
+  if(T_TIMEOUT)
+    list(APPEND properties TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(T_SKIP_RETURN_CODE)
+    list(APPEND properties SKIP_RETURN_CODE ${T_SKIP_RETURN_CODE})
+  endif()
+  if(first MATCHES "\\.cc$")
+    add_executable(${name} ${sources})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+    if(T_DEFINES)
+      target_compile_definitions(${name} PRIVATE ${T_DEFINES})
+    endif()
+    if(properties)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    endif()
+  elseif(first MATCHES "\\.sh$")
+    add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${first} ${T_ARGS})
+  elseif(first MATCHES "\\.py$")
+    add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${first} ${T_ARGS})
+  else()
+    message(FATAL_ERROR "copo_test(${name}): ${first} is not a .cc, .sh or .py file")
+  endif()
+  if(properties AND NOT first MATCHES "\\.cc$")
+    set_tests_properties(${name} PROPERTIES ${properties})
+  endif()
+endfunction()
+
+set(COPO_BIN $<TARGET_FILE:copo>)
+set(COPO_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
 # One executable per module, mirroring the source folders.
-add_executable(sim_test
-  sim/geometry_test.cc
-  sim/lidar_test.cc
-  sim/lidar_mask_test.cc
-  sim/env_rules_test.cc
-  sim/metadrive_rules_test.cc
-  sim/reference_lane_test.cc
-  sim/spawn_test.cc
-  sim/conformance_test.cc
-  sim/scenario_test.cc
-  sim/parking_lot_test.cc
-  sim/parking_spaces_test.cc
-  sim/driver_unit_test.cc
-  sim/observation_test.cc
-  sim/vehicle_dynamics_test.cc
-  sim/pgdrive_2021_vehicle_test.cc
-  sim/pgdrive_2021_rules_test.cc
-)
-target_link_libraries(sim_test PRIVATE copo_sim copo_config GTest::gtest_main)
-gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60)
-
-add_executable(driver_test sim/heuristic_driver_test.cc)
-target_link_libraries(driver_test PRIVATE copo_worker GTest::gtest_main)
-gtest_discover_tests(driver_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
-
-add_test(NAME cli_policy_npz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_npz_test.sh
-         $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data/published)
-add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh
-         $<TARGET_FILE:copo>)
-
-add_executable(render_test render/render_test.cc)
-target_link_libraries(render_test PRIVATE copo_render copo_worker PkgConfig::CAIRO GTest::gtest_main)
-gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)
-
-add_executable(evaluation_test evaluation/metrics_test.cc)
-target_link_libraries(evaluation_test PRIVATE copo_evaluation copo_worker GTest::gtest_main)
-gtest_discover_tests(evaluation_test DISCOVERY_TIMEOUT 60)
-
-add_executable(nn_test common/nn_test.cc)
-target_link_libraries(nn_test PRIVATE copo_common GTest::gtest_main)
-gtest_discover_tests(nn_test DISCOVERY_TIMEOUT 60)
-
-add_executable(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
-  learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc)
-target_compile_definitions(learner_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(learner_test PRIVATE copo_learner GTest::gtest_main)
-gtest_discover_tests(learner_test DISCOVERY_TIMEOUT 60)
+copo_test(sim_test sim/geometry_test.cc sim/lidar_test.cc sim/lidar_mask_test.cc
+  sim/env_rules_test.cc sim/metadrive_rules_test.cc sim/reference_lane_test.cc
+  sim/spawn_test.cc sim/conformance_test.cc sim/scenario_test.cc sim/parking_lot_test.cc
+  sim/parking_spaces_test.cc sim/driver_unit_test.cc sim/observation_test.cc
+  sim/vehicle_dynamics_test.cc sim/pgdrive_2021_vehicle_test.cc sim/pgdrive_2021_rules_test.cc
+  LIBS copo_sim copo_config)
+copo_test(driver_test sim/heuristic_driver_test.cc LIBS copo_worker LONG)
+copo_test(render_test render/render_test.cc LIBS copo_render copo_worker PkgConfig::CAIRO)
+copo_test(evaluation_test evaluation/metrics_test.cc LIBS copo_evaluation copo_worker)
+copo_test(nn_test common/nn_test.cc LIBS copo_common)
+copo_test(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
+  learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc
+  LIBS copo_learner DEFINES COPO_TEST_DATA_DIR="${COPO_DATA}")
+copo_test(checkpoint_test learner/checkpoint_test.cc LIBS copo_learner copo_transport)
+copo_test(ppo_learns_test learner/ppo_learns_test.cc LIBS copo_learner LONG)
+copo_test(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.cc
+  LIBS copo_worker DEFINES COPO_TEST_DATA_DIR="${COPO_DATA}")
+# TensorBoard event files: CRC-32C, framing, encoding, and tools/read_tfevents.py on a
+# file the writer made.
+copo_test(tfevents_test common/tfevents_test.cc LIBS copo_common
+  DEFINES COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+copo_test(transport_test common/transport_test.cc LIBS copo_transport)
+copo_test(learner_server_test learner/server_test.cc learner/training_success_test.cc
+  LIBS copo_learner_service)
+# The settings' ranges from the schema (proto/options.proto), read by every checker.
+copo_test(setting_ranges_test common/setting_ranges_test.cc LIBS copo_config copo_sim copo_learner)
+# Settings profiles (profiles/, docs/spec.md 2.5) and the reference's reward bookkeeping.
+copo_test(profiles_test common/profiles_test.cc rollout_worker/reference_rewards_test.cc
+  LIBS copo_coordinator)
+# The world a tested population drives in (coordinator/commands.h PopulationWorld).
+copo_test(world_test coordinator/world_test.cc LIBS copo_coordinator
+  DEFINES COPO_TEST_DATA_DIR="${COPO_DATA}")
 
 # Whole-update goldens, once per pinned OpenBLAS kernel (Prescott runs on any x86-64,
-# Haswell needs AVX2 and skips without it).
+# Haswell needs AVX2 and skips without it): one executable discovered twice, so by hand.
 add_executable(update_golden_test learner/update_golden_test.cc)
 target_link_libraries(update_golden_test PRIVATE copo_learner GTest::gtest_main)
 foreach(kernel Prescott Haswell)
@@ -59,107 +93,38 @@ foreach(kernel Prescott Haswell)
     PROPERTIES ENVIRONMENT "OPENBLAS_CORETYPE=${kernel}")
 endforeach()
 
-add_executable(checkpoint_test learner/checkpoint_test.cc)
-target_link_libraries(checkpoint_test PRIVATE copo_learner copo_transport GTest::gtest_main)
-gtest_discover_tests(checkpoint_test DISCOVERY_TIMEOUT 60)
-
-add_executable(ppo_learns_test learner/ppo_learns_test.cc)
-target_link_libraries(ppo_learns_test PRIVATE copo_learner GTest::gtest_main)
-gtest_discover_tests(ppo_learns_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long)
-
-add_executable(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.cc)
-target_link_libraries(worker_test PRIVATE copo_worker GTest::gtest_main)
-target_compile_definitions(worker_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(worker_test DISCOVERY_TIMEOUT 60)
-
-# TensorBoard event files: CRC-32C, framing, encoding, and tools/read_tfevents.py on a
-# file the writer made.
-add_executable(tfevents_test common/tfevents_test.cc)
-target_compile_definitions(tfevents_test PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(tfevents_test PRIVATE copo_common GTest::gtest_main)
-gtest_discover_tests(tfevents_test DISCOVERY_TIMEOUT 60)
-
-add_executable(transport_test common/transport_test.cc)
-target_link_libraries(transport_test PRIVATE copo_transport GTest::gtest_main)
-gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
-
-add_test(NAME cli_train COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_train PROPERTIES LABELS long TIMEOUT 600)
-add_test(NAME docs_links COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/links_test.py
-         ${CMAKE_SOURCE_DIR})
-add_test(NAME tools_seed_intervals COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/seed_intervals_test.sh
-         ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
-add_test(NAME cli_demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_test.sh
-         $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR}/scripts/demo.sh)
-set_tests_properties(cli_demo PROPERTIES LABELS long TIMEOUT 600)
-add_test(NAME cli_tune_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_logs_test.sh
-         $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py)
-set_tests_properties(cli_tune_logs PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
-add_test(NAME cli_supervision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/supervision_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_supervision PROPERTIES TIMEOUT 300)
-
-add_test(NAME cli_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh
-         $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli_experiment PROPERTIES TIMEOUT 300)
-add_test(NAME cli_experiment_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_run_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_experiment_run PROPERTIES LABELS long TIMEOUT 600)
-
-add_test(NAME cli_determinism COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_determinism PROPERTIES LABELS long TIMEOUT 600)
-add_test(NAME cli_chaos COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/chaos_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_chaos PROPERTIES LABELS long TIMEOUT 600)
-add_test(NAME cli_surviving_workers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/surviving_workers_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_surviving_workers PROPERTIES LABELS long TIMEOUT 300)
-add_test(NAME cli_settings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/settings_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_settings PROPERTIES TIMEOUT 300)
-add_test(NAME cli_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/full_disk_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_full_disk PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The copo command as a user runs it.
+copo_test(cli_policy_npz cli/policy_npz_test.sh ARGS ${COPO_BIN} ${COPO_DATA}/published)
+copo_test(cli_bad_input cli/bad_input_test.sh ARGS ${COPO_BIN})
+copo_test(cli_train cli/train_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
+copo_test(docs_links docs/links_test.py ARGS ${CMAKE_SOURCE_DIR})
+copo_test(tools_seed_intervals tools/seed_intervals_test.sh
+  ARGS ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
+copo_test(cli_demo cli/demo_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/scripts/demo.sh
+  LONG TIMEOUT 600)
+copo_test(cli_tune_logs cli/tune_logs_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py
+  TIMEOUT 300 SKIP_RETURN_CODE 77)
+copo_test(cli_supervision cli/supervision_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
+copo_test(cli_experiment cli/experiment_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR} TIMEOUT 300)
+copo_test(cli_experiment_run cli/experiment_run_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
+copo_test(cli_determinism cli/determinism_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
+copo_test(cli_chaos cli/chaos_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
+copo_test(cli_surviving_workers cli/surviving_workers_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 300)
+copo_test(cli_settings cli/settings_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
+copo_test(cli_full_disk cli/full_disk_test.sh ARGS ${COPO_BIN} TIMEOUT 300 SKIP_RETURN_CODE 77)
 # issue 26's faults: strangers at the sockets, Hello floods, non-finite networks, folders
 # left before checkpoint 0, a record shared by two trials, damaged progress, refusals.
-add_test(NAME cli_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/faults_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_faults PROPERTIES LABELS long TIMEOUT 600)
-add_test(NAME cli_replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_test.sh
-         $<TARGET_FILE:copo> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+copo_test(cli_faults cli/faults_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
+copo_test(cli_replay cli/replay_test.sh ARGS ${COPO_BIN} ${COPO_DATA})
+copo_test(cli_profiles cli/profiles_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
 
 # deploy/: learner and workers in separate network namespaces over 10.77.0.0/24 with
 # CURVE (root; skips with 77 where the kernel refuses namespaces), the Kubernetes
 # manifests and their pod scripts without a cluster, the Slurm script with srun stand-ins.
-add_test(NAME deploy_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/netns_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_netns PROPERTIES LABELS long TIMEOUT 300 SKIP_RETURN_CODE 77)
-add_test(NAME deploy_k8s COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_check.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_k8s PROPERTIES LABELS long TIMEOUT 120 SKIP_RETURN_CODE 77)
-add_test(NAME deploy_k8s_jobs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/k8s_jobs_check.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_k8s_jobs PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
-add_test(NAME deploy_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_check.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_slurm PROPERTIES LABELS long TIMEOUT 180 SKIP_RETURN_CODE 77)
-add_test(NAME deploy_slurm_real COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/slurm_real_test.sh ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(deploy_slurm_real PROPERTIES LABELS long TIMEOUT 600 SKIP_RETURN_CODE 77)
-
-add_executable(learner_server_test learner/server_test.cc learner/training_success_test.cc)
-target_link_libraries(learner_server_test PRIVATE copo_learner_service GTest::gtest_main)
-gtest_discover_tests(learner_server_test DISCOVERY_TIMEOUT 60)
-
-# Settings profiles (profiles/, docs/spec.md 2.5) and the reference's reward bookkeeping.
-add_executable(profiles_test common/profiles_test.cc rollout_worker/reference_rewards_test.cc)
-target_include_directories(profiles_test PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(profiles_test PRIVATE copo_coordinator GTest::gtest_main)
-gtest_discover_tests(profiles_test DISCOVERY_TIMEOUT 60)
-# The world a tested population drives in (coordinator/commands.h PopulationWorld).
-add_executable(world_test coordinator/world_test.cc)
-target_include_directories(world_test PRIVATE ${CMAKE_SOURCE_DIR})
-target_compile_definitions(world_test PRIVATE COPO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(world_test PRIVATE copo_coordinator GTest::gtest_main)
-gtest_discover_tests(world_test DISCOVERY_TIMEOUT 60)
-
-add_test(NAME cli_profiles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/profiles_test.sh
-         $<TARGET_FILE:copo>)
-set_tests_properties(cli_profiles PROPERTIES TIMEOUT 300)
+set(COPO_BIN_DIR ${CMAKE_BINARY_DIR}/bin)
+copo_test(deploy_netns deploy/netns_test.sh ARGS ${COPO_BIN_DIR} LONG TIMEOUT 300 SKIP_RETURN_CODE 77)
+copo_test(deploy_k8s deploy/k8s_check.sh ARGS ${COPO_BIN_DIR} LONG TIMEOUT 120 SKIP_RETURN_CODE 77)
+copo_test(deploy_k8s_jobs deploy/k8s_jobs_check.sh ARGS ${COPO_BIN_DIR} TIMEOUT 120 SKIP_RETURN_CODE 77)
+copo_test(deploy_slurm deploy/slurm_check.sh ARGS ${COPO_BIN_DIR} LONG TIMEOUT 180 SKIP_RETURN_CODE 77)
+copo_test(deploy_slurm_real deploy/slurm_real_test.sh ARGS ${COPO_BIN_DIR}
+  LONG TIMEOUT 600 SKIP_RETURN_CODE 77)

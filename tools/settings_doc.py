@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Writes docs/settings.md: every setting of a trial (`copo settings`: path, type, default)
-with the meaning taken from the comments of its field in proto/*.proto.
+"""Writes docs/settings.md: every setting of a trial (`copo settings`: path, type, default,
+range; the ranges are the fields' (min) and (max) options) with the meaning taken from the
+comments of its field in proto/*.proto.
 
     /usr/bin/python3 tools/settings_doc.py build/bin/copo > docs/settings.md
 """
@@ -18,9 +19,15 @@ MESSAGES = {"env": ("env_config.proto", "EnvConfig"),
 
 def comments(path, message):
     """field name -> its comment (the lines above it, and the one at its end)."""
-    out, above, inside, depth = {}, [], False, 0
+    out, above, inside, depth, pending = {}, [], False, 0, ""
     for line in open(path):
         s = line.strip()
+        # A field whose options go on over the next line: read it whole.
+        if pending or (inside and re.match(r"(optional|required)\s", s) and ";" not in s):
+            pending += " " + s
+            if ";" not in s:
+                continue
+            s, pending = pending.strip(), ""
         if not inside:
             inside = s.startswith("message " + message + " ")
             continue
@@ -55,13 +62,18 @@ def main():
     print("reference` (the CoPO repository's scripts), or `settings:` in a sweep or experiment")
     print("profile; the files are `profiles/paper.txtpb` and `profiles/reference.txtpb`, and")
     print("docs/spec.md 2.5 says where each reference value comes from.\n")
-    print("| setting | type | default | meaning |")
-    print("|---|---|---|---|")
+    print("A number's range is inclusive where written `lo .. hi`; a round bracket in `(0, 1]`")
+    print("leaves that end out. `copo train`, the sweeps and the Python envs refuse a value")
+    print("outside it, naming the setting and the range; a scenario's spawn capacity bounds")
+    print("`env.num_agents` further.\n")
+    print("| setting | type | default | range | meaning |")
+    print("|---|---|---|---|---|")
     for row in rows:
-        path, kind, default = row.split("\t")
+        path, kind, default, bounds = row.split("\t")
         prefix, _, name = path.rpartition(".")
         meaning = docs.get(prefix, {}).get(name, "").replace("|", "\\|")
-        print(f"| `{path}` | {kind} | `{default}` | {meaning} |")
+        bounds = f"`{bounds}`" if bounds else ""
+        print(f"| `{path}` | {kind} | `{default}` | {bounds} | {meaning} |")
 
 
 if __name__ == "__main__":

@@ -15,6 +15,8 @@
 #include <limits>
 #include <sstream>
 
+#include "common/config/setting_ranges.h"
+
 namespace copo::config {
 namespace {
 
@@ -150,7 +152,9 @@ Status SetField(pb::Message* message, const std::string& assignment) {
   }
   const pb::Reflection* r = m->GetReflection();
   auto bad = [&] {
-    return Status::Invalid("setting " + path + "=" + text + ": expected " + TypeName(f));
+    const std::optional<SettingRange> range = RangeOf(f);
+    return Status::Invalid("setting " + path + "=" + text + ": expected " + TypeName(f) +
+                           (range ? " in " + DescribeRange(f, *range) : ""));
   };
   long double v = 0;
   switch (f->cpp_type()) {
@@ -363,7 +367,9 @@ std::string DescribeSettings() {
     std::string value;
     pb::TextFormat::PrintFieldValueToString(*m, f, -1, &value);
     std::string type = f->cpp_type() == FD::CPPTYPE_ENUM ? TypeName(f) : f->type_name();
-    out += path + "\t" + type + "\t" + value + "\n";
+    const std::optional<SettingRange> range = RangeOf(f);
+    out +=
+        path + "\t" + type + "\t" + value + "\t" + (range ? DescribeRange(f, *range) : "") + "\n";
   }
   return out;
 }
@@ -403,56 +409,6 @@ void SetDefaultsExplicitly(pb::Message* m) {
 }
 
 Status ValidateTrial(const proto::TrialConfig& t) {
-  struct Range {
-    const char* name;
-    double value, lo, hi;
-  };
-  const proto::AlgorithmConfig& a = t.algorithm();
-  const proto::EnvConfig& e = t.env();
-  const Range ranges[] = {
-      {"total_env_steps", static_cast<double>(t.total_env_steps()), 1, 1e12},
-      {"train_batch_env_steps", static_cast<double>(t.train_batch_env_steps()), 16, 1e6},
-      {"fragment_env_steps", static_cast<double>(t.fragment_env_steps()), 1, 1e6},
-      // Each stream is a simulator in a worker: 1024 is the CLI's and the sweep's limit too.
-      {"rollout_streams", static_cast<double>(t.rollout_streams()), 1,
-       std::min(1024.0, static_cast<double>(t.train_batch_env_steps()))},
-      {"workers", static_cast<double>(t.workers()), 1, 64},
-      {"checkpoint_every", static_cast<double>(t.checkpoint_every()), 1, 1e5},
-      {"keep_checkpoints", static_cast<double>(t.keep_checkpoints()), 0, 1e6},
-      {"metrics_episodes", static_cast<double>(t.metrics_episodes()), 1, 1e5},
-      {"max_message_bytes", static_cast<double>(t.max_message_bytes()), 1024, 4294967296.0},
-      {"learner_port", static_cast<double>(t.learner_port()), 0, 65534},
-      {"env.num_agents", static_cast<double>(e.num_agents()), 0, 1000},
-      {"env.horizon", static_cast<double>(e.horizon()), 1, 1e6},
-      {"env.max_episode_steps", static_cast<double>(e.max_episode_steps()), 1, 1e6},
-      {"env.respawn_until_step", static_cast<double>(e.respawn_until_step()), 0, 1e6},
-      {"env.neighbour_radius_m", e.neighbour_radius_m(), 0, 1000},
-      {"env.dead_vehicle_time_s", e.dead_vehicle_time_s(), 0, 100},
-      {"env.lidar_beams", static_cast<double>(e.lidar_beams()), 1, 1024},
-      {"env.lidar_range_m", e.lidar_range_m(), 0, 1000},
-      {"algorithm.hidden_units", static_cast<double>(a.hidden_units()), 1, 4096},
-      {"algorithm.hidden_layers", static_cast<double>(a.hidden_layers()), 1, 16},
-      {"algorithm.sgd_epochs", static_cast<double>(a.sgd_epochs()), 1, 1000},
-      {"algorithm.minibatch_size", static_cast<double>(a.minibatch_size()), 1, 1e7},
-      {"algorithm.learning_rate", a.learning_rate(), 1e-12, 1},
-      {"algorithm.clip_epsilon", a.clip_epsilon(), 1e-6, 10},
-      {"algorithm.value_clip", a.value_clip(), 1e-6, 1e6},
-      {"algorithm.kl_coeff_initial", a.kl_coeff_initial(), 0, 1e6},
-      {"algorithm.kl_target", a.kl_target(), 1e-9, 1e3},
-      {"algorithm.gae_lambda", a.gae_lambda(), 0, 1},
-      {"algorithm.gamma", a.gamma(), 0, 1},
-      {"algorithm.gamma_global", a.gamma_global(), 0, 1},
-      {"algorithm.value_loss_weight", a.value_loss_weight(), 0, 1e6},
-      {"algorithm.lcf_epochs", static_cast<double>(a.lcf_epochs()), 0, 1000},
-      {"algorithm.lcf_minibatch_size", static_cast<double>(a.lcf_minibatch_size()), 1, 1e7},
-      {"algorithm.lcf_learning_rate", a.lcf_learning_rate(), 0, 1},
-      {"algorithm.lcf_mu_initial", a.lcf_mu_initial(), -0.999999, 0.999999},
-      {"algorithm.lcf_sigma_initial", a.lcf_sigma_initial(), 1e-6, 10},
-      {"algorithm.mfpo_radius_m", a.mfpo_radius_m(), 0, 1000},
-      {"algorithm.mfpo_neighbours", static_cast<double>(a.mfpo_neighbours()), 1, 64},
-      {"algorithm.threads", static_cast<double>(a.threads()), 1, 64},
-      {"algorithm.neighbour_ablation_radius_m", a.neighbour_ablation_radius_m(), 0, 1e6},
-  };
   // The learner binds two TCP ports (learner_port and the next): another transport would
   // bind nothing the workers can find.
   const std::string& address = t.learner_address();
@@ -462,12 +418,13 @@ Status ValidateTrial(const proto::TrialConfig& t) {
     return Status::Invalid("learner_address '" + t.learner_address() +
                            "' must be tcp://HOST (an address or interface, no port: the "
                            "learner binds learner_port and the one after it)");
-  for (const Range& r : ranges)
-    if (!(r.value >= r.lo && r.value <= r.hi)) {
-      std::ostringstream msg;
-      msg << r.name << " = " << r.value << " is out of range " << r.lo << " .. " << r.hi;
-      return Status::Invalid(msg.str());
-    }
+  if (Status s = CheckRanges(t); !s.ok()) return s;
+  // Each stream samples part of every batch.
+  if (t.rollout_streams() > t.train_batch_env_steps())
+    return Status::Invalid(
+        "rollout_streams = " + std::to_string(t.rollout_streams()) +
+        " exceeds train_batch_env_steps = " + std::to_string(t.train_batch_env_steps()) +
+        " (each stream samples part of every batch)");
   return Status::Ok();
 }
 

@@ -26,7 +26,8 @@ Status MergeSettingsFile(const std::string& path, proto::TrialConfig* trial);
 // Every settable leaf path of a message type, e.g. "env.num_agents" (for help and hints).
 std::vector<std::string> SettablePaths(const google::protobuf::Descriptor* type);
 
-// One line per settable path of TrialConfig: "path<TAB>type<TAB>default" (copo settings).
+// One line per settable path of TrialConfig: "path<TAB>type<TAB>default<TAB>range", the
+// range empty where the setting is not a number (copo settings).
 std::string DescribeSettings();
 
 // The dotted paths of the fields whose values differ between a and b (set-ness counts
@@ -38,8 +39,10 @@ std::vector<std::string> DifferingFields(const google::protobuf::Message& a,
 // prints whole (a stored trial then does not change when a default does).
 void SetDefaultsExplicitly(google::protobuf::Message* message);
 
-// The ranges of a resolved trial, in one place: every check a value must pass before
-// anything starts. The first problem, naming the setting.
+// Every check a trial's values must pass before anything starts: the schema's ranges
+// (common/config/setting_ranges.h), the learner's address, the streams within the batch.
+// The first problem, naming the setting. What depends on the scenario (its spawn capacity)
+// the simulator checks.
 Status ValidateTrial(const proto::TrialConfig& trial);
 
 }  // namespace copo::config

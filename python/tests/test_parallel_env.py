@@ -205,6 +205,11 @@ def test_reset_options():
         env.reset(options={"horizon": "long"})
     with pytest.raises(ValueError, match="num_agents"):
         env.reset(options={"num_agents": 10000})
+    # The ranges are the schema's, as copo train checks them (docs/settings.md).
+    with pytest.raises(ValueError, match=r"horizon = 0 is out of range 1 \.\. 100000"):
+        env.reset(options={"horizon": 0})
+    with pytest.raises(ValueError, match=r"dead_vehicle_time_s = 61 is out of range 0 \.\. 60"):
+        env.reset(options={"dead_vehicle_time_s": 61.0})
     with pytest.raises(ValueError, match="'lidar_beams' changes the observation space"):
         env.reset(options={"lidar_beams": 36})
     with pytest.raises(ValueError, match="must be a dict"):

@@ -37,14 +37,21 @@ expect_error "no checkpoint .*/nonexistent" eval --checkpoint /nonexistent
 # copo train, sweep and experiment: refused before anything is written.
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-expect_error "steps: 10000000000000 is out of range 1 .. 1000000000000" \
+# A shorthand's range is its setting's (proto/*.proto), named with the flag.
+expect_error "^copo: error: --steps 10000000000000: total_env_steps = 10000000000000 is out of range 1 .. 1000000000000$" \
   train --env bottleneck --steps 10000000000000 --out "$work/t"
-expect_error "steps: 99999999999999999999 is out of range" \
+expect_error "--steps 99999999999999999999: .*expected a whole number (64-bit) in 1 .. 1000000000000" \
   train --env bottleneck --steps 99999999999999999999 --out "$work/t"
-expect_error "seed: -1 is out of range 0 .. 18446744073709551615" \
+expect_error "--seed -1: .*expected a non-negative whole number (64-bit) in 0 .. 18446744073709551615" \
   train --env bottleneck --seed -1 --out "$work/t"
-expect_error "seed: 18446744073709551616 is out of range" \
+expect_error "--seed 18446744073709551616: .*in 0 .. 18446744073709551615" \
   train --env bottleneck --seed 18446744073709551616 --out "$work/t"
+expect_error "--learner-threads 3: algorithm.threads = 3 is out of range 1 .. 2" \
+  train --env bottleneck --learner-threads 3 --out "$work/t"
+expect_error "--episode-steps 200000: env.respawn_until_step = 200000 is out of range 0 .. 100000" \
+  train --env bottleneck --episode-steps 200000 --out "$work/t"
+expect_error "env.horizon = 0 is out of range 1 .. 100000" \
+  train --env bottleneck --set env.horizon=0 --out "$work/t"
 expect_error "spawn capacity 48" train --env roundabout --agents 49 --out "$work/t"
 [ -e "$work/t" ] && { echo "FAIL: refused trials created $work/t"; failures=$((failures + 1)); }
 mkdir -p "$work/foreign/checkpoints"
@@ -66,7 +73,10 @@ printf 'algorithms: [ipo]\nscenarios: [roundabout]\nseeds: [1]\nagents: 49\nout:
 expect_error "cap.yaml: trial roundabout/ipo/1: num_agents = 49 exceeds the spawn capacity 48" \
   sweep "$work/cap.yaml" --dry-run
 printf 'algorithms: [ipo]\nscenarios: [roundabout]\nseeds: [-1]\nout: x\n' > "$work/neg.yaml"
-expect_error "seed '-1' is not a non-negative integer" sweep "$work/neg.yaml" --dry-run
+expect_error "neg.yaml: seeds: -1: .*expected a non-negative whole number" sweep "$work/neg.yaml" --dry-run
+printf 'algorithms: [ipo]\nscenarios: [roundabout]\nseeds: [1]\nbatch_steps: 8\nout: x\n' > "$work/batch.yaml"
+expect_error "batch.yaml: batch_steps: 8: train_batch_env_steps = 8 is out of range 16 .. 1000000" \
+  sweep "$work/batch.yaml" --dry-run
 printf 'profiles:\n  reduced: {algorithms: [ipo], scenarios: [parkinglot], seeds: [0, 0], out: x}\n' \
   > "$work/exp_dup.yaml"
 expect_error "are the same trial" experiment "$work/exp_dup.yaml" --dry-run

@@ -106,12 +106,17 @@ for c in "$work/k/checkpoints/best" "$work/k/checkpoints/$(cat "$work/k/checkpoi
 done
 
 "$copo" train --help > "$work/h.txt" 2>&1
-grep -q "intersection" "$work/h.txt" && grep -q "1024" "$work/h.txt" && grep -q -- "--set" "$work/h.txt" \
-  && ok "--help lists the names, the defaults and --set" || bad "help: $(head -5 "$work/h.txt")"
-# docs/settings.md lists exactly what `copo settings` prints (tools/settings_doc.py makes it).
+grep -q "intersection" "$work/h.txt" && grep -q "train_batch_env_steps 1024" "$work/h.txt" \
+  && grep -q "sets total_env_steps 1000000)" "$work/h.txt" && grep -q -- "--set" "$work/h.txt" \
+  && ok "--help lists the names, the settings each shorthand sets with the schema's defaults, and --set" \
+  || bad "help: $(head -5 "$work/h.txt")"
+# docs/settings.md is exactly what tools/settings_doc.py makes of `copo settings`: every
+# setting, in order, with the default and the range the schema gives it.
 doc=$(dirname "$0")/../../docs/settings.md
 listed=$(grep -o '^| `[^`]*`' "$doc" | sed 's/^| `//; s/`$//')
 [ -n "$listed" ] && [ "$listed" = "$("$copo" settings | cut -f1)" ] \
-  && ok "docs/settings.md lists every setting, in order" \
+  && /usr/bin/python3 "$(dirname "$0")/../../tools/settings_doc.py" "$copo" | cmp -s - "$doc" \
+  && grep -q '^| `env.horizon` | int32 | `1000` | `1 .. 100000` |' "$doc" \
+  && ok "docs/settings.md lists every setting, in order, with its default and range" \
   || bad "docs/settings.md is out of date: /usr/bin/python3 tools/settings_doc.py build/bin/copo > docs/settings.md"
 summary

@@ -25,8 +25,7 @@ using coordinator::TrainOptions;
 TrainOptions Options(const std::string& settings, const std::string& out,
                      const std::string& algo = "copo") {
   TrainOptions o;
-  o.scenario = "intersection";
-  o.algorithm = algo;
+  o.shorthands = {{"--env", "intersection"}, {"--algo", algo}};
   o.settings = settings;
   o.out = out;
   return o;
