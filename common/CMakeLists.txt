@@ -1,5 +1,5 @@
-# Shared by every process: status, rng, hashing, the neural networks (later: transport,
-# config).
+# Shared by every process: status, rng, hashing, the neural networks, TensorBoard files;
+# transport/ (ZeroMQ, CURVE keys) and config/ (trial settings) are libraries of their own.
 find_package(Eigen3 CONFIG REQUIRED)
 find_library(OPENBLAS_LIB openblas REQUIRED)
 find_package(ZLIB REQUIRED)  # .npz members are deflated
@@ -20,6 +20,11 @@ set_source_files_properties(nn/adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errn
 # Eigen hands its large products to OpenBLAS's sgemm / sgemv.
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} ZLIB::ZLIB copo_proto)
+
+# The results-folder lock (results_lock.h), taken by copo train and by a copo-learner
+# started by hand.
+add_library(copo_results_lock STATIC results_lock.cc)
+target_link_libraries(copo_results_lock PUBLIC copo_common)
 
 add_subdirectory(transport)
 add_subdirectory(config)

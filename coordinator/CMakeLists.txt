@@ -1,4 +1,4 @@
-# The user-facing `copo` command (later also the trial coordinator process).
+# The user-facing `copo` command: every subcommand, and the supervisor of a trial's processes.
 add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc process.cc
   trial_runner.cc sweep.cc bench_train.cc experiment.cc transplant.cc launcher.cc shorthands.cc)
 # Where `copo plot` and `copo experiment` find plot/ and experiments/ when not installed.
@@ -10,10 +10,4 @@ add_executable(copo main.cc)
 target_link_libraries(copo PRIVATE copo_coordinator)
 # `copo --version`: the one version string, from project(copo VERSION ...) at the top.
 target_compile_definitions(copo PRIVATE COPO_VERSION="${copo_VERSION}")
-
-# The results-folder lock, shared with copo-learner (which takes it when started by hand);
-# linked from here so that the learner needs none of the coordinator's libraries.
-add_library(copo_results_lock STATIC results_lock.cc)
-target_link_libraries(copo_results_lock PUBLIC copo_common)
 target_link_libraries(copo_coordinator PUBLIC copo_results_lock)
-target_link_libraries(copo-learner PRIVATE copo_results_lock)

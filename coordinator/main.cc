@@ -15,6 +15,7 @@
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
 #include "common/nn/blas_bench.h"
+#include "common/strings.h"
 #include "common/transport/keys.h"
 #include "coordinator/bench_learner.h"
 #include "coordinator/bench_sim.h"
@@ -172,21 +173,6 @@ void AddLaunchOptions(CLI::App* cmd, copo::coordinator::LaunchOptions* l) {
   cmd->add_option("--claim", l->claim, "k8s: the shared results PersistentVolumeClaim");
 }
 
-// Edit distance with adjacent transpositions counted as one edit ("trian" is 1 from "train").
-size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
-  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (size_t i = 1; i <= a.size(); ++i)
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[a.size()][b.size()];
-}
-
 // The words before the first option name subcommands (`copo bench sim ...`): an unknown
 // one is refused here, with the nearest command name, before CLI11 would call it an
 // unexpected argument. Returns an empty string when every such word is a command.
@@ -205,7 +191,7 @@ std::string UnknownCommand(CLI::App& app, int argc, char** argv) {
       const std::string& name = sub->get_name();
       if (name == word) next = sub;
       names += (names.empty() ? "" : ", ") + name;
-      if (const size_t d = EditDistance(word, name); d < best) best = d, nearest = name;
+      if (const size_t d = copo::EditDistance(word, name); d < best) best = d, nearest = name;
     }
     if (next) {
       at = next;

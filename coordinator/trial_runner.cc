@@ -20,7 +20,7 @@
 #include "common/config/trial_settings.h"
 #include "common/transport/keys.h"
 #include "coordinator/process.h"
-#include "coordinator/results_lock.h"
+#include "common/results_lock.h"
 #include "coordinator/shorthands.h"
 #include "learner/algorithm.h"
 #include "learner/checkpoint.h"

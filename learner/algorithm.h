@@ -45,7 +45,7 @@ int CriticExtraDim(const proto::AlgorithmConfig& config, int obs_dim);
 std::vector<std::string> AlgorithmNames();
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name);
 
-// What one update did (progress.csv columns later).
+// What one update did (its progress.csv columns).
 struct UpdateStats {
   int samples = 0;
   double policy_loss = 0, kl = 0, kl_coeff = 0, entropy = 0;

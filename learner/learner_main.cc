@@ -10,7 +10,7 @@
 
 #include "common/config/trial_file.h"
 #include "common/nn/blas_bench.h"
-#include "coordinator/results_lock.h"
+#include "common/results_lock.h"
 #include "learner/server.h"
 
 namespace {
@@ -54,15 +54,14 @@ int main(int argc, char** argv) {
   if (!trial.ok()) return Fail(trial.status());
   if (trial->out_dir().empty())  // before the lock, which would land in the working folder
     return Fail(copo::Status::Invalid(trial_path + " has no out_dir (the results folder)"));
-  // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
+  // One trial at a time in a results folder (common/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.
-  copo::coordinator::ResultsLock lock;
+  copo::ResultsLock lock;
   {
     std::error_code ec;
     std::filesystem::create_directories(trial->out_dir(), ec);
-    auto held = lock_fd >= 0 ? copo::coordinator::ResultsLock::Adopt(lock_fd, trial->out_dir())
-                             : copo::coordinator::ResultsLock::Acquire(
-                                   trial->out_dir(), copo::coordinator::CommandLine());
+    auto held = lock_fd >= 0 ? copo::ResultsLock::Adopt(lock_fd, trial->out_dir())
+                             : copo::ResultsLock::Acquire(trial->out_dir(), copo::CommandLine());
     if (!held.ok()) return Fail(held.status());
     lock = std::move(held.value());
   }

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "common/config/setting_ranges.h"
+#include "common/strings.h"
 
 namespace copo::config {
 namespace {
@@ -52,22 +53,6 @@ std::string TypeName(const FD* f) {
   return "?";
 }
 
-// Edit distance, for "did you mean".
-size_t Distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // The settable path nearest to a mistyped one. An abbreviation (lcf_lr for
 // lcf_learning_rate: its letters in order, the same first letter) beats edit distance.
 std::string Closest(const std::string& path, const pb::Descriptor* root) {
@@ -86,7 +71,7 @@ std::string Closest(const std::string& path, const pb::Descriptor* root) {
   std::string best;
   double best_score = 1e9;
   for (const std::string& p : SettablePaths(root)) {
-    double score = static_cast<double>(Distance(path, p));
+    double score = static_cast<double>(EditDistance(path, p));
     if (prefix(p) == prefix(path) && abbreviates(leaf(path), leaf(p)))
       score = 0.01 * static_cast<double>(leaf(p).size());
     if (score < best_score) best_score = score, best = p;

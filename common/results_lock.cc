@@ -1,4 +1,4 @@
-#include "coordinator/results_lock.h"
+#include "common/results_lock.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace copo::coordinator {
+namespace copo {
 namespace {
 
 // "pid 1234 (copo train --out ...)" from a lock file, or "" when it holds none yet.
@@ -98,4 +98,4 @@ StatusOr<ResultsLock> ResultsLock::Adopt(int fd, const std::string& dir) {
   return ResultsLock(fd);
 }
 
-}  // namespace copo::coordinator
+}  // namespace copo

@@ -14,7 +14,7 @@
 
 #include "common/status.h"
 
-namespace copo::coordinator {
+namespace copo {
 
 class ResultsLock {
  public:
@@ -43,4 +43,4 @@ std::string LockPath(const std::string& dir);
 // This process's command line, for the lock file.
 std::string CommandLine();
 
-}  // namespace copo::coordinator
+}  // namespace copo
