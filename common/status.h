@@ -41,6 +41,14 @@ class Status {
 
   bool ok() const { return code_ == Code::kOk; }
   Code code() const { return code_; }
+  bool IsInvalid() const { return code_ == Code::kInvalidArgument; }
+  bool IsNotFound() const { return code_ == Code::kNotFound; }
+  bool IsIoError() const { return code_ == Code::kIoError; }
+  bool IsRefused() const { return code_ == Code::kRefused; }
+  bool IsUnavailable() const { return code_ == Code::kUnavailable; }
+  bool IsInterrupted() const { return code_ == Code::kInterrupted; }
+  bool IsCorrupt() const { return code_ == Code::kCorrupt; }
+  bool IsBusy() const { return code_ == Code::kBusy; }
   const std::string& message() const { return message_; }
   // "invalid argument", "not found", ...: for logs.
   const char* kind() const;
@@ -53,8 +61,19 @@ class Status {
 
 // One process exit code per kind of failure, the same for every copo executable, so that a
 // supervisor can tell "refused: do not restart" (3) from "the learner went away" (6).
-// 0 ok, 2 invalid argument, 3 refused, 4 not found, 5 I/O error, 6 unavailable,
-// 7 interrupted, 8 corrupt data, 9 busy.
+// 1 is a crash (an exception, an assertion); above 128, killed by signal N - 128.
+namespace exit_code {
+inline constexpr int kOk = 0;
+inline constexpr int kCrash = 1;
+inline constexpr int kInvalid = 2;
+inline constexpr int kRefused = 3;
+inline constexpr int kNotFound = 4;
+inline constexpr int kIoError = 5;
+inline constexpr int kUnavailable = 6;
+inline constexpr int kInterrupted = 7;
+inline constexpr int kCorrupt = 8;
+inline constexpr int kBusy = 9;
+}  // namespace exit_code
 int ExitCode(const Status& s);
 // The kind an exit code stands for (the inverse of ExitCode; "exit N" when it is none).
 std::string ExitKind(int code);
@@ -86,25 +105,25 @@ inline const char* Status::kind() const {
 inline int ExitCode(const Status& s) {
   switch (s.code()) {
     case Status::Code::kOk:
-      return 0;
+      return exit_code::kOk;
     case Status::Code::kInvalidArgument:
-      return 2;
+      return exit_code::kInvalid;
     case Status::Code::kRefused:
-      return 3;
+      return exit_code::kRefused;
     case Status::Code::kNotFound:
-      return 4;
+      return exit_code::kNotFound;
     case Status::Code::kIoError:
-      return 5;
+      return exit_code::kIoError;
     case Status::Code::kUnavailable:
-      return 6;
+      return exit_code::kUnavailable;
     case Status::Code::kInterrupted:
-      return 7;
+      return exit_code::kInterrupted;
     case Status::Code::kCorrupt:
-      return 8;
+      return exit_code::kCorrupt;
     case Status::Code::kBusy:
-      return 9;
+      return exit_code::kBusy;
   }
-  return 1;
+  return exit_code::kCrash;
 }
 
 inline std::string ExitKind(int code) {

@@ -276,7 +276,7 @@ int main(int argc, char** argv) {
   shorthand_values.reserve(Shorthands().size());
   for (const Shorthand& s : Shorthands()) {
     shorthand_values.push_back({&s, ""});
-    train_cmd->add_option(s.flag, shorthand_values.back().second, s.help);
+    train_cmd->add_option(s.flag, shorthand_values.back().second, s.help)->type_name(s.value_name);
   }
   train_cmd->add_option("--set", train_sets,
                         "PATH=VALUE: any setting of the trial, e.g. env.neighbour_radius_m=40, "
@@ -427,7 +427,9 @@ int main(int argc, char** argv) {
   bench_train_values.reserve(std::size(kBenchTrainShorthands));
   for (const char* flag : kBenchTrainShorthands) {
     bench_train_values.push_back({flag, ""});
-    bench_train_cmd->add_option(flag, bench_train_values.back().second, FindShorthand(flag)->help);
+    const Shorthand* s = FindShorthand(flag);
+    bench_train_cmd->add_option(flag, bench_train_values.back().second, s->help)
+        ->type_name(s->value_name);
   }
   bench_train_cmd->add_flag("--json", bench_train.json, "print one JSON object");
 

@@ -171,19 +171,19 @@ std::string Tail(const std::string& path, int lines) {
 
 Status StatusOfExit(int code, const std::string& message) {
   switch (code) {
-    case 2:
+    case exit_code::kInvalid:
       return Status::Invalid(message);
-    case 3:
+    case exit_code::kRefused:
       return Status::Refused(message);
-    case 4:
+    case exit_code::kNotFound:
       return Status::NotFound(message);
-    case 5:
+    case exit_code::kIoError:
       return Status::IoError(message);
-    case 7:
+    case exit_code::kInterrupted:
       return Status::Interrupted(message);
-    case 8:
+    case exit_code::kCorrupt:
       return Status::Corrupt(message);
-    case 9:
+    case exit_code::kBusy:
       return Status::Busy(message);
     default:
       return Status::Unavailable(message);

@@ -68,6 +68,7 @@ std::vector<Shorthand> MakeTable() {
     std::string defaults;
     for (const std::string& p : s.paths)
       defaults += (defaults.empty() ? "" : ", ") + p + " " + DefaultOf(p);
+    s.value_name = DefaultOf(s.paths.front()).rfind('"', 0) == 0 ? "NAME" : "N";
     s.help += " (sets " + defaults + ")";
   }
   return t;

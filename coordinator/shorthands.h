@@ -20,6 +20,7 @@ struct Shorthand {
   // 0 sets nothing (the scenario's own values stay): --episode-steps.
   bool zero_sets_nothing = false;
   std::string sweep_list;  // the sweep's list of its values ("seeds"), or none
+  std::string value_name;  // for --help: NAME for a text setting, N for a number
 
   // "batch_steps": the key of a sweep or experiment profile.
   std::string SweepKey() const;

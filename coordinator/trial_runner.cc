@@ -18,12 +18,13 @@
 #include "common/config/profiles.h"
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
+#include "common/results_lock.h"
 #include "common/transport/keys.h"
 #include "coordinator/process.h"
-#include "common/results_lock.h"
 #include "coordinator/shorthands.h"
 #include "learner/algorithm.h"
 #include "learner/checkpoint.h"
+#include "learner/results_files.h"
 #include "learner/server.h"
 #include "render/render.h"
 #include "rollout_worker/episode_runner.h"
@@ -162,8 +163,17 @@ Status CheckBeforeWriting(const TrainOptions& opt, const proto::TrialConfig& tri
   return Status::Ok();
 }
 
-// Exits of a learner that a restart may cure: 1 (a crash), 6 (a peer went away), a signal.
-bool Restartable(int code) { return code == 1 || code == 6 || code > 128; }
+// Exits of a learner that a restart may cure: a crash, a peer that went away, a signal.
+bool Restartable(int code) {
+  return code == exit_code::kCrash || code == exit_code::kUnavailable || code > 128;
+}
+
+// Exits of a worker that a restart cannot cure: bad input, refused (observation size,
+// weights that do not fit), a file missing or corrupt, a folder held by another.
+bool WorkerCannotRecover(int code) {
+  return code == exit_code::kInvalid || code == exit_code::kRefused ||
+         code == exit_code::kNotFound || code == exit_code::kCorrupt || code == exit_code::kBusy;
+}
 
 // The command that continues this trial: the folder holds the trial, so --out and --resume
 // are all it needs (plus what is not part of the trial: the record, the picture).
@@ -306,7 +316,7 @@ Status RunTrial(const TrainOptions& opt) {
     // A resume continues from the latest checkpoint or not at all: starting afresh would
     // quietly throw the trial away.
     if (auto ckpt = learner::ReadLatestCheckpoint(out.string()); !ckpt.ok())
-      return ckpt.status().code() == Status::Code::kCorrupt
+      return ckpt.status().IsCorrupt()
                  ? Status::Corrupt("cannot resume: " + ckpt.status().message())
                  : Status::NotFound("cannot resume: " + ckpt.status().message());
   } else if (opt.resume) {
@@ -466,7 +476,7 @@ Status RunTrial(const TrainOptions& opt) {
     int code;
     if (Exited(learner, &code)) {
       learner = -1;
-      if (code == 0) {
+      if (code == exit_code::kOk) {
         // Success is the checkpoint holding the budget, not the exit code alone.
         auto ckpt = learner::ReadLatestCheckpoint(out.string());
         if (ckpt.ok() && ckpt->env_steps() >= trial.total_env_steps()) {
@@ -501,13 +511,13 @@ Status RunTrial(const TrainOptions& opt) {
     for (int i = 0; i < trial.workers() && result.ok(); ++i) {
       if (workers[i] <= 0 || !Exited(workers[i], &code)) continue;
       workers[i] = -1;
-      if (code == 0) continue;  // the learner's STOP: the learner is finishing
-      if (code == 2 || code == 3 || code == 4 || code == 8 || code == 9) {
-        // Refused (observation size, weights that do not fit) or bad input: the same
-        // worker would fail the same way.
-        result = StatusOfExit(code, "worker " + std::to_string(i) + " was " +
-                                        (code == 3 ? "refused" : "stopped: " + ExitKind(code)) +
-                                        ": " + Tail(worker_log(i), 1));
+      if (code == exit_code::kOk) continue;  // the learner's STOP: the learner is finishing
+      if (WorkerCannotRecover(code)) {
+        // The same worker would fail the same way.
+        result = StatusOfExit(
+            code, "worker " + std::to_string(i) + " was " +
+                      (code == exit_code::kRefused ? "refused" : "stopped: " + ExitKind(code)) +
+                      ": " + Tail(worker_log(i), 1));
       } else if (++worker_restarts > 50) {
         result = Status::Unavailable("workers failed " + std::to_string(worker_restarts) +
                                      " times; see " + worker_log(i));

@@ -58,10 +58,4 @@ class LearnerServer {
   std::atomic<bool> stop_{false};
 };
 
-// progress.csv columns, in order (stable names).
-const std::vector<std::string>& ProgressColumns();
-// The cells of one progress.csv line as written, quotes kept: commas inside quotes do not
-// split.
-std::vector<std::string> CsvCells(const std::string& line);
-
 }  // namespace copo::learner

@@ -2,7 +2,7 @@
 """Figures and tables of copo results folders (run through `copo plot`).
 
 Reads every trial folder below the given folders (a trial folder holds progress.csv and
-params.txtpb, as `copo train` writes them) and the test results that `copo experiment`
+params.json, as `copo train` writes them) and the test results that `copo experiment`
 keeps in each trial's eval/ folder, and writes PNG figures with matplotlib:
 
   learning_curves.png  success rate over env steps, mean and std over seeds, per algorithm
@@ -61,23 +61,26 @@ class PlotError(Exception):
 
 
 def read_params(trial_dir):
-    """scenario, algorithm and seed of a trial, from params.txtpb (else from its path)."""
-    text = ""
-    path = os.path.join(trial_dir, "params.txtpb")
+    """scenario, algorithm, seed and agents of a trial, from the params.json `copo train`
+    writes beside params.txtpb (protobuf's JSON mapping of the trial: 64-bit numbers are
+    strings); else from its <scenario>/<algo>/seed_<s> path."""
+    params = {}
+    path = os.path.join(trial_dir, "params.json")
     if os.path.exists(path):
-        with open(path) as f:
-            text = f.read()
-    scenario = re.search(r'scenario:\s*"([^"]+)"', text)
-    algorithm = re.search(r'name:\s*"([^"]+)"', text)
-    seed = re.search(r'\bseed:\s*(\d+)', text)
-    agents = re.search(r'\bnum_agents:\s*(\d+)', text)
-    parts = os.path.normpath(trial_dir).split(os.sep)
-    if not (scenario and algorithm):
+        try:
+            with open(path) as f:
+                params = json.load(f)
+        except ValueError as e:
+            raise PlotError(f"{path}: not JSON ({e})")
+    env, algo = params.get("env", {}), params.get("algorithm", {})
+    if not (env.get("scenario") and algo.get("name")):
+        parts = os.path.normpath(trial_dir).split(os.sep)
         if len(parts) < 3:
-            raise PlotError(f"{trial_dir}: no params.txtpb and no <scenario>/<algo>/seed_<s> path")
+            raise PlotError(f"{trial_dir}: no params.json and no <scenario>/<algo>/seed_<s> path")
         return parts[-3], parts[-2], parts[-1].replace("seed_", ""), None
-    return (scenario.group(1), algorithm.group(1), seed.group(1) if seed else "0",
-            int(agents.group(1)) if agents else None)
+    agents = env.get("num_agents")
+    return (env["scenario"], algo["name"], str(algo.get("seed", "0")),
+            int(agents) if agents else None)
 
 
 def find_trials(folders, tests=None):

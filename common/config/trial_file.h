@@ -21,7 +21,7 @@ StatusOr<proto::TrialConfig> ReadStoredTrial(const std::string& path);
 // The same on a message already read; returns the paths of the fields it filled.
 std::vector<std::string> FillStoredDefaults(google::protobuf::Message* m);
 // The inverse: clears every field that holds its stored_default, so that a trial hashes
-// (learner/server.h TrialId) the same before and after such a field was added.
+// (learner/results_files.h TrialId) the same before and after such a field was added.
 void ClearStoredDefaults(google::protobuf::Message* m);
 Status WriteTrialFile(const std::string& path, const proto::TrialConfig& trial);
 

@@ -36,7 +36,8 @@ TEST(SettingRanges, EveryNumberSettingHasASoundRange) {
 }
 
 // A schema built here, so that the settings themselves need not be wrong for the test.
-const pb::Descriptor* MadeUp(pb::DescriptorPool* pool, bool range_on_text, bool number_range) {
+const pb::Descriptor* MadeUp(pb::DescriptorPool* pool, bool range_on_text, bool number_range,
+                             double min = 1) {
   pb::FileDescriptorProto file;
   file.set_name("made_up.proto");
   file.set_package("made_up");
@@ -56,7 +57,7 @@ const pb::Descriptor* MadeUp(pb::DescriptorPool* pool, bool range_on_text, bool 
   count->set_label(pb::FieldDescriptorProto::LABEL_OPTIONAL);
   count->set_default_value("5");
   if (number_range) {
-    count->mutable_options()->SetExtension(proto::min, 1);
+    count->mutable_options()->SetExtension(proto::min, min);
     count->mutable_options()->SetExtension(proto::max, 10);
   }
   const pb::FileDescriptor* built = pool->BuildFile(file);
@@ -79,6 +80,15 @@ TEST(SettingRanges, ANumberWithoutARangeIsNamed) {
   const std::vector<std::string> problems = config::RangeSchemaProblems(d);
   ASSERT_EQ(problems.size(), 1u) << Join(problems);
   EXPECT_EQ(problems[0].rfind("count: a number setting without a range", 0), 0u) << problems[0];
+}
+
+TEST(SettingRanges, ADefaultOutsideItsRangeIsNamed) {
+  pb::DescriptorPool pool;
+  const pb::Descriptor* d = MadeUp(&pool, false, true, /*min=*/6);
+  ASSERT_NE(d, nullptr);
+  const std::vector<std::string> problems = config::RangeSchemaProblems(d);
+  ASSERT_EQ(problems.size(), 1u) << Join(problems);
+  EXPECT_EQ(problems[0], "count: its default 5 is outside its range 6 .. 10");
 }
 
 TEST(SettingRanges, OutOfRangeNamesTheSettingAndItsRange) {

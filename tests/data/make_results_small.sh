@@ -39,9 +39,10 @@ mkdir -p "$dest"
 for t in "$work"/results_small/*/*/seed_*; do
   rel=${t#"$work"/results_small/}
   mkdir -p "$dest/$rel/eval"
-  cp "$t/progress.csv" "$t/params.txtpb" "$dest/$rel/"
+  cp "$t/progress.csv" "$t/params.txtpb" "$t/params.json" "$dest/$rel/"
   cp "$t"/eval/*.json "$dest/$rel/eval/"
 done
 sed -i 's#^out_dir: .*#out_dir: "results_small"#' "$dest"/*/*/seed_*/params.txtpb
+sed -i 's#^ "out_dir": .*# "out_dir": "results_small",#' "$dest"/*/*/seed_*/params.json
 sed -i "s#$work/##g" "$dest"/*/*/seed_*/eval/*.json
 find "$dest" -type f | sort

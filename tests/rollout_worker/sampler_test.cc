@@ -190,7 +190,7 @@ std::unique_ptr<learner::Algorithm> MakeMfpo(int d, proto::AlgorithmConfig::Mfpo
 TEST(Sampler, MeanFieldExtrasAreTheOtherAgentsMeans) {
   auto env = MakeEnv("intersection");
   const int d = env->obs_dim();
-  auto algo = MakeMfpo(d, proto::AlgorithmConfig::MEAN_FIELD_ACTIONS, 1e6);
+  auto algo = MakeMfpo(d, proto::AlgorithmConfig::MEAN_FIELD_ACTIONS, 1000);
   Sampler sampler(std::move(env), algo.get(), {10.0, 3});
   const learner::TrainBatch b = sampler.Sample(25).batch;
   ASSERT_TRUE(b.Validate().ok());
@@ -232,7 +232,7 @@ TEST(Sampler, MeanFieldExtrasOfAnAgentAloneAreZero) {
 TEST(Sampler, ConcatExtrasAreDistinctOtherAgents) {
   auto env = MakeEnv("intersection");
   const int d = env->obs_dim(), w = d + 2, k_max = 4;
-  auto algo = MakeMfpo(d, proto::AlgorithmConfig::CONCAT, 1e6);
+  auto algo = MakeMfpo(d, proto::AlgorithmConfig::CONCAT, 1000);
   Sampler sampler(std::move(env), algo.get(), {10.0, 4});
   const learner::TrainBatch b = sampler.Sample(15).batch;
   ASSERT_TRUE(b.Validate().ok());
