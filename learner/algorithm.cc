@@ -26,15 +26,19 @@ constexpr double kHalfPi = M_PI / 2;
 
 const std::vector<AlgorithmTraits>& AllTraits() {
   static const auto* all = new std::vector<AlgorithmTraits>{
-      // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field
-      {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false},
-      {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false},
-      {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true},
-      {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false},
-      {"copo_fixed_lcf", Objective::kCoordinated, LcfMode::kFixed, true, true, false, false},
-      {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false},
-      {"ipo_neighbour", Objective::kNeighbour, LcfMode::kNone, false, false, false, false},
-      {"ipo_lcf_sweep", Objective::kCoordinated, LcfMode::kUniform, true, true, false, false},
+      // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field,
+      // curriculum, neighbour ablation
+      {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false, false, false},
+      {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false, false, false},
+      {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true, false, false},
+      {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false, true, false},
+      {"copo_fixed_lcf", Objective::kCoordinated, LcfMode::kFixed, true, true, false, false, false,
+       false},
+      {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false, false, false},
+      {"ipo_neighbour", Objective::kNeighbour, LcfMode::kNone, false, false, false, false, false,
+       true},
+      {"ipo_lcf_sweep", Objective::kCoordinated, LcfMode::kUniform, true, true, false, false, false,
+       false},
   };
   return *all;
 }

@@ -35,6 +35,10 @@ struct AlgorithmTraits {
   bool neighbour_critic = false;
   bool global_critic = false;
   bool mean_field_critic = false;  // MFPO: critic extras
+  bool curriculum = false;  // CL: the agents per episode grow over training (CurriculumAgents)
+  // Ablation (c): with neighbour_ablation_reference, the reference's own reward mix
+  // (docs/spec.md 2.5) instead of r_N.
+  bool neighbour_ablation = false;
 };
 
 // Critic extras per transition the algorithm's critics take (MFPO), or -1 for an unknown

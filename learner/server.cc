@@ -124,7 +124,7 @@ struct LearnerServer::Impl {
     algo->SaveWeights(version, env.mutable_weights());
     env.mutable_weights()->set_generation(generation);
     env.mutable_weights()->set_window_start(iteration == window.iteration());
-    if (algo->traits().name == "cl")
+    if (algo->traits().curriculum)
       // CL's schedule (docs/spec.md 2.4): the share of agents for episodes that start now.
       env.mutable_weights()->set_agents(
           CurriculumAgents(trial.env().num_agents(), env_steps, trial.total_env_steps()));
@@ -526,7 +526,7 @@ Status LearnerServer::Run() {
     row.set_learn_s(learn_s);
     row.set_transport_s(transport_s);
     row.set_agents(
-        m.algo->traits().name == "cl"
+        m.algo->traits().curriculum
             ? CurriculumAgents(m.trial.env().num_agents(), m.env_steps, m.trial.total_env_steps())
             : m.trial.env().num_agents());
     row.set_timesteps_total(m.env_steps);

@@ -19,8 +19,8 @@ Sampler::Sampler(std::unique_ptr<sim::MultiAgentEnv> env, const learner::Algorit
     mfpo_radius_ = ac.mfpo_radius_m();
     extra_dim_ = policy_->extra_dim();
   }
-  // ipo_neighbour only (docs/spec.md 2.5): the other algorithms keep r_N as it is.
-  if (ac.name() == "ipo_neighbour" && ac.neighbour_ablation_reference()) {
+  // Ablation (c) only (docs/spec.md 2.5): the other algorithms keep r_N as it is.
+  if (policy_->traits().neighbour_ablation && ac.neighbour_ablation_reference()) {
     ablation_reference_ = true;
     ablation_radius_m_ = ac.neighbour_ablation_radius_m() > 0 ? ac.neighbour_ablation_radius_m()
                                                               : config_.neighbour_radius_m;
