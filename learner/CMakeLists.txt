@@ -3,10 +3,10 @@ add_library(copo_learner STATIC batch.cc gae.cc losses.cc algorithm.cc synthetic
   fragment_codec.cc npz_policy.cc checkpoint.cc batch_assembler.cc thread_pair.cc
   meta_gradient.cc published_lcf.cc)
 find_package(Threads REQUIRED)
-target_link_libraries(copo_learner PUBLIC copo_common copo_proto Threads::Threads)
+target_link_libraries(copo_learner PUBLIC copo_common copo_proto copo_setting_ranges Threads::Threads)
 
 # The learner process: the same algorithms behind sockets.
-add_library(copo_learner_service STATIC server.cc replay.cc training_success.cc)
+add_library(copo_learner_service STATIC server.cc results_files.cc replay.cc training_success.cc)
 target_link_libraries(copo_learner_service PUBLIC copo_learner copo_transport copo_config)
 add_executable(copo-learner learner_main.cc)
-target_link_libraries(copo-learner PRIVATE copo_learner_service copo_config)
+target_link_libraries(copo-learner PRIVATE copo_learner_service copo_config copo_results_lock)

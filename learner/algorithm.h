@@ -35,6 +35,10 @@ struct AlgorithmTraits {
   bool neighbour_critic = false;
   bool global_critic = false;
   bool mean_field_critic = false;  // MFPO: critic extras
+  bool curriculum = false;  // CL: the agents per episode grow over training (CurriculumAgents)
+  // Ablation (c): with neighbour_ablation_reference, the reference's own reward mix
+  // (docs/spec.md 2.5) instead of r_N.
+  bool neighbour_ablation = false;
 };
 
 // Critic extras per transition the algorithm's critics take (MFPO), or -1 for an unknown
@@ -45,7 +49,7 @@ int CriticExtraDim(const proto::AlgorithmConfig& config, int obs_dim);
 std::vector<std::string> AlgorithmNames();
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name);
 
-// What one update did (progress.csv columns later).
+// What one update did (its progress.csv columns).
 struct UpdateStats {
   int samples = 0;
   double policy_loss = 0, kl = 0, kl_coeff = 0, entropy = 0;
