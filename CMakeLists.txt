@@ -45,6 +45,7 @@ add_subdirectory(learner)
 add_subdirectory(rollout_worker)
 add_subdirectory(coordinator)
 add_subdirectory(deploy)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

@@ -21,5 +21,6 @@ set_source_files_properties(nn/adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errn
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} ZLIB::ZLIB copo_proto)
 
+add_subdirectory(logging)
 add_subdirectory(transport)
 add_subdirectory(config)

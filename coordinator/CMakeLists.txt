@@ -5,7 +5,7 @@ add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc pr
 target_compile_definitions(copo_coordinator PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(copo_coordinator PUBLIC copo_worker copo_render copo_evaluation copo_learner_service
-  copo_config yaml-cpp)
+  copo_config copo_logging yaml-cpp)
 add_executable(copo main.cc)
 target_link_libraries(copo PRIVATE copo_coordinator)
 # `copo --version`: the one version string, from project(copo VERSION ...) at the top.
@@ -14,6 +14,6 @@ target_compile_definitions(copo PRIVATE COPO_VERSION="${copo_VERSION}")
 # The results-folder lock, shared with copo-learner (which takes it when started by hand);
 # linked from here so that the learner needs none of the coordinator's libraries.
 add_library(copo_results_lock STATIC results_lock.cc)
-target_link_libraries(copo_results_lock PUBLIC copo_common)
+target_link_libraries(copo_results_lock PUBLIC copo_common copo_logging)
 target_link_libraries(copo_coordinator PUBLIC copo_results_lock)
 target_link_libraries(copo-learner PRIVATE copo_results_lock)

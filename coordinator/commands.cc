@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/config/trial_file.h"
+#include "common/logging/log.h"
 #include "common/strings.h"
 #include "learner/npz_policy.h"
 #include "learner/server.h"
@@ -236,11 +237,10 @@ StatusOr<EvalResult> Evaluate(const EvalOptions& opt,
     s.seed = r.seed;
     s.hash = r.hash;
     if (env.respawns_without_space() > 0)
-      std::fprintf(stderr,
-                   "note: episode %d (seed %llu): %d respawn draws found every parking space a "
-                   "destination, where MetaDrive 0.2.5 raises; the road ends were left out "
-                   "(docs/simulator.md)\n",
-                   i, static_cast<unsigned long long>(r.seed), env.respawns_without_space());
+      logging::Warn(
+          "episode %d (seed %llu): %d respawn draws found every parking space a destination, "
+          "where MetaDrive 0.2.5 raises; the road ends were left out (docs/simulator.md)",
+          i, static_cast<unsigned long long>(r.seed), env.respawns_without_space());
     if (each) each(s);
     out.scores.push_back(s);
   }

@@ -15,6 +15,7 @@
 
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
+#include "common/logging/log.h"
 #include "common/nn/blas_bench.h"
 #include "common/transport/keys.h"
 #include "coordinator/bench_learner.h"
@@ -229,10 +230,21 @@ std::string UnknownCommand(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace copo::coordinator;
+  {
+    auto flag = copo::logging::TakeLevelOption(&argc, argv);
+    auto level = flag.ok() ? copo::logging::LevelFrom(flag.value()) : flag.status();
+    if (!level.ok()) {
+      std::fprintf(stderr, "copo: error: %s\n", level.status().message().c_str());
+      return copo::ExitCode(level.status());
+    }
+    copo::logging::Start("copo", level.value());
+  }
   CLI::App app{"copo: CoPO traffic simulation and multi-agent learning", "copo"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("copo ") + COPO_VERSION,
                        "print the version and exit");
+  app.footer("--log-level LEVEL, anywhere on the line (default: COPO_LOG_LEVEL, else info): "
+             "trace, debug, info, warn, error or off");
 
   EvalOptions eval;
   CLI::App* eval_cmd =
@@ -584,7 +596,7 @@ int main(int argc, char** argv) {
   else if (*bench_train_cmd)
     status = RunBenchTrain(bench_train);
   if (!status.ok()) {
-    std::fprintf(stderr, "copo: error: %s\n", status.message().c_str());
+    copo::logging::Refusal("copo", status.message());
     return copo::ExitCode(status);
   }
   return 0;

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/logging/log.h"
+
 namespace copo::coordinator {
 namespace {
 
@@ -68,8 +70,8 @@ StatusOr<ResultsLock> ResultsLock::Acquire(const std::string& dir, const std::st
     }
     // A file system without flock (some network mounts): go on unguarded rather than
     // refuse to run at all.
-    std::fprintf(stderr, "warning: cannot lock %s (%s); not guarding the folder\n", path.c_str(),
-                 std::strerror(errno));
+    logging::Warn("cannot lock %s (%s); not guarding the folder", path.c_str(),
+                  std::strerror(errno));
     return lock;
   }
   const std::string text = std::to_string(::getpid()) + "\n" + command + "\n";

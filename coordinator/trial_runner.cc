@@ -18,6 +18,7 @@
 #include "common/config/profiles.h"
 #include "common/config/trial_file.h"
 #include "common/config/trial_settings.h"
+#include "common/logging/log.h"
 #include "common/transport/keys.h"
 #include "coordinator/process.h"
 #include "coordinator/results_lock.h"
@@ -289,6 +290,11 @@ Status RunTrial(const TrainOptions& opt) {
   proto::TrialConfig trial = resolved.value();
   const fs::path params = out / "params.txtpb";
   const fs::path learner_log = out / "logs" / "learner.log";
+  const fs::path learner_stderr = out / "logs" / "learner.stderr";
+  // The children log to their files only (no copy of every line in their .stderr), at this
+  // process's level.
+  const std::vector<std::string> log_args = {"--no-console-log", "--log-level",
+                                             logging::LevelName(logging::CurrentLevel())};
   std::error_code ec;
   // What can be refused without the lock is refused before the folder is touched.
   if (!fs::exists(params, ec)) {
@@ -309,7 +315,7 @@ Status RunTrial(const TrainOptions& opt) {
   // keys) holds no training: it starts afresh, under either command.
   const bool unstarted = fs::exists(params, ec) && !HasCheckpoint(out);
   if (unstarted) {
-    std::printf("copo train: %s holds no checkpoint: starting the trial afresh\n", out.c_str());
+    logging::Info("copo train: %s holds no checkpoint: starting the trial afresh", out.c_str());
     ForgetUnstarted(out);
   } else if (fs::exists(params, ec)) {
     if (!opt.resume)
@@ -330,6 +336,14 @@ Status RunTrial(const TrainOptions& opt) {
   }
   fs::create_directories(out / "logs", ec);
   if (ec) return Status::IoError("cannot create " + (out / "logs").string() + ": " + ec.message());
+  // This supervisor's own lines go to logs/copo.log; each child writes logs/<role>.log itself,
+  // and what it prints outside its log (its last error, a crash) goes to logs/<role>.stderr.
+  if (Status s = logging::AddFile((out / "logs").string(), "copo"); !s.ok())
+    logging::Warn("%s; logging to the console only", s.message().c_str());
+  logging::Info("copo train: %s on %s, %lld env steps, %d workers, results in %s%s",
+                trial.algorithm().name().c_str(), trial.env().scenario().c_str(),
+                static_cast<long long>(trial.total_env_steps()), trial.workers(), out.c_str(),
+                opt.resume ? " (resuming)" : "");
   if (Status s = config::WriteTrialFile(params.string(), trial); !s.ok()) return s;
   {
     std::string json;
@@ -402,9 +416,11 @@ Status RunTrial(const TrainOptions& opt) {
     argv.insert(argv.end(), keys_arg.begin(), keys_arg.end());
     if (resume_learner) argv.push_back("--resume");
     if (!opt.record.empty()) argv.insert(argv.end(), {"--record", opt.record});
-    auto pid = Spawn(argv, learner_log.string(), lock->fd());
+    argv.insert(argv.end(), log_args.begin(), log_args.end());
+    auto pid = Spawn(argv, learner_stderr.string(), lock->fd());
     if (!pid.ok()) return pid.status();
     learner = pid.value();
+    logging::Debug("copo train: started the learner (pid %d)", static_cast<int>(learner));
     for (int waited = 0; !fs::exists(endpoints); waited += 50) {
       if (StopSignal()) return Status::Ok();  // the main loop stops it
       int code;
@@ -412,7 +428,7 @@ Status RunTrial(const TrainOptions& opt) {
         learner = -1;
         start_code = code;
         return StatusOfExit(code, "the learner stopped at start (" + ExitKind(code) +
-                                      "): " + Tail(learner_log.string(), 3));
+                                      "): " + Tail(learner_stderr.string(), 3));
       }
       if (waited > 60000) return Status::Unavailable("the learner did not come up in 60 s");
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -422,14 +438,27 @@ Status RunTrial(const TrainOptions& opt) {
   auto worker_log = [&](int i) {
     return (out / "logs" / ("worker_" + std::to_string(i) + ".log")).string();
   };
+  auto worker_stderr = [&](int i) {
+    return (out / "logs" / ("worker_" + std::to_string(i) + ".stderr")).string();
+  };
+  // On a terminal the progress line is being rewritten: a log line starts below it.
+  const bool tty = isatty(STDOUT_FILENO);
+  auto below_progress = [&] {
+    if (opt.progress && tty) {
+      std::fputc('\n', stdout);
+      std::fflush(stdout);
+    }
+  };
   auto start_worker = [&](int i) -> Status {
     std::vector<std::string> argv = {bin + "/copo-worker", "--trial", params.string(),
                                      "--endpoints", endpoints};
     argv.insert(argv.end(), keys_arg.begin(), keys_arg.end());
+    argv.insert(argv.end(), log_args.begin(), log_args.end());
     argv.insert(argv.end(), {"--index", std::to_string(i)});  // last: scripts look for it there
-    auto pid = Spawn(argv, worker_log(i));
+    auto pid = Spawn(argv, worker_stderr(i));
     if (!pid.ok()) return pid.status();
     workers[i] = pid.value();
+    logging::Debug("copo train: started worker %d (pid %d)", i, static_cast<int>(workers[i]));
     return Status::Ok();
   };
   // Rows no checkpoint backs go with a learner that starts from nothing: it writes them again.
@@ -450,10 +479,9 @@ Status RunTrial(const TrainOptions& opt) {
       if (++learner_restarts > 5)
         return Status::Unavailable("the learner failed " + std::to_string(learner_restarts) +
                                    " times; see " + learner_log.string());
-      std::fprintf(stderr,
-                   "\ncopo train: the learner exited while starting (%s); starting it "
-                   "again\n",
-                   ExitKind(start_code).c_str());
+      below_progress();
+      logging::Warn("copo train: the learner exited while starting (%s); starting it again",
+                    ExitKind(start_code).c_str());
       forget_rows();
     }
     for (int i = 0; i < trial.workers() && !StopSignal(); ++i)
@@ -463,7 +491,7 @@ Status RunTrial(const TrainOptions& opt) {
   // A learner failure that ends the trial: its kind, its log's last lines, and where the
   // trial could go on from once the cause is fixed.
   auto learner_failure = [&](int code, const std::string& what) {
-    std::string msg = what + " (" + ExitKind(code) + "): " + Tail(learner_log.string(), 3);
+    std::string msg = what + " (" + ExitKind(code) + "): " + Tail(learner_stderr.string(), 3);
     if (learner::ReadLatestCheckpoint(out.string()).ok())
       msg += "; its last checkpoint is at " + CheckpointPlace(trial) +
              "; resume with: " + ResumeCommand(opt, trial);
@@ -472,7 +500,6 @@ Status RunTrial(const TrainOptions& opt) {
 
   Status result = start_all();
   const auto t0 = Clock::now();
-  const bool tty = isatty(STDOUT_FILENO);
   double last_print = -100;
   bool done = false;
   while (result.ok() && !StopSignal()) {
@@ -503,9 +530,9 @@ Status RunTrial(const TrainOptions& opt) {
                                      " times; see " + learner_log.string());
         break;
       }
-      std::fprintf(
-          stderr, "\ncopo train: the learner exited (%s); restarting it from its last checkpoint\n",
-          ExitKind(code).c_str());
+      below_progress();
+      logging::Warn("copo train: the learner exited (%s); restarting it from its last checkpoint",
+                    ExitKind(code).c_str());
       stop_workers();
       forget_rows();
       result = start_all();
@@ -520,14 +547,15 @@ Status RunTrial(const TrainOptions& opt) {
         // worker would fail the same way.
         result = StatusOfExit(code, "worker " + std::to_string(i) + " was " +
                                         (code == 3 ? "refused" : "stopped: " + ExitKind(code)) +
-                                        ": " + Tail(worker_log(i), 1));
+                                        ": " + Tail(worker_stderr(i), 1));
       } else if (++worker_restarts > 50) {
         result = Status::Unavailable("workers failed " + std::to_string(worker_restarts) +
                                      " times; see " + worker_log(i));
       } else {
         // Killed, or the learner went quiet (6): a new one joins the learner.
-        std::fprintf(stderr, "\ncopo train: worker %d exited (%s); restarting it\n", i,
-                     ExitKind(code).c_str());
+        below_progress();
+        logging::Warn("copo train: worker %d exited (%s); restarting it", i,
+                      ExitKind(code).c_str());
         result = start_worker(i);
       }
     }

@@ -7,6 +7,6 @@ target_link_libraries(copo_learner PUBLIC copo_common copo_proto Threads::Thread
 
 # The learner process: the same algorithms behind sockets.
 add_library(copo_learner_service STATIC server.cc replay.cc training_success.cc)
-target_link_libraries(copo_learner_service PUBLIC copo_learner copo_transport copo_config)
+target_link_libraries(copo_learner_service PUBLIC copo_learner copo_transport copo_config copo_logging)
 add_executable(copo-learner learner_main.cc)
 target_link_libraries(copo-learner PRIVATE copo_learner_service copo_config)

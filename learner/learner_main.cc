@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "common/config/trial_file.h"
+#include "common/logging/log.h"
 #include "common/nn/blas_bench.h"
 #include "coordinator/results_lock.h"
 #include "learner/server.h"
@@ -19,15 +20,15 @@ void OnSignal(int) {
   if (g_server) g_server->Stop();
 }
 int Fail(const copo::Status& s) {
-  std::fprintf(stderr, "copo-learner: error: %s\n", s.message().c_str());
+  copo::logging::Refusal("copo-learner", s.message());
   return copo::ExitCode(s);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"copo-learner: pulls fragments, updates the shared policy, publishes weights"};
-  std::string trial_path, bind, keys, record;
-  bool resume = false;
+  std::string trial_path, bind, keys, record, log_level;
+  bool resume = false, no_console_log = false;
   int lock_fd = -1;
   app.add_option("--trial", trial_path, "trial file (params.txtpb)")->required();
   app.add_option("--bind", bind, "address to bind, e.g. tcp://0.0.0.0 (default: the trial's)");
@@ -42,18 +43,37 @@ int main(int argc, char** argv) {
   app.add_option("--lock-fd", lock_fd,
                  "an inherited descriptor holding the results folder's lock (set by copo train)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", log_level,
+                 "trace, debug, info, warn, error or off (default: COPO_LOG_LEVEL, else info)");
+  app.add_flag("--no-console-log", no_console_log,
+               "log to OUT/logs/learner.log only (set by copo train, which keeps stderr apart)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "copo-learner: error: %s (see --help)\n", e.what());
+    copo::logging::Refusal("copo-learner", std::string(e.what()) + " (see --help)");
     return copo::ExitCode(copo::Status::Invalid(""));
   }
+  const auto level = copo::logging::LevelFrom(log_level);
+  if (!level.ok()) return Fail(level.status());
+  copo::logging::Start("learner", level.value(), !no_console_log);
   auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return Fail(trial.status());
   if (trial->out_dir().empty())  // before the lock, which would land in the working folder
     return Fail(copo::Status::Invalid(trial_path + " has no out_dir (the results folder)"));
+  if (copo::Status s = copo::logging::AddFile(trial->out_dir() + "/logs", "learner"); !s.ok())
+    copo::logging::Warn("%s; logging to the console only", s.message().c_str());
+  copo::logging::Info(
+      "settings: %s on %s, %d agents, %lld env steps in batches of %d, %d workers over %d "
+      "rollout streams, fragments of %d steps, a checkpoint every %d iterations, seed %llu; "
+      "results in %s",
+      trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
+      trial->env().num_agents(), static_cast<long long>(trial->total_env_steps()),
+      trial->train_batch_env_steps(), trial->workers(), trial->rollout_streams(),
+      trial->fragment_env_steps(), trial->checkpoint_every(),
+      static_cast<unsigned long long>(trial->algorithm().seed()), trial->out_dir().c_str());
+  copo::logging::Debug("the whole trial: %s", trial->ShortDebugString().c_str());
   // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.
   copo::coordinator::ResultsLock lock;
@@ -106,15 +126,15 @@ int main(int argc, char** argv) {
                                  << "\n";
     std::rename((path + ".tmp").c_str(), path.c_str());
   }
-  std::printf("copo-learner: %s on %s, %s; fragments at %s, weights at %s%s\n",
-              trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
-              resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
-              server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "");
-  std::fflush(stdout);
+  copo::logging::Info("copo-learner: %s on %s, %s; fragments at %s, weights at %s%s",
+                      trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
+                      resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
+                      server.value()->weights_endpoint().c_str(),
+                      opt.security.curve ? " (CURVE)" : "");
   copo::Status s = server.value()->Run();
-  std::printf(
+  copo::logging::Info(
       "copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "
-      "dropped messages, %lld refused\n",
+      "dropped messages, %lld refused",
       static_cast<long long>(server.value()->iteration()),
       static_cast<long long>(server.value()->env_steps()),
       static_cast<long long>(server.value()->stale_fragments()),

@@ -23,6 +23,7 @@
 
 #include "common/config/trial_file.h"
 #include "common/hash.h"
+#include "common/logging/log.h"
 #include "common/tfevents.h"
 #include "common/transport/stream_file.h"
 #include "learner/batch_assembler.h"
@@ -368,6 +369,10 @@ std::string NonFinite(const UpdateStats& s) {
 // A worker's Hello sends the batch back to the checkpoint: one identity gets that at most
 // once in this many seconds, so that a flood of them cannot hold the trial there.
 constexpr double kRollbackSpacingS = 5.0;
+// A worker not heard from (fragments, heartbeats, hellos) for this long is logged as lost;
+// a worker samples its spans between heartbeats, and a span seldom takes seconds.
+constexpr double kWorkerSilentS = 15.0;
+constexpr size_t kMaxTrackedWorkers = 1024;  // ids beyond are made up by a flood
 
 // Iterations behind success_rate: about the span of the 20-episode window when episodes
 // run their full 1000 steps over 2 streams of 512 steps a batch.
@@ -431,6 +436,15 @@ struct LearnerServer::Impl {
   std::unordered_map<std::string, Clock::time_point> last_rollback;  // per worker identity
   int64_t hellos_deferred = 0;
   std::string last_drop;     // why the latest span was dropped
+  // The workers heard from, by id: for the log's arrivals and losses.
+  struct Peer {
+    Clock::time_point last_heard;
+    int pid = 0;
+    bool lost = false;
+  };
+  std::unordered_map<std::string, Peer> peers;
+  // One per reason a message is dropped: the first few in full, then now and then.
+  logging::Throttle hello_drops, stale_drops, span_drops, deferred_hellos;
   proto::Checkpoint window;  // the latest checkpoint: where a rollback goes
   std::ofstream progress, results;
 
@@ -469,8 +483,11 @@ struct LearnerServer::Impl {
     if (best)
       if (Status s = MarkBestCheckpoint(trial.out_dir(), iteration); !s.ok()) return s;
     window = std::move(ckpt);
+    logging::Info("checkpoint of iteration %lld written (%lld env steps%s)",
+                  static_cast<long long>(iteration), static_cast<long long>(env_steps),
+                  best ? ", the best so far" : "");
     if (Status s = PruneCheckpoints(trial.out_dir(), trial.keep_checkpoints()); !s.ok())
-      std::fprintf(stderr, "learner: %s\n", s.message().c_str());  // the checkpoint is safe
+      logging::Warn("%s", s.message().c_str());  // the checkpoint is safe
     return Status::Ok();
   }
 
@@ -561,15 +578,51 @@ struct LearnerServer::Impl {
 
   // A worker cannot continue its streams exactly: every stream starts again from the
   // latest checkpoint, under a new generation, so the batch stays what it would have been.
-  Status Rollback() {
+  Status Rollback(const std::string& who) {
+    const int64_t from = iteration;
     if (Status s = Restore(window); !s.ok()) return s;
     generation = FreshGeneration();
     assembler->Begin(version, generation);
     ++rollbacks;
-    std::fprintf(stderr, "learner: a worker lost its streams; back to iteration %lld\n",
-                 static_cast<long long>(iteration));
+    logging::Info(
+        "%s lost its streams at iteration %lld; back to iteration %lld (the latest checkpoint), "
+        "rollback %lld",
+        who.c_str(), static_cast<long long>(from + 1), static_cast<long long>(iteration),
+        static_cast<long long>(rollbacks));
     return Publish();
   }
+
+  // Arrivals, returns and losses of workers, as their messages come or stop coming.
+  void Heard(const std::string& id, int pid) {
+    auto it = peers.find(id);
+    if (it == peers.end()) {
+      if (peers.size() >= kMaxTrackedWorkers) return;
+      it = peers.emplace(id, Peer{}).first;
+      it->second.pid = pid;
+      if (pid > 0)
+        logging::Info("%s arrived (pid %d)", id.c_str(), pid);
+      else
+        logging::Info("%s arrived", id.c_str());
+    } else if (pid > 0 && it->second.pid > 0 && pid != it->second.pid) {
+      logging::Info("%s lost: its process (pid %d) is gone; it is back as pid %d", id.c_str(),
+                    it->second.pid, pid);
+      it->second.pid = pid;
+    } else if (it->second.lost) {
+      logging::Info("%s is back after %.0f s of silence", id.c_str(),
+                    Since(it->second.last_heard));
+    }
+    if (pid > 0) it->second.pid = pid;
+    it->second.lost = false;
+    it->second.last_heard = Clock::now();
+  }
+  void LookForLostWorkers() {
+    for (auto& [id, peer] : peers)
+      if (!peer.lost && Since(peer.last_heard) > kWorkerSilentS) {
+        peer.lost = true;
+        logging::Warn("%s lost: nothing heard from it for %.0f s", id.c_str(), kWorkerSilentS);
+      }
+  }
+
 };
 
 LearnerServer::LearnerServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -648,6 +701,9 @@ StatusOr<std::unique_ptr<LearnerServer>> LearnerServer::Create(const proto::Tria
     auto ckpt = ReadLatestCheckpoint(trial.out_dir());
     if (!ckpt.ok()) return ckpt.status();
     if (Status s = impl->Restore(ckpt.value()); !s.ok()) return s;
+    logging::Info("resuming from the checkpoint of iteration %lld (%lld of %lld env steps)",
+                  static_cast<long long>(impl->iteration), static_cast<long long>(impl->env_steps),
+                  static_cast<long long>(trial.total_env_steps()));
   } else {
     // Iteration 0 is a checkpoint too, so that a restart always has one to go back to.
     if (Status s = impl->OpenResults(); !s.ok()) return s;
@@ -663,7 +719,7 @@ Status LearnerServer::Run() {
   double transport_s = 0, wait_s = 0;
   auto iteration_start = Clock::now();
   auto last_publish = Clock::now();
-  int64_t reported = 0;  // dropped fragments told on stderr
+  auto last_look = Clock::now();
   m.assembler->Begin(m.version, m.generation);
   if (Status s = m.Publish(); !s.ok()) return s;
 
@@ -672,6 +728,10 @@ Status LearnerServer::Run() {
     if (Since(last_publish) > 1.0) {
       if (Status s = m.Publish(); !s.ok()) return s;
       last_publish = Clock::now();
+    }
+    if (Since(last_look) > 1.0) {
+      m.LookForLostWorkers();
+      last_look = Clock::now();
     }
     proto::Envelope env;
     auto t0 = Clock::now();
@@ -682,30 +742,44 @@ Status LearnerServer::Run() {
       t0 = Clock::now();
     }
     if (got != transport::Received::kMessage) continue;
+    if (env.has_heartbeat()) {
+      if (env.heartbeat().role() == "worker" && !env.heartbeat().id().empty())
+        m.Heard(env.heartbeat().id(), 0);
+      continue;
+    }
     if (env.has_hello()) {
       const proto::Hello& h = env.hello();
       if (h.role() != "worker" || h.obs_dim() != m.trial.obs_dim() ||
           h.extra_dim() != m.trial.extra_dim() || h.scenario() != m.trial.env().scenario()) {
         ++m.dropped;  // not one of this trial's workers: it may not send the trial back
+        if (m.hello_drops.Pass())
+          logging::Warn(
+              "dropped a hello from %s: not a worker of this trial (role '%s', scenario '%s', "
+              "obs_dim %d, extra_dim %d; the trial's: '%s', %d, %d); %lld messages dropped so "
+              "far",
+              h.id().c_str(), h.role().c_str(), h.scenario().c_str(), h.obs_dim(), h.extra_dim(),
+              m.trial.env().scenario().c_str(), m.trial.obs_dim(), m.trial.extra_dim(),
+              static_cast<long long>(m.dropped));
         continue;
       }
+      m.Heard(h.id(), h.pid());
       // Nothing to redo at a window start: the broadcast restarts the streams anyway.
       if (m.iteration != m.window.iteration()) {
         if (m.last_rollback.size() > 4096) m.last_rollback.clear();  // ids made up by a flood
         Clock::time_point& last = m.last_rollback[h.id()];
         if (last != Clock::time_point() && Since(last) < kRollbackSpacingS) {
-          if (++m.hellos_deferred == 1 || m.hellos_deferred % 100 == 0)
-            std::fprintf(stderr,
-                         "learner: %s asked to go back again within %.0f s; not yet (%lld such "
-                         "requests so far)\n",
-                         h.id().c_str(), kRollbackSpacingS,
-                         static_cast<long long>(m.hellos_deferred));
+          ++m.hellos_deferred;
+          if (m.deferred_hellos.Pass())
+            logging::Warn("%s asked to go back again within %.0f s; not yet (%lld such requests "
+                          "so far)",
+                          h.id().c_str(), kRollbackSpacingS,
+                          static_cast<long long>(m.hellos_deferred));
           if (Status s = m.Publish(); !s.ok()) return s;
           last_publish = Clock::now();
           continue;
         }
         last = Clock::now();
-        if (Status s = m.Rollback(); !s.ok()) return s;
+        if (Status s = m.Rollback(h.id()); !s.ok()) return s;
         transport_s = wait_s = 0;
         iteration_start = Clock::now();
       } else if (Status s = m.Publish(); !s.ok()) {
@@ -716,6 +790,7 @@ Status LearnerServer::Run() {
     }
     if (!env.has_fragments()) continue;
     const proto::FragmentBatch& f = env.fragments();
+    if (!f.worker_id().empty()) m.Heard(f.worker_id(), 0);
     // The stream keeps what the assembler judged, so that replay judges it alike.
     if (m.recorder && f.policy_version() == m.version && f.generation() == m.generation)
       if (Status s = m.recorder->Write(env); !s.ok()) return s;
@@ -723,23 +798,30 @@ Status LearnerServer::Run() {
     switch (m.assembler->Offer(f, &why)) {
       case BatchAssembler::Verdict::kAccepted:
         break;
-      case BatchAssembler::Verdict::kStale:
+      case BatchAssembler::Verdict::kStale: {
         ++m.stale;
+        if (m.stale_drops.Pass())
+          logging::Warn(
+              "dropped a fragment from %s: stale (weights version %lld, the batch is of %lld); "
+              "%lld stale so far",
+              f.worker_id().c_str(), static_cast<long long>(f.policy_version()),
+              static_cast<long long>(m.version), static_cast<long long>(m.stale));
         break;
+      }
       case BatchAssembler::Verdict::kForeign:
         ++m.refused;
         if (m.refused_workers.insert(f.worker_id()).second)
-          std::fprintf(stderr, "learner: refusing fragments from worker %s: %s\n",
-                       f.worker_id().c_str(), why.c_str());
+          logging::Warn("refusing fragments from worker %s: %s (%lld refused so far)",
+                        f.worker_id().c_str(), why.c_str(), static_cast<long long>(m.refused));
         break;
-      default:
+      default: {
         ++m.dropped;
         m.last_drop = why;
-        // The first few in full, then now and then: a flood must not fill the log.
-        if (++reported <= 10 || reported % 1000 == 0)
-          std::fprintf(stderr, "learner: dropped fragments from %s (%lld so far): %s\n",
-                       f.worker_id().c_str(), static_cast<long long>(m.dropped), why.c_str());
+        if (m.span_drops.Pass())
+          logging::Warn("dropped fragments from %s (%lld so far): %s", f.worker_id().c_str(),
+                        static_cast<long long>(m.dropped), why.c_str());
         break;
+      }
     }
     transport_s += Since(t0);
     if (!m.assembler->complete()) continue;
@@ -869,6 +951,14 @@ Status LearnerServer::Run() {
       return Status::IoError("cannot write the results in " + m.trial.out_dir() + ": " +
                              std::strerror(errno));
     if (Status s = m.WriteEvents(row); !s.ok()) return s;
+    logging::Info(
+        "iteration %lld: %lld env steps (%lld of %lld), success %s, kl %.5f, policy loss %.4f, "
+        "%.0f env steps/s, learning %.2f s, %lld stale, %lld dropped",
+        static_cast<long long>(m.iteration), static_cast<long long>(a.env_steps),
+        static_cast<long long>(m.env_steps), static_cast<long long>(m.trial.total_env_steps()),
+        row.has_success_rate() ? std::to_string(row.success_rate()).substr(0, 5).c_str() : "-",
+        row.kl(), row.policy_loss(), row.env_steps_per_s(), learn_s,
+        static_cast<long long>(m.stale), static_cast<long long>(row.dropped_messages()));
 
     if (m.iteration % std::max(1, m.trial.checkpoint_every()) == 0 ||
         m.env_steps >= m.trial.total_env_steps())

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "common/logging/log.h"
 #include "learner/batch_assembler.h"
 #include "learner/fragment_codec.h"
 #include "rollout_worker/sampler.h"
@@ -45,8 +46,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
         {s, std::make_unique<Sampler>(std::move(env.value()), algo.value().get(), sc)});
   }
   if (streams.empty())
-    std::printf("%s: the trial's %d streams are all taken by other workers; idle\n", id.c_str(),
-                plan.streams());
+    logging::Info("%s: the trial's %d streams are all taken by other workers; idle", id.c_str(),
+                  plan.streams());
 
   auto push = transport::Channel::Connect(ctx, transport::SocketKind::kPush, opt.fragments_endpoint,
                                           opt.security);
@@ -66,8 +67,10 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
   bool has_pending = false;
   int64_t env_steps = 0;
 
-  auto send_hello = [&] {
+  bool heard = false;  // from the learner, since the start or its last silence
+  auto send_hello = [&](const char* why) {
     if (Since(last_hello) < 1.0) return;
+    logging::Info("%s: asking the learner for a fresh start of the streams: %s", id.c_str(), why);
     proto::Envelope hello;
     hello.mutable_hello()->set_role("worker");
     hello.mutable_hello()->set_id(id);
@@ -96,6 +99,11 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       last_beat = Clock::now();
     }
     if (got != transport::Received::kMessage) {
+      if (heard && Since(last_heard) > 10) {
+        logging::Warn("%s: nothing from the learner for 10 s; waiting (giving up after %.0f s)",
+                      id.c_str(), opt.learner_timeout_s);
+        heard = false;
+      }
       if (Since(last_heard) > opt.learner_timeout_s)
         return Status::Unavailable(id + ": no word from the learner at " + opt.weights_endpoint +
                                    " for " +
@@ -103,12 +111,25 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       continue;
     }
     last_heard = Clock::now();
-    if (in.has_control() && in.control().kind() == proto::Control::STOP) return Status::Ok();
+    if (!heard) {
+      logging::Info("%s: connected: the learner at %s is publishing", id.c_str(),
+                    opt.weights_endpoint.c_str());
+      heard = true;
+    }
+    if (in.has_control() && in.control().kind() == proto::Control::STOP) {
+      logging::Info("%s: the learner said stop; %lld env steps sampled", id.c_str(),
+                    static_cast<long long>(env_steps));
+      return Status::Ok();
+    }
     if (!in.has_weights() || streams.empty()) continue;
     const proto::Weights& w = in.weights();
     const int64_t version = w.policy_version();
     if (placed && w.generation() == generation && version <= done_version) continue;  // done
     if (w.window_start()) {
+      if (placed)
+        logging::Info("%s: weights version %lld starts a window%s: the streams begin new episodes",
+                      id.c_str(), static_cast<long long>(version),
+                      w.generation() != generation ? " after the learner went back" : "");
       // Every stream starts over from the checkpoint's version: new episodes, seeds from
       // (trial seed, stream, version) only.
       if (w.agents() > 0)
@@ -117,7 +138,9 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
         s.sampler->Restart(learner::StreamSeed(trial.algorithm().seed(), s.index, version, 1));
     } else if (!placed || w.generation() != generation || version != done_version + 1) {
       // New here, or versions went by without us: our streams cannot go on exactly.
-      send_hello();
+      send_hello(!placed ? "new here"
+                 : w.generation() != generation ? "the learner went back"
+                                                : "weights versions went by");
       continue;
     } else if (w.agents() > 0) {
       for (Stream& s : streams) s.sampler->SetAgents(w.agents());
@@ -125,12 +148,14 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     if (Status s = algo.value()->LoadWeights(w); !s.ok())
       return Status::Refused(id + ": the learner's weights do not fit this worker: " + s.message());
     if (!placed) {
-      std::printf("%s: streams", id.c_str());
-      for (const Stream& s : streams) std::printf(" %d", s.index);
-      std::printf(", from weights version %lld\n", static_cast<long long>(version));
-      std::fflush(stdout);
+      std::string list;
+      for (const Stream& s : streams) list.append(" ").append(std::to_string(s.index));
+      logging::Info("%s: streams%s, from weights version %lld", id.c_str(), list.c_str(),
+                    static_cast<long long>(version));
     }
     placed = true;
+    const auto version_start = Clock::now();
+    const int64_t steps_before = env_steps;
     generation = w.generation();
 
     bool abandoned = false;
@@ -153,16 +178,18 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
         if (Status st = push.value()->Send(out); !st.ok()) {
           // A span the learner never gets would hold its batch up for good: give the
           // streams up, and the next weights make this worker ask for a rollback.
-          std::fprintf(stderr, "%s: could not send fragments: %s\n", id.c_str(),
-                       st.message().c_str());
+          logging::Warn("%s: could not send fragments: %s", id.c_str(), st.message().c_str());
           abandoned = true;
         }
         // A new generation means the learner went back: this version's work is void.
         proto::Envelope next;
         while (sub.value()->Receive(&next, 0) == transport::Received::kMessage) {
           last_heard = Clock::now();
-          if (next.has_control() && next.control().kind() == proto::Control::STOP)
+          if (next.has_control() && next.control().kind() == proto::Control::STOP) {
+            logging::Info("%s: the learner said stop; %lld env steps sampled", id.c_str(),
+                          static_cast<long long>(env_steps));
             return Status::Ok();
+          }
           if (!next.has_weights()) continue;
           if (next.weights().generation() != generation) abandoned = true;
           pending = std::move(next);
@@ -171,10 +198,16 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       }
     }
     // A half-sampled version leaves the streams mid-span: only a window start helps.
-    if (abandoned)
+    if (abandoned) {
       placed = false;
-    else
+      logging::Info("%s: weights version %lld abandoned half-sampled (the learner went back, or a send failed)",
+                    id.c_str(), static_cast<long long>(version));
+    } else {
       done_version = version;
+      logging::Info("%s: weights version %lld: %lld env steps sampled in %.2f s", id.c_str(),
+                    static_cast<long long>(version),
+                    static_cast<long long>(env_steps - steps_before), Since(version_start));
+    }
   }
 }
 

@@ -79,6 +79,10 @@ target_compile_definitions(tfevents_test PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE
 target_link_libraries(tfevents_test PRIVATE copo_common GTest::gtest_main)
 gtest_discover_tests(tfevents_test DISCOVERY_TIMEOUT 60)
 
+add_executable(logging_test common/logging_test.cc)
+target_link_libraries(logging_test PRIVATE copo_logging GTest::gtest_main)
+gtest_discover_tests(logging_test DISCOVERY_TIMEOUT 60)
+
 add_executable(transport_test common/transport_test.cc)
 target_link_libraries(transport_test PRIVATE copo_transport GTest::gtest_main)
 gtest_discover_tests(transport_test DISCOVERY_TIMEOUT 60)
@@ -99,6 +103,10 @@ set_tests_properties(cli_tune_logs PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 add_test(NAME cli_supervision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/supervision_test.sh
          $<TARGET_FILE:copo>)
 set_tests_properties(cli_supervision PROPERTIES TIMEOUT 300)
+# issue 24 part 4: what a trial with a killed worker and strangers at its sockets logs.
+add_test(NAME cli_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/logs_test.sh
+         $<TARGET_FILE:copo>)
+set_tests_properties(cli_logs PROPERTIES TIMEOUT 300)
 
 add_test(NAME cli_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh
          $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR})

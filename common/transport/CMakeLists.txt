@@ -10,5 +10,5 @@ add_library(copo_transport STATIC
 )
 target_include_directories(copo_transport PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(copo_transport
-  PUBLIC copo_proto copo_common
+  PUBLIC copo_proto copo_common copo_logging
   PRIVATE PkgConfig::ZMQ Threads::Threads)

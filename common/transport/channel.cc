@@ -19,6 +19,8 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
+#include "common/logging/log.h"
+
 namespace copo::transport {
 namespace {
 
@@ -121,6 +123,8 @@ struct Context::Impl {
     bool any = false;  // every CURVE client, said explicitly (allow_any_client)
   };
   std::map<std::string, Clients> domains;
+  logging::Throttle refusals_logged;  // the ZAP thread's alone
+  int64_t refusals = 0;
 
   StatusOr<std::string> RegisterServer(const std::vector<std::string>& keys, bool any);
   void UnregisterServer(const std::string& domain);
@@ -194,7 +198,7 @@ void Context::Impl::ZapLoop(zmq::socket_t rep, zmq::socket_t stop) {
   } catch (const std::exception& e) {
     // Without a handler, pending CURVE handshakes fail rather than pass: the server
     // sockets still wait for a ZAP reply.
-    std::fprintf(stderr, "copo transport: CURVE authentication handler stopped: %s\n", e.what());
+    logging::Error("copo transport: CURVE authentication handler stopped: %s", e.what());
   }
 }
 
@@ -240,6 +244,15 @@ void Context::Impl::AnswerZap(zmq::socket_t& rep) {
       text = "mechanism " + mechanism + " not accepted";
     }
   }
+  if (code != "200") {
+    // Who knocked and why not: an operator's first clue to a worker with the wrong keys.
+    ++refusals;
+    if (refusals_logged.Pass())
+      logging::Warn("copo transport: refused a client from %s (%s%s%s); %lld refusal(s) so far",
+                    req.size() > 3 ? ToString(req[3]).c_str() : "?", text.c_str(),
+                    user.empty() ? "" : ", key ", user.substr(0, 8).c_str(),
+                    static_cast<long long>(refusals));
+  }
   std::vector<zmq::message_t> reply;
   reply.emplace_back(std::string("1.0"));
   reply.emplace_back(request_id);
@@ -262,6 +275,7 @@ struct Channel::Impl {
   std::string zap_domain;  // set for CURVE servers
   std::atomic<int64_t> dropped{0};
   std::string last_drop_reason;
+  logging::Throttle drops_logged;
 };
 
 Context::Context() : impl_(std::make_unique<Impl>()) {}
@@ -485,12 +499,12 @@ Status Channel::SendFrames(const std::string* peer, const proto::Envelope& envel
 Received Channel::Drop(std::string reason) {
   const int64_t n = impl_->dropped.fetch_add(1, std::memory_order_relaxed) + 1;
   impl_->last_drop_reason = std::move(reason);
-  // The first drop and then one line per hundred: a flood must not flood stderr too.
-  if (n % 100 == 1) {
-    std::fprintf(stderr, "copo transport: dropped %lld frame(s) on %s %s; latest: %s\n",
-                 static_cast<long long>(n), SocketKindName(impl_->kind), impl_->endpoint.c_str(),
-                 impl_->last_drop_reason.c_str());
-  }
+  // The first few, then one line now and then with the count: a flood must not flood the
+  // log too.
+  if (impl_->drops_logged.Pass())
+    logging::Warn("copo transport: dropped a frame on %s %s: %s (%lld dropped so far)",
+                  SocketKindName(impl_->kind), impl_->endpoint.c_str(),
+                  impl_->last_drop_reason.c_str(), static_cast<long long>(n));
   return Received::kDropped;
 }
 

@@ -82,9 +82,9 @@ echo "copo: learner on $first (workers connect to $learner_host), $workers worke
   "${worker_hosts:-$first}; results in $out${resume:+, resuming}"
 srun --nodes=1 --ntasks=1 --cpus-per-task="$learner_cpus" --exact --nodelist="$first" \
   --job-name=copo-learner \
-  --output="$out/logs/learner.log" --open-mode=append \
+  --output="$out/logs/learner.stderr" --open-mode=append \
   "$bin/copo-learner" --trial "$trial" --bind tcp://0.0.0.0 --advertise "$learner_host" \
-  --keys "$keys" "${resume[@]}" &
+  --keys "$keys" --no-console-log "${resume[@]}" &
 learner=$!
 
 # Shortly before the time limit (--signal above): stop the learner and requeue; the next
@@ -121,8 +121,8 @@ if [ ! -s "$out/learner.endpoints" ]; then
 fi
 # One task per worker; Slurm's task rank is the worker index (it seeds its random streams).
 srun --ntasks="$workers" --cpus-per-task=1 --exact "${worker_nodes[@]}" \
-  --output="$out/logs/worker_%t.log" --open-mode=append \
-  bash -c 'exec "$0" --trial "$1" --endpoints "$2" --keys "$3" --index "$SLURM_PROCID"' \
+  --output="$out/logs/worker_%t.stderr" --open-mode=append \
+  bash -c 'exec "$0" --trial "$1" --endpoints "$2" --keys "$3" --no-console-log --index "$SLURM_PROCID"' \
   "$bin/copo-worker" "$trial" "$out/learner.endpoints" "$keys" &
 workers_step=$!
 
