@@ -744,7 +744,7 @@ Status LearnerServer::Run() {
     if (got != transport::Received::kMessage) continue;
     if (env.has_heartbeat()) {
       if (env.heartbeat().role() == "worker" && !env.heartbeat().id().empty())
-        m.Heard(env.heartbeat().id(), 0);
+        m.Heard(env.heartbeat().id(), env.heartbeat().pid());
       continue;
     }
     if (env.has_hello()) {

@@ -61,7 +61,7 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
   uint64_t generation = 0;
   int64_t done_version = -1;
   auto last_heard = Clock::now();
-  auto last_beat = Clock::now();
+  auto last_beat = Clock::now() - std::chrono::seconds(10);  // the first goes out at once
   auto last_hello = Clock::now() - std::chrono::seconds(10);
   proto::Envelope in, pending;
   bool has_pending = false;
@@ -95,6 +95,7 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
       beat.mutable_heartbeat()->set_role("worker");
       beat.mutable_heartbeat()->set_id(id);
       beat.mutable_heartbeat()->set_env_steps(env_steps);
+      beat.mutable_heartbeat()->set_pid(static_cast<int>(::getpid()));
       (void)push.value()->Send(beat);
       last_beat = Clock::now();
     }

@@ -106,7 +106,7 @@ set_tests_properties(cli_supervision PROPERTIES TIMEOUT 300)
 # issue 24 part 4: what a trial with a killed worker and strangers at its sockets logs.
 add_test(NAME cli_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/logs_test.sh
          $<TARGET_FILE:copo>)
-set_tests_properties(cli_logs PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_logs PROPERTIES LABELS long TIMEOUT 300)
 
 add_test(NAME cli_experiment COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment_test.sh
          $<TARGET_FILE:copo> ${CMAKE_SOURCE_DIR})

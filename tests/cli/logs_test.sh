@@ -30,12 +30,20 @@ run=$!
 wait_rows "$a" 3
 killed=$(worker_pid "$a" 1)
 [ -n "$killed" ] && kill -KILL "$killed"
+# Once the restarted worker 1 has sent the trial back, worker 0 is frozen for 16 s: the
+# learner hears nothing from it and calls it lost; the trial waits for it meanwhile.
+for _ in $(seq 100); do grep -q 'rollback 1$' "$a/logs/learner.log" && break; sleep 0.1; done
+frozen=$(worker_pid "$a" 0)
+kill -STOP "$frozen"
+frozen_at=$(date +%s.%N)
 # A stranger with a key of its own (and the learner's public key), the run's own worker
 # key sending noise, and a hello of another scenario.
 "$copo" keygen --out "$work/stranger" > /dev/null && cp "$a/keys/learner.pub" "$work/stranger/"
 $py "$peer" "$work/stranger" "$(endpoint "$a" fragments)" hello worker-7 3 0.2 96 bottleneck
 $py "$peer" "$a/keys" "$(endpoint "$a" fragments)" noise
 $py "$peer" "$a/keys" "$(endpoint "$a" fragments)" hello worker-8 3 0.1 96 roundabout
+sleep "$(awk -v a="$frozen_at" -v b="$(date +%s.%N)" 'BEGIN { d = 16.5 - (b - a); print (d > 0 ? d : 0) }')"
+kill -CONT "$frozen"
 wait $run; rc=$?
 [ $rc -eq 0 ] && ok "the trial with a killed worker ends: exit 0" \
   || bad "trial: exit $rc: $(tail -3 "$work/a.log")"
@@ -55,6 +63,10 @@ grep -q '\[info\] worker-0 arrived' "$L" && grep -q '\[info\] worker-1 arrived' 
   && ok "each worker's arrival" || bad "arrivals: $(grep arrived "$L")"
 grep -qE "\[info\] worker-1 lost: its process \(pid $killed\) is gone; it is back as pid [0-9]+" "$L" \
   && ok "the killed worker's loss (pid $killed) and its return" || bad "loss: $(grep -E 'lost|back' "$L" | head -3)"
+grep -q '\[warning\] worker-0 lost: nothing heard from it for 15 s' "$L" \
+  && grep -qE '\[info\] worker-0 is back after 1[5-9] s of silence' "$L" \
+  && ok "a worker silent for 15 s is lost, and back when it speaks" \
+  || bad "silent worker: $(grep 'worker-0' "$L" | grep -v arrived | head -3)"
 grep -qE '\[info\] worker-1 lost its streams at iteration [0-9]+; back to iteration 0 \(the latest checkpoint\), rollback 1' "$L" \
   && ok "the rollback it caused" || bad "rollback: $(grep 'back to' "$L")"
 [ "$(grep -c '\[info\] checkpoint of iteration [0-9]* written' "$L")" = 2 ] \
@@ -71,7 +83,7 @@ last=$(grep -oE '\[info\] iteration [0-9]+: [0-9]+ env steps \(6144 of 6144\)' "
   || bad "iteration lines: '$its' against rows '$rows_'"
 grep -qE '\[warning\] copo transport: refused a client from 127\.0\.0\.1 \(client key not authorised, key .{8}\); 1 refusal\(s\) so far' "$L" \
   && ok "the stranger's key is refused, at warn" || bad "CURVE refusal: $(grep -i refus "$L" | head -2)"
-drops=$(grep -c '\[warning\] copo transport: dropped a frame on pull tcp://.*: .* ([0-9]* dropped so far)' "$L")
+drops=$(grep -c '\[warning\] copo transport: dropped a frame on PULL tcp://.*: .* ([0-9]* dropped so far)' "$L")
 total=$(grep -oE 'copo-learner: done at iteration 24, 6144 env steps; [0-9]+ stale fragments, [0-9]+ dropped messages' "$L" | grep -oE '[0-9]+ dropped' | grep -oE '[0-9]+')
 [ "$drops" -ge 1 ] && [ "$drops" -le 6 ] && [ "${total:-0}" -ge 40 ] \
   && ok "the noise: $total frames dropped, $drops warnings with reason and count (rate-limited)" \
@@ -91,10 +103,12 @@ grep -q '\[worker-1\] \[info\] worker-1: connected: the learner at tcp://' "$W1"
   && ok "its connects and weights versions" || bad "worker 1 log: $(head -4 "$W1")"
 grep -qE '\[worker-0\] \[info\] worker-0: weights version [0-9]+ .*the learner went back' "$a/logs/worker_0.log" \
   && ok "worker 0 follows the rollback" || bad "worker 0: $(grep -m2 'window\|back' "$a/logs/worker_0.log")"
-grep -q '\[copo\] \[warning\] copo train: worker 1 exited (killed by SIGKILL); restarting it' "$a/logs/copo.log" \
-  && grep -q 'copo train: worker 1 exited (killed by SIGKILL); restarting it' "$work/a.log" \
+grep -q '\[copo\] \[warning\] copo train: worker 1 exited (killed by signal 9); restarting it' "$a/logs/copo.log" \
+  && grep -q 'copo train: worker 1 exited (killed by signal 9); restarting it' "$work/a.log" \
   && ok "the supervisor logs the restart, in its log and on its console" \
   || bad "supervisor: $(cat "$a/logs/copo.log" | head -3)"
+grep -q '\[worker-0\] \[info\] worker-0: the learner said stop; [0-9]* env steps sampled' "$a/logs/worker_0.log" \
+  && ok "the workers log the learner's stop" || bad "no stop: $(tail -2 "$a/logs/worker_0.log")"
 dup=$(cat "$a"/logs/*.stderr 2>/dev/null | grep -cE "$line")
 [ "$dup" = 0 ] && ok "no log line is also in the children's .stderr" || bad "$dup log lines in .stderr"
 
@@ -106,11 +120,21 @@ rc=$?
   && ok "--log-level warn: no info line in any log" || bad "warn: exit $rc, $(head -2 "$work/w/logs/learner.log")"
 COPO_LOG_LEVEL=debug "$copo" train "${common[@]}" --steps 512 --checkpoint-every 1 --out "$work/d" > "$work/d.log" 2>&1
 rc=$?
-[ $rc -eq 0 ] && grep -q '\[copo\] \[debug\] copo train: started the learner (pid' "$work/d/logs/copo.log" \
+[ $rc -eq 0 ] && [ "$(grep -c '\[debug\]' "$work/w/logs/copo.log")" = 0 ] && grep -q '\[copo\] \[debug\] copo train: started the learner (pid' "$work/d/logs/copo.log" \
   && grep -q '\[learner\] \[debug\] the whole trial: ' "$work/d/logs/learner.log" \
   && [ "$(grep -c 'checkpoint of iteration [0-2] written' "$work/d/logs/learner.log")" = 3 ] \
   && ok "COPO_LOG_LEVEL=debug reaches the supervisor and its children" \
   || bad "debug: exit $rc: $(head -2 "$work/d/logs/copo.log")"
+
+# A resume says where it starts from.
+"$copo" train "${common[@]}" --steps 2048 --checkpoint-every 1 --out "$work/r" > "$work/r.log" 2>&1 &
+run=$!
+wait_rows "$work/r" 2
+kill -TERM $run; wait $run
+"$copo" train --out "$work/r" --resume > "$work/r2.log" 2>&1; rc=$?
+at=$(grep -oE '\[learner\] \[info\] resuming from the checkpoint of iteration [0-9]+ \([0-9]+ of 2048 env steps\)' "$work/r/logs/learner.log")
+[ $rc -eq 0 ] && [ -n "$at" ] && ok "the resume is logged: ${at#*\[info\] }" \
+  || bad "resume: exit $rc: $(grep -m2 resum "$work/r/logs/learner.log")"
 
 # An unknown level: one line naming the valid ones, exit 2, nothing written.
 valid="(valid: trace, debug, info, warn, error, off)"
