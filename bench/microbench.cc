@@ -91,8 +91,8 @@ void BM_MlpForward(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(mlp.Forward(x, &ws).data());
   state.SetItemsProcessed(state.iterations() * n);  // observations
   const double flops = 2.0 * n * (kObs * 256 + 256 * 256 + 256 * 4);
-  state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsRate |
-                                                                   benchmark::Counter::kIsIterationInvariant);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      flops * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kIsIterationInvariant);
 }
 BENCHMARK(BM_MlpForward)->Arg(1)->Arg(40)->Arg(8192)->ArgName("n");
 

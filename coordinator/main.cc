@@ -243,8 +243,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("copo ") + COPO_VERSION,
                        "print the version and exit");
-  app.footer("--log-level LEVEL, anywhere on the line (default: COPO_LOG_LEVEL, else info): "
-             "trace, debug, info, warn, error or off");
+  app.footer(
+      "--log-level LEVEL, anywhere on the line (default: COPO_LOG_LEVEL, else info): "
+      "trace, debug, info, warn, error or off");
 
   EvalOptions eval;
   CLI::App* eval_cmd =

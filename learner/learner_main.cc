@@ -68,11 +68,11 @@ int main(int argc, char** argv) {
       "settings: %s on %s, %d agents, %lld env steps in batches of %d, %d workers over %d "
       "rollout streams, fragments of %d steps, a checkpoint every %d iterations, seed %llu; "
       "results in %s",
-      trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
-      trial->env().num_agents(), static_cast<long long>(trial->total_env_steps()),
-      trial->train_batch_env_steps(), trial->workers(), trial->rollout_streams(),
-      trial->fragment_env_steps(), trial->checkpoint_every(),
-      static_cast<unsigned long long>(trial->algorithm().seed()), trial->out_dir().c_str());
+      trial->algorithm().name().c_str(), trial->env().scenario().c_str(), trial->env().num_agents(),
+      static_cast<long long>(trial->total_env_steps()), trial->train_batch_env_steps(),
+      trial->workers(), trial->rollout_streams(), trial->fragment_env_steps(),
+      trial->checkpoint_every(), static_cast<unsigned long long>(trial->algorithm().seed()),
+      trial->out_dir().c_str());
   copo::logging::Debug("the whole trial: %s", trial->ShortDebugString().c_str());
   // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.
@@ -126,11 +126,11 @@ int main(int argc, char** argv) {
                                  << "\n";
     std::rename((path + ".tmp").c_str(), path.c_str());
   }
-  copo::logging::Info("copo-learner: %s on %s, %s; fragments at %s, weights at %s%s",
-                      trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
-                      resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
-                      server.value()->weights_endpoint().c_str(),
-                      opt.security.curve ? " (CURVE)" : "");
+  copo::logging::Info(
+      "copo-learner: %s on %s, %s; fragments at %s, weights at %s%s",
+      trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
+      resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
+      server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "");
   copo::Status s = server.value()->Run();
   copo::logging::Info(
       "copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "

@@ -435,7 +435,7 @@ struct LearnerServer::Impl {
   std::unordered_set<std::string> refused_workers;
   std::unordered_map<std::string, Clock::time_point> last_rollback;  // per worker identity
   int64_t hellos_deferred = 0;
-  std::string last_drop;     // why the latest span was dropped
+  std::string last_drop;  // why the latest span was dropped
   // The workers heard from, by id: for the log's arrivals and losses.
   struct Peer {
     Clock::time_point last_heard;
@@ -608,8 +608,7 @@ struct LearnerServer::Impl {
                     it->second.pid, pid);
       it->second.pid = pid;
     } else if (it->second.lost) {
-      logging::Info("%s is back after %.0f s of silence", id.c_str(),
-                    Since(it->second.last_heard));
+      logging::Info("%s is back after %.0f s of silence", id.c_str(), Since(it->second.last_heard));
     }
     if (pid > 0) it->second.pid = pid;
     it->second.lost = false;
@@ -622,7 +621,6 @@ struct LearnerServer::Impl {
         logging::Warn("%s lost: nothing heard from it for %.0f s", id.c_str(), kWorkerSilentS);
       }
   }
-
 };
 
 LearnerServer::LearnerServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -770,10 +768,10 @@ Status LearnerServer::Run() {
         if (last != Clock::time_point() && Since(last) < kRollbackSpacingS) {
           ++m.hellos_deferred;
           if (m.deferred_hellos.Pass())
-            logging::Warn("%s asked to go back again within %.0f s; not yet (%lld such requests "
-                          "so far)",
-                          h.id().c_str(), kRollbackSpacingS,
-                          static_cast<long long>(m.hellos_deferred));
+            logging::Warn(
+                "%s asked to go back again within %.0f s; not yet (%lld such requests "
+                "so far)",
+                h.id().c_str(), kRollbackSpacingS, static_cast<long long>(m.hellos_deferred));
           if (Status s = m.Publish(); !s.ok()) return s;
           last_publish = Clock::now();
           continue;

@@ -2,9 +2,9 @@
 // cluster's scheduler with the learner's address.
 // Exit codes are common/status.h's ExitCode: 0 on the learner's STOP, 3 when the worker
 // does not fit the trial (do not restart it), 6 when the learner went quiet (restart it).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
 
@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
   auto trial = copo::config::ReadStoredTrial(trial_path);
   if (!trial.ok()) return Fail(trial.status());
   if (!trial->out_dir().empty())
-    if (copo::Status s = copo::logging::AddFile(trial->out_dir() + "/logs",
-                                                "worker_" + std::to_string(index));
+    if (copo::Status s =
+            copo::logging::AddFile(trial->out_dir() + "/logs", "worker_" + std::to_string(index));
         !s.ok())
       copo::logging::Warn("%s; logging to the console only", s.message().c_str());
   if (!endpoints_path.empty()) {

@@ -139,7 +139,7 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
         s.sampler->Restart(learner::StreamSeed(trial.algorithm().seed(), s.index, version, 1));
     } else if (!placed || w.generation() != generation || version != done_version + 1) {
       // New here, or versions went by without us: our streams cannot go on exactly.
-      send_hello(!placed ? "new here"
+      send_hello(!placed                        ? "new here"
                  : w.generation() != generation ? "the learner went back"
                                                 : "weights versions went by");
       continue;
@@ -201,8 +201,10 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     // A half-sampled version leaves the streams mid-span: only a window start helps.
     if (abandoned) {
       placed = false;
-      logging::Info("%s: weights version %lld abandoned half-sampled (the learner went back, or a send failed)",
-                    id.c_str(), static_cast<long long>(version));
+      logging::Info(
+          "%s: weights version %lld abandoned half-sampled (the learner went back, or a send "
+          "failed)",
+          id.c_str(), static_cast<long long>(version));
     } else {
       done_version = version;
       logging::Info("%s: weights version %lld: %lld env steps sampled in %.2f s", id.c_str(),

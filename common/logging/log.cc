@@ -65,8 +65,9 @@ void Rebuild(State& s) {
     files.push_back(sink);
   }
   for (auto* logger : {&s.all, &s.files_only}) {
-    *logger = std::make_shared<spdlog::logger>(s.role, logger == &s.all ? all.begin() : files.begin(),
-                                               logger == &s.all ? all.end() : files.end());
+    *logger =
+        std::make_shared<spdlog::logger>(s.role, logger == &s.all ? all.begin() : files.begin(),
+                                         logger == &s.all ? all.end() : files.end());
     (*logger)->set_pattern(kPattern, spdlog::pattern_time_type::utc);
     (*logger)->set_level(ToSpd(s.level.load()));
     // Every line reaches its file at once: a process killed the next instant loses none.
@@ -204,14 +205,12 @@ Status AddFile(const std::string& dir, const std::string& name, int64_t max_byte
   return Status::Ok();
 }
 
-void Flush() {
-  Logger()->flush();
-}
+void Flush() { Logger()->flush(); }
 
-#define COPO_LOG_AT(level)          \
-  va_list args;                     \
-  va_start(args, format);           \
-  Write(level, format, args);       \
+#define COPO_LOG_AT(level)    \
+  va_list args;               \
+  va_start(args, format);     \
+  Write(level, format, args); \
   va_end(args)
 
 void Debug(const char* format, ...) { COPO_LOG_AT(Level::kDebug); }

@@ -1,7 +1,5 @@
 // common/logging: the level names and where they come from, the rotating files, the
 // throttle, and a process's last word.
-#include "common/logging/log.h"
-
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/logging/log.h"
 #include "tests/temp_dir.h"
 
 namespace copo::logging {
