@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +26,17 @@
 namespace {
 
 using copo::Rng;
+
+// The Roundabout's observation size: the networks' input in the paper's main scenario.
+int RoundaboutObsDim() {
+  static const int dim = [] {
+    copo::proto::EnvConfig config;
+    config.set_scenario("roundabout");
+    auto env = copo::sim::MultiAgentEnv::Create(config);
+    return env.ok() ? env.value()->obs_dim() : 91;
+  }();
+  return dim;
+}
 
 // The cars around one ego within the lidar's 50 m, as in a busy Roundabout.
 std::vector<copo::sim::Box2> Traffic(int cars, uint64_t seed) {
@@ -81,17 +94,17 @@ BENCHMARK_CAPTURE(BM_SimStep, intersection, "intersection")->Unit(benchmark::kMi
 // one env step's actions on a worker, 8192 a minibatch in the update.
 void BM_MlpForward(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  constexpr int kObs = 91;  // the Roundabout's observation
-  copo::nn::Mlp mlp({kObs, 256, 256, 4});
+  const int obs_dim = RoundaboutObsDim();
+  copo::nn::Mlp mlp({obs_dim, 256, 256, 4});
   Rng rng(3);
   mlp.Init(rng);
-  copo::nn::MatrixF x(kObs, n);
+  copo::nn::MatrixF x(obs_dim, n);
   for (int i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.Uniform());
   copo::nn::Workspace ws;
   for (auto _ : state) benchmark::DoNotOptimize(mlp.Forward(x, &ws).data());
   state.SetItemsProcessed(state.iterations() * n);  // observations
-  const double flops = 2.0 * n * (kObs * 256 + 256 * 256 + 256 * 4);
-  state.counters["GFLOP/s"] = benchmark::Counter(
+  const double flops = 2.0 * n * (obs_dim * 256 + 256 * 256 + 256 * 4);
+  state.counters["GFLOP"] = benchmark::Counter(
       flops * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kIsIterationInvariant);
 }
 BENCHMARK(BM_MlpForward)->Arg(1)->Arg(40)->Arg(8192)->ArgName("n");
@@ -101,8 +114,10 @@ struct Span {
   copo::learner::TrainBatch batch;
   Span() {
     copo::proto::AlgorithmConfig config;
-    config.set_name("ppo");
-    auto algo = copo::learner::Algorithm::Create(config, 91, 0);
+    config.set_name("ipo");  // independent PPO: the fragments of every algorithm but MFPO
+    config.set_threads(1);
+    auto algo = copo::learner::Algorithm::Create(config, RoundaboutObsDim(), 0);
+    if (!algo.ok()) std::abort();  // the benchmark's own settings
     copo::learner::SyntheticBatchSpec spec;
     spec.fragments = 40;
     spec.length = 200;
