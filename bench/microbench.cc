@@ -1,7 +1,7 @@
 // copo_microbench: Google Benchmark timings of the hot paths, one at a time (docs/
 // benchmarks.md): the lidar cast, one simulator step, a policy network's forward pass, and
-// the fragment codec (a worker's span to the wire and back). The machine's own sgemm
-// throughput is printed in the context, so that figures from two machines can be compared.
+// the fragment codec (a worker's span to the wire and back), and as the machine's reference
+// OpenBLAS's sgemm, so that figures from two machines can be compared.
 //   copo_microbench [--benchmark_filter=REGEX] [--benchmark_format=json] ...
 #include <benchmark/benchmark.h>
 
@@ -109,6 +109,23 @@ void BM_MlpForward(benchmark::State& state) {
 }
 BENCHMARK(BM_MlpForward)->Arg(1)->Arg(40)->Arg(8192)->ArgName("n");
 
+// The machine's reference: OpenBLAS's sgemm on one thread, timed like the rest (CPU time),
+// so that a figure here can be read against the machine's own speed.
+void BM_ReferenceSgemm(benchmark::State& state) {
+  Rng rng(11);
+  copo::nn::MatrixF a(256, 256), b(256, 512), c(256, 512);
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = static_cast<float>(rng.Uniform());
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = static_cast<float>(rng.Uniform());
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP"] =
+      benchmark::Counter(2.0 * 256 * 256 * 512 * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kIsIterationInvariant);
+}
+BENCHMARK(BM_ReferenceSgemm)->Unit(benchmark::kMicrosecond);
+
 // One fragment message of the default trial: a stream's span of 200 env steps with ~40 agents.
 struct Span {
   copo::learner::TrainBatch batch;
@@ -163,11 +180,8 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   copo::nn::SetBlasThreads(1);  // as in the workers and the learner
-  char ref[64];
-  std::snprintf(ref, sizeof ref, "%.1f GFLOP/s (OpenBLAS %s)",
-                copo::nn::MeasureSgemmGflops(256, 512, 256, 1, 0.5),
-                copo::nn::BlasCoreName().c_str());
-  benchmark::AddCustomContext("reference sgemm 256x256 by 256x512 float, 1 thread", ref);
+  benchmark::AddCustomContext("OpenBLAS core", copo::nn::BlasCoreName());
+  benchmark::AddCustomContext("BLAS threads", "1");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
