@@ -62,18 +62,6 @@ int main(int argc, char** argv) {
   if (!trial.ok()) return Fail(trial.status());
   if (trial->out_dir().empty())  // before the lock, which would land in the working folder
     return Fail(copo::Status::Invalid(trial_path + " has no out_dir (the results folder)"));
-  if (copo::Status s = copo::logging::AddFile(trial->out_dir() + "/logs", "learner"); !s.ok())
-    copo::logging::Warn("%s; logging to the console only", s.message().c_str());
-  copo::logging::Info(
-      "settings: %s on %s, %d agents, %lld env steps in batches of %d, %d workers over %d "
-      "rollout streams, fragments of %d steps, a checkpoint every %d iterations, seed %llu; "
-      "results in %s",
-      trial->algorithm().name().c_str(), trial->env().scenario().c_str(), trial->env().num_agents(),
-      static_cast<long long>(trial->total_env_steps()), trial->train_batch_env_steps(),
-      trial->workers(), trial->rollout_streams(), trial->fragment_env_steps(),
-      trial->checkpoint_every(), static_cast<unsigned long long>(trial->algorithm().seed()),
-      trial->out_dir().c_str());
-  copo::logging::Debug("the whole trial: %s", trial->ShortDebugString().c_str());
   // One trial at a time in a results folder (coordinator/results_lock.h): under copo train
   // the supervisor holds the lock and hands it down; started by hand, we take it.
   copo::coordinator::ResultsLock lock;
@@ -86,6 +74,20 @@ int main(int argc, char** argv) {
     if (!held.ok()) return Fail(held.status());
     lock = std::move(held.value());
   }
+  // The log file once the folder is ours: a learner refused as busy writes nothing into the
+  // log of the trial that holds it.
+  if (copo::Status s = copo::logging::AddFile(trial->out_dir() + "/logs", "learner"); !s.ok())
+    copo::logging::Warn("%s; logging to the console only", s.message().c_str());
+  copo::logging::Info(
+      "settings: %s on %s, %d agents, %lld env steps in batches of %d, %d workers over %d "
+      "rollout streams, fragments of %d steps, a checkpoint every %d iterations, seed %llu; "
+      "results in %s",
+      trial->algorithm().name().c_str(), trial->env().scenario().c_str(), trial->env().num_agents(),
+      static_cast<long long>(trial->total_env_steps()), trial->train_batch_env_steps(),
+      trial->workers(), trial->rollout_streams(), trial->fragment_env_steps(),
+      trial->checkpoint_every(), static_cast<unsigned long long>(trial->algorithm().seed()),
+      trial->out_dir().c_str());
+  copo::logging::Debug("the whole trial: %s", trial->ShortDebugString().c_str());
   copo::learner::ServerOptions opt;
   opt.resume = resume;
   opt.bind_host = bind;
