@@ -2,10 +2,10 @@
 // throttle, and a process's last word.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -22,6 +22,17 @@ std::vector<std::string> Lines(const fs::path& path) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(f, line);) lines.push_back(line);
   return lines;
+}
+
+// "[YYYY-MM-DDTHH:MM:SS.mmmZ] [role] [": the time in UTC, then the role. (No std::regex:
+// GCC 12's warns under the sanitizers.)
+bool HasTimeAndRole(const std::string& line, const std::string& role) {
+  const std::string time = "[dddd-dd-ddTdd:dd:dd.dddZ] ";  // d: a digit
+  if (line.size() < time.size()) return false;
+  for (size_t i = 0; i < time.size(); ++i)
+    if (time[i] == 'd' ? !std::isdigit(static_cast<unsigned char>(line[i])) : line[i] != time[i])
+      return false;
+  return line.compare(time.size(), role.size() + 4, "[" + role + "] [") == 0;
 }
 
 TEST(LoggingTest, LevelsByNameAndUnknownOnesListTheValid) {
@@ -80,9 +91,7 @@ TEST(LoggingTest, LinesCarryTimeRoleAndLevelAndTheLevelFilters) {
   Refusal("copo-tester", "it went wrong");
   const auto lines = Lines(dir.path() / "tester.log");
   ASSERT_EQ(lines.size(), 3u);
-  const std::regex prefix(
-      R"(^\[\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z\] \[tester\] \[(info|warning|error)\] .*)");
-  for (const auto& l : lines) EXPECT_TRUE(std::regex_match(l, prefix)) << l;
+  for (const auto& l : lines) EXPECT_TRUE(HasTimeAndRole(l, "tester")) << l;
   EXPECT_NE(lines[0].find("[info] shown 2"), std::string::npos);
   EXPECT_NE(lines[1].find("[warning] a warning with text"), std::string::npos);
   EXPECT_NE(lines[2].find("[error] copo-tester: error: it went wrong"), std::string::npos);
