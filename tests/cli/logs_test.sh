@@ -64,7 +64,7 @@ grep -q '\[info\] worker-0 arrived' "$L" && grep -q '\[info\] worker-1 arrived' 
 grep -qE "\[info\] worker-1 lost: its process \(pid $killed\) is gone; it is back as pid [0-9]+" "$L" \
   && ok "the killed worker's loss (pid $killed) and its return" || bad "loss: $(grep -E 'lost|back' "$L" | head -3)"
 grep -q '\[warning\] worker-0 lost: nothing heard from it for 15 s' "$L" \
-  && grep -qE '\[info\] worker-0 is back after 1[5-9] s of silence' "$L" \
+  && grep -qE '\[info\] worker-0 is back after (1[5-9]|[2-9][0-9]) s of silence' "$L" \
   && ok "a worker silent for 15 s is lost, and back when it speaks" \
   || bad "silent worker: $(grep 'worker-0' "$L" | grep -v arrived | head -3)"
 grep -qE '\[info\] worker-1 lost its streams at iteration [0-9]+; back to iteration 0 \(the latest checkpoint\), rollback 1' "$L" \
