@@ -21,10 +21,11 @@ set_source_files_properties(nn/adam.cc PROPERTIES COMPILE_OPTIONS -fno-math-errn
 target_compile_definitions(copo_common PUBLIC EIGEN_USE_BLAS)
 target_link_libraries(copo_common PUBLIC Eigen3::Eigen ${OPENBLAS_LIB} ZLIB::ZLIB copo_proto)
 
+add_subdirectory(logging)
 # The results-folder lock (results_lock.h), taken by copo train and by a copo-learner
 # started by hand.
 add_library(copo_results_lock STATIC results_lock.cc)
-target_link_libraries(copo_results_lock PUBLIC copo_common)
+target_link_libraries(copo_results_lock PUBLIC copo_common copo_logging)
 
 add_subdirectory(transport)
 add_subdirectory(config)

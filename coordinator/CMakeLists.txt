@@ -5,7 +5,7 @@ add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc pr
 target_compile_definitions(copo_coordinator PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(copo_coordinator PUBLIC copo_worker copo_render copo_evaluation copo_learner_service
-  copo_config yaml-cpp)
+  copo_config copo_logging yaml-cpp)
 add_executable(copo main.cc)
 target_link_libraries(copo PRIVATE copo_coordinator)
 # `copo --version`: the one version string, from project(copo VERSION ...) at the top.

@@ -72,6 +72,7 @@ copo_test(worker_test rollout_worker/sampler_test.cc rollout_worker/policy_test.
 # file the writer made.
 copo_test(tfevents_test common/tfevents_test.cc LIBS copo_common
   DEFINES COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+copo_test(logging_test common/logging_test.cc LIBS copo_logging)
 copo_test(transport_test common/transport_test.cc LIBS copo_transport)
 copo_test(learner_server_test learner/server_test.cc learner/training_success_test.cc
   LIBS copo_learner_service)
@@ -107,6 +108,8 @@ copo_test(cli_demo cli/demo_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/scripts
 copo_test(cli_tune_logs cli/tune_logs_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py
   TIMEOUT 300 SKIP_RETURN_CODE 77)
 copo_test(cli_supervision cli/supervision_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
+# What a trial with a killed worker and strangers at its sockets logs.
+copo_test(cli_logs cli/logs_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 300)
 copo_test(cli_experiment cli/experiment_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR} TIMEOUT 300)
 copo_test(cli_experiment_run cli/experiment_run_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(cli_determinism cli/determinism_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
