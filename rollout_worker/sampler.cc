@@ -5,9 +5,15 @@
 #include <unordered_map>
 
 #include "common/nn/gaussian.h"
+#include "learner/batch_assembler.h"
 #include "rollout_worker/episode_runner.h"
 
 namespace copo::worker {
+
+SamplerConfig SamplerConfigOf(const proto::TrialConfig& trial, int stream) {
+  return {trial.env().neighbour_radius_m(),
+          learner::StreamSeed(trial.algorithm().seed(), stream, 0, 1)};
+}
 
 Sampler::Sampler(std::unique_ptr<sim::MultiAgentEnv> env, const learner::Algorithm* policy,
                  SamplerConfig config)

@@ -17,10 +17,15 @@
 
 namespace copo::worker {
 
+// What a sampler takes from its trial beyond the env and the algorithm. Built from the trial
+// by SamplerConfigOf; the values have no defaults of their own (they live in the proto).
 struct SamplerConfig {
-  double neighbour_radius_m = 10.0;  // d_n (docs/spec.md 2.3), from the env config
-  uint64_t seed = 0;                 // actions, LCF draws and episode seeds
+  double neighbour_radius_m;  // d_n (docs/spec.md 2.3): env.neighbour_radius_m
+  uint64_t seed;              // actions, LCF draws and episode seeds
 };
+
+// The sampler settings of rollout stream `stream` of a trial.
+SamplerConfig SamplerConfigOf(const proto::TrialConfig& trial, int stream);
 
 struct SampleResult {
   learner::TrainBatch batch;

@@ -39,11 +39,8 @@ Status RunWorker(transport::Context& ctx, const WorkerOptions& opt) {
     if (trial.obs_dim() != 0 && env.value()->obs_dim() != trial.obs_dim())
       return Status::Refused(id + ": observation size " + std::to_string(env.value()->obs_dim()) +
                              ", the learner expects " + std::to_string(trial.obs_dim()));
-    SamplerConfig sc;
-    sc.neighbour_radius_m = trial.env().neighbour_radius_m();
-    sc.seed = learner::StreamSeed(trial.algorithm().seed(), s, 0, 1);
-    streams.push_back(
-        {s, std::make_unique<Sampler>(std::move(env.value()), algo.value().get(), sc)});
+    streams.push_back({s, std::make_unique<Sampler>(std::move(env.value()), algo.value().get(),
+                                                    SamplerConfigOf(trial, s))});
   }
   if (streams.empty())
     logging::Info("%s: the trial's %d streams are all taken by other workers; idle", id.c_str(),
