@@ -203,17 +203,22 @@ rc=$?
   && [ ! -e "$work/g7/params.txtpb" ] && ok "keys a user put in OUT/keys are neither replaced nor removed" \
   || bad "OUT/keys of a user: exit $rc: $(tail -1 "$work/g7.log")"
 
-# (h) 60 MiB frames, with the run's keys, under max_message_bytes (64 MiB).
-"$copo" train "${common[@]}" --steps 5120 --checkpoint-every 5 --out "$work/h" > "$work/h.log" 2>&1 &
+# (h) 60 MiB frames, with the run's keys, under max_message_bytes (64 MiB). The budget is
+# far beyond what the test waits for, so the learner is still there to be measured however
+# fast the box; it must then train on.
+"$copo" train "${common[@]}" --steps 256000 --checkpoint-every 5 --out "$work/h" > "$work/h.log" 2>&1 &
 run=$!
 wait_rows "$work/h" 1
 pid=$(learner_pid "$work/h")
 $py "$peer" "$work/h/keys" "$(endpoint "$work/h" fragments)" big 60 5
 peak=$(awk '/VmHWM/ { print $2 }' "/proc/$pid/status" 2>/dev/null)
-wait $run; rc=$?
-[ $rc -eq 0 ] && [ -n "$peak" ] && [ "$peak" -lt 200000 ] \
-  && ok "five 60 MiB frames: the learner peaked at $((peak / 1024)) MB and finished" \
-  || bad "60 MiB frames: exit $rc, learner peak ${peak:-?} kB"
+after=$(rows "$work/h")
+wait_rows "$work/h" $((after + 2))
+trained=$(( $(rows "$work/h") - after ))
+kill -TERM $run; wait $run
+[ -n "$peak" ] && [ "$peak" -lt 200000 ] && [ "$trained" -ge 2 ] \
+  && ok "five 60 MiB frames: the learner peaked at $((peak / 1024)) MB and trained on" \
+  || bad "60 MiB frames: learner peak ${peak:-?} kB, $trained rows after them"
 
 # (i) A damaged stream is corrupt data (exit 8).
 head -c 3000 "$work/e.stream" > "$work/i.stream"
