@@ -16,8 +16,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "common/config/trial_settings.h"
 #include "common/config/trial_file.h"
+#include "common/config/trial_settings.h"
 #include "common/hash.h"
 #include "common/logging/log.h"
 #include "common/tfevents.h"
