@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "sim/scenario.h"
+#include "sim/scenarios/four_arm.h"
 
 namespace copo::sim {
 
@@ -104,25 +105,10 @@ std::unique_ptr<ScenarioMap> BuildIntersection() {
   // its right turn and that road's adverse (inbound) road. Negative roads (an end node
   // named with '-'): the adverse roads, the first block's outbound roads, and the four
   // connectors that end on the first block's outbound road.
+  OrderFourArmSurfaces(map.get(), kFirstArm, {"left", "uturn", "straight", "right"});
   auto road = [&](int arm, const std::string& what) {
     return net.RoadByName("arm" + std::to_string(arm) + "_" + what);
   };
-  map->surface_order = {road(kFirstArm, "entrance"), road(kFirstArm, "beyond"),
-                        road(kFirstArm, "in"), road(kFirstArm, "out")};
-  for (int p = 0; p < 4; ++p) {
-    const int a = (kFirstArm + p) % 4;
-    for (const char* turn : {"left", "uturn", "straight", "right"})
-      map->surface_order.push_back(road(a, turn));
-    if (p < 3) {
-      const int exit = (kFirstArm + p + 1) % 4;
-      map->surface_order.push_back(road(exit, "out"));
-      map->surface_order.push_back(road(exit, "in"));
-    }
-  }
-  for (int k = 0; k < 4; ++k)
-    if (k != kFirstArm) net.mutable_road(road(k, "in")).negative = true;
-  net.mutable_road(road(kFirstArm, "out")).negative = true;
-  net.mutable_road(road(kFirstArm, "beyond")).negative = true;
   net.mutable_road(road(kFirstArm, "uturn")).negative = true;
   net.mutable_road(road((kFirstArm + 1) % 4, "left")).negative = true;
   net.mutable_road(road((kFirstArm + 2) % 4, "straight")).negative = true;

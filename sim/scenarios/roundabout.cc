@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "sim/scenario.h"
+#include "sim/scenarios/four_arm.h"
 
 namespace copo::sim {
 std::unique_ptr<ScenarioMap> BuildRoundabout() {
@@ -120,25 +121,10 @@ std::unique_ptr<ScenarioMap> BuildRoundabout() {
   // their start node), then (p < 3) the exit road and its adverse (inbound) road. Negative
   // roads: the adverse roads, the first block's outbound roads and the last exit bend,
   // which ends on the first block's outbound road.
+  OrderFourArmSurfaces(map.get(), kFirstArm, {"entry", "ring", "exit", "ring_link"});
   auto road = [&](int arm, const std::string& what) {
     return net.RoadByName("arm" + std::to_string(arm) + "_" + what);
   };
-  map->surface_order = {road(kFirstArm, "entrance"), road(kFirstArm, "beyond"),
-                        road(kFirstArm, "in"), road(kFirstArm, "out")};
-  for (int p = 0; p < 4; ++p) {
-    const int a = (kFirstArm + p) % 4;
-    for (const char* part : {"entry", "ring", "exit", "ring_link"})
-      map->surface_order.push_back(road(a, part));
-    if (p < 3) {
-      const int exit = (kFirstArm + p + 1) % 4;
-      map->surface_order.push_back(road(exit, "out"));
-      map->surface_order.push_back(road(exit, "in"));
-    }
-  }
-  for (int k = 0; k < 4; ++k)
-    if (k != kFirstArm) net.mutable_road(road(k, "in")).negative = true;
-  net.mutable_road(road(kFirstArm, "out")).negative = true;
-  net.mutable_road(road(kFirstArm, "beyond")).negative = true;
   net.mutable_road(road((kFirstArm + 3) % 4, "exit")).negative = true;
   // Destinations: any outbound arm, the entry arm included (a full loop).
   for (SpawnRoad& s : map->spawn_roads) {
