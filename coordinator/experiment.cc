@@ -131,6 +131,21 @@ bool TestApplies(const ExperimentTest& test, const SweepTrial& t) {
                                              t.scenario) != test.scenarios.end();
 }
 
+// The grid filters given on the command line, as flag and comma-joined list: the resume
+// command and the cluster's report job repeat them.
+std::vector<std::pair<std::string, std::string>> FilterFlags(const ExperimentOptions& opt) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  for (const auto& [flag, values] :
+       {std::pair{"--algorithms", &opt.only_algorithms},
+        std::pair{"--scenarios", &opt.only_scenarios}, std::pair{"--seeds", &opt.only_seeds}})
+    if (!values->empty()) {
+      std::string list;
+      for (const auto& v : *values) list += (list.empty() ? "" : ",") + v;
+      flags.emplace_back(flag, list);
+    }
+  return flags;
+}
+
 }  // namespace
 
 std::vector<std::string> ExperimentNames(const std::string& dir) {
@@ -240,14 +255,8 @@ Status RunExperiment(const ExperimentOptions& opt) {
       "copo experiment " + ShellQuote(opt.name) + " --profile " + ShellQuote(opt.profile);
   if (!opt.dir.empty()) plan.sweep.resume_command += " --dir " + ShellQuote(opt.dir);
   if (!opt.out.empty()) plan.sweep.resume_command += " --out " + ShellQuote(opt.out);
-  for (const auto& [flag, values] :
-       {std::pair{"--algorithms", &opt.only_algorithms},
-        std::pair{"--scenarios", &opt.only_scenarios}, std::pair{"--seeds", &opt.only_seeds}})
-    if (!values->empty()) {
-      std::string list;
-      for (const auto& v : *values) list += (list.empty() ? "" : ",") + v;
-      plan.sweep.resume_command += std::string(" ") + flag + " " + ShellQuote(list);
-    }
+  for (const auto& [flag, list] : FilterFlags(opt))
+    plan.sweep.resume_command += " " + flag + " " + ShellQuote(list);
   // (As a YAML comment when the output is the Kubernetes manifests.)
   std::printf("%sexperiment %s, profile %s (%s): %s\n", opt.launch.launcher == "k8s" ? "# " : "",
               plan.name.c_str(), plan.profile.c_str(), plan.file.c_str(), plan.title.c_str());
@@ -266,14 +275,8 @@ Status RunExperiment(const ExperimentOptions& opt) {
                            "--profile",  opt.profile,
                            "--out",      out,
                            "--no-train"};
-    for (const auto& [flag, values] :
-         {std::pair{"--algorithms", &opt.only_algorithms},
-          std::pair{"--scenarios", &opt.only_scenarios}, std::pair{"--seeds", &opt.only_seeds}})
-      if (!values->empty()) {
-        std::string list;
-        for (const auto& v : *values) list += (list.empty() ? "" : ",") + v;
-        cluster.report_args.insert(cluster.report_args.end(), {flag, list});
-      }
+    for (const auto& [flag, list] : FilterFlags(opt))
+      cluster.report_args.insert(cluster.report_args.end(), {flag, list});
     cluster.command = plan.sweep.resume_command + " --launcher " + opt.launch.launcher;
     return opt.launch.launcher == "slurm" ? LaunchOnSlurm(cluster, opt.launch, opt.dry_run)
                                           : PrintKubernetesJobs(cluster, opt.launch, opt.dry_run);
