@@ -332,7 +332,9 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
       w.b[j] = returns[k][idx[j]];
     }
     const MatrixF& v = critics_[k].Forward(minibatch_in, &w.ws);
-    ValueLoss vl = ClippedValueLoss(v, w.a, w.b, vclip);
+    ValueLoss vl = config_.value_loss_clip() == proto::AlgorithmConfig::CLAMPED_SQUARE
+                       ? ClampedSquareValueLoss(v, w.b, vclip)
+                       : ClippedValueLoss(v, w.a, w.b, vclip);
     vl.d_v *= config_.value_loss_weight();
     w.grad.assign(critics_[k].num_params(), 0.0f);
     critics_[k].Backward(&w.ws, vl.d_v, w.grad);

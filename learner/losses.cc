@@ -57,6 +57,22 @@ ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
   return out;
 }
 
+ValueLoss ClampedSquareValueLoss(const nn::MatrixF& v, std::span<const float> targets, float clip) {
+  const int n = static_cast<int>(v.cols());
+  ValueLoss out;
+  out.d_v.resize(1, n);
+  double loss = 0;
+  for (int j = 0; j < n; ++j) {
+    const double err = v(0, j) - targets[j];
+    const double sq = err * err;
+    loss += std::min(sq, static_cast<double>(clip));
+    // tf.clip_by_value passes the gradient only inside [0, clip].
+    out.d_v(0, j) = sq <= clip ? static_cast<float>(2 * err / n) : 0.0f;
+  }
+  out.loss = loss / n;
+  return out;
+}
+
 LcfObjective LcfObjectiveAndGrad(std::span<const float> c, std::span<const float> adv_i,
                                  std::span<const float> adv_n, std::span<const double> noise,
                                  double m, double s, double p, double q, LcfForm form) {

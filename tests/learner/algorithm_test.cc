@@ -69,6 +69,24 @@ TEST(Algorithm, TwoThreadsGiveTheSameWeightsAsOne) {
   }
 }
 
+TEST(Algorithm, ValueLossClipSettingChangesOnlyTheCritics) {
+  // Returns far beyond sqrt(value_clip): RLlib 2.2's clamped square leaves the critic where
+  // it started, the clipped change moves it; the policy's update is the same in both (its
+  // advantages come from the values at sampling).
+  proto::AlgorithmConfig change = SmallConfig("ipo", 7), clamped = change;
+  clamped.set_value_loss_clip(proto::AlgorithmConfig::CLAMPED_SQUARE);
+  change.set_value_clip(1.0f);
+  clamped.set_value_clip(1.0f);
+  auto a = Make(change), b = Make(clamped), fresh = Make(change);
+  TrainBatch batch = MakeBatch(*a, BatchSpec{}, 13);
+  for (float& r : batch.reward) r = 50.0f;
+  ASSERT_TRUE(a->Update(batch).ok());
+  ASSERT_TRUE(b->Update(batch).ok());
+  EXPECT_FALSE(SameBits(a->critic(0)->params(), fresh->critic(0)->params()));
+  EXPECT_TRUE(SameBits(b->critic(0)->params(), fresh->critic(0)->params()));
+  EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params()));
+}
+
 TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   proto::AlgorithmConfig copo = SmallConfig("copo", 3);
   copo.set_lcf_in_observation(false);

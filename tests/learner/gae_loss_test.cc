@@ -185,6 +185,33 @@ TEST(Losses, ClippedValueLossValuesByHand) {
   EXPECT_EQ(vl.d_v(0, 2), 0.0f);  // the clipped branch is flat where the clip binds
 }
 
+TEST(Losses, ClampedSquareValueLossValuesByHand) {
+  // clip 4 (RLlib 2.2's min((V - R)^2, c)): (V 1, R 2): 1, gradient 2 (1 - 2) / 3;
+  // (V 5, R 0): 25 clamped to 4, no gradient; (V 3, R 1): 4, at the clip, still a gradient.
+  MatrixF v(1, 3);
+  v << 1, 5, 3;
+  const std::vector<float> target = {2, 0, 1};
+  const ValueLoss vl = ClampedSquareValueLoss(v, target, 4.0f);
+  EXPECT_NEAR(vl.loss, 9.0 / 3, 1e-5);
+  EXPECT_NEAR(vl.d_v(0, 0), -2.0 / 3, 1e-5);
+  EXPECT_EQ(vl.d_v(0, 1), 0.0f);
+  EXPECT_NEAR(vl.d_v(0, 2), 4.0 / 3, 1e-5);
+}
+
+TEST(Losses, FarFromItsTargetOnlyTheClippedChangeLossStillLearns) {
+  // A fresh critic (V = V_old = 0) against returns of 20: the change-clipped loss pulls V
+  // up, RLlib 2.2's clamped square gives no gradient at all (20^2 > 10).
+  MatrixF v = MatrixF::Zero(1, 4);
+  const std::vector<float> old(4, 0.0f), target(4, 20.0f);
+  const ValueLoss change = ClippedValueLoss(v, old, target, 10.0f);
+  const ValueLoss clamped = ClampedSquareValueLoss(v, target, 10.0f);
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_LT(change.d_v(0, j), -1.0f) << j;
+    EXPECT_EQ(clamped.d_v(0, j), 0.0f) << j;
+  }
+  EXPECT_NEAR(clamped.loss, 10.0, 1e-6);
+}
+
 TEST(Losses, LcfObjectiveValuesByHand) {
   // mu 0.4, sigma 0.2, noise (0, 1): psi = (0.4, 0.6) pi/2 = (0.2 pi, 0.3 pi).
   // A_Phi = (cos psi A_I + sin psi A_N - m) / s with m 0.5, s 2:
