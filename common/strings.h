@@ -31,4 +31,24 @@ inline size_t EditDistance(std::string_view a, std::string_view b) {
   return d[a.size()][b.size()];
 }
 
+// The name nearest to a mistyped `word`, when it is within two edits and fewer edits than
+// the word has letters (the first of equals); empty when none is that near.
+inline std::string NearestName(std::string_view word, const std::vector<std::string>& names) {
+  std::string nearest;
+  size_t best = std::string::npos;
+  for (const std::string& name : names)
+    if (const size_t d = EditDistance(word, name); d < best) best = d, nearest = name;
+  return best <= 2 && best < word.size() ? nearest : "";
+}
+
+// "unknown scenario 'roundabot' (did you mean 'roundabout'?); valid: bottleneck, ...": the
+// error for a name that none of `names` is.
+inline std::string UnknownName(std::string_view what, std::string_view word,
+                               const std::vector<std::string>& names) {
+  std::string message = "unknown " + std::string(what) + " '" + std::string(word) + "'";
+  if (const std::string nearest = NearestName(word, names); !nearest.empty())
+    message += " (did you mean '" + nearest + "'?)";
+  return message + "; valid: " + JoinNames(names);
+}
+
 }  // namespace copo

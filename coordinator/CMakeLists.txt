@@ -1,6 +1,7 @@
 # The user-facing `copo` command: every subcommand, and the supervisor of a trial's processes.
 add_library(copo_coordinator STATIC commands.cc bench_sim.cc bench_learner.cc process.cc
-  trial_runner.cc sweep.cc bench_train.cc experiment.cc transplant.cc launcher.cc shorthands.cc)
+  trial_runner.cc sweep.cc bench_train.cc experiment.cc transplant.cc launcher.cc shorthands.cc
+  cli.cc cli_eval.cc cli_train.cc cli_transplant.cc cli_tools.cc cli_bench.cc)
 # Where `copo plot` and `copo experiment` find plot/ and experiments/ when not installed.
 target_compile_definitions(copo_coordinator PRIVATE COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(yaml-cpp REQUIRED)

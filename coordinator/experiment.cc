@@ -66,7 +66,7 @@ StatusOr<ExperimentTest> ParseTest(const YAML::Node& n, const std::string& where
         for (const auto& v : kv.second) {
           t.scenarios.push_back(v.as<std::string>());
           if (std::find(known.begin(), known.end(), t.scenarios.back()) == known.end())
-            return Status::Invalid(at + ": unknown scenario '" + t.scenarios.back() + "'");
+            return Status::Invalid(at + ": " + UnknownName("scenario", t.scenarios.back(), known));
         }
       } else if (key == "checkpoint") {
         const std::string which = kv.second.as<std::string>();

@@ -2,6 +2,8 @@
 
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
+
 #include "common/config/setting_ranges.h"
 #include "common/config/trial_settings.h"
 #include "common/strings.h"
@@ -42,11 +44,16 @@ std::vector<Shorthand> MakeTable() {
     s.sweep_list = std::move(sweep_list);
     return s;
   };
+  auto named = [](Shorthand s, std::vector<std::string> (*names)(), std::string what) {
+    s.names = names;
+    s.names_what = std::move(what);
+    s.help = s.names_what + ": " + JoinNames(names());
+    return s;
+  };
   std::vector<Shorthand> t = {
-      row("--env", "scenario: " + JoinNames(sim::ScenarioNames()), {"env.scenario"}, false,
-          "scenarios"),
-      row("--algo", "algorithm: " + JoinNames(learner::AlgorithmNames()), {"algorithm.name"}, false,
-          "algorithms"),
+      named(row("--env", "", {"env.scenario"}, false, "scenarios"), sim::ScenarioNames, "scenario"),
+      named(row("--algo", "", {"algorithm.name"}, false, "algorithms"), learner::AlgorithmNames,
+            "algorithm"),
       row("--seed", "trial seed", {"algorithm.seed"}, false, "seeds"),
       row("--steps", "env steps to train for", {"total_env_steps"}),
       row("--workers", "rollout worker processes", {"workers"}),
@@ -101,6 +108,11 @@ StatusOr<std::vector<std::string>> ShorthandSets(const Shorthand& s, const std::
   // Checked alone, over the defaults (all within their ranges), so that the error names
   // the flag or key.
   const std::string where = as + (as.rfind("--", 0) == 0 ? " " : ": ") + value + ": ";
+  if (s.names) {
+    const std::vector<std::string> names = s.names();
+    if (std::find(names.begin(), names.end(), value) == names.end())
+      return Status::Invalid(where + UnknownName(s.names_what, value, names));
+  }
   proto::TrialConfig probe;
   for (const std::string& p : s.paths) {
     sets.push_back(p + "=" + value);

@@ -21,6 +21,10 @@ struct Shorthand {
   bool zero_sets_nothing = false;
   std::string sweep_list;  // the sweep's list of its values ("seeds"), or none
   std::string value_name;  // for --help: NAME for a text setting, N for a number
+  // A name from a registry (the scenarios, the algorithms): its valid values and what they
+  // are called in errors; none for a number.
+  std::vector<std::string> (*names)() = nullptr;
+  std::string names_what;
 
   // "batch_steps": the key of a sweep or experiment profile.
   std::string SweepKey() const;
@@ -32,8 +36,8 @@ const std::vector<Shorthand>& Shorthands();
 const Shorthand* FindShorthand(const std::string& flag_or_key);
 
 // The settings `flag value` stands for ("total_env_steps=2048"), each checked: a value its
-// setting cannot hold or that lies outside the setting's range is an error that begins with
-// `as` (the flag, or the sweep's key) and the value.
+// setting cannot hold, that lies outside the setting's range or that its registry does not
+// name is an error that begins with `as` (the flag, or the sweep's key) and the value.
 StatusOr<std::vector<std::string>> ShorthandSets(const Shorthand& s, const std::string& value,
                                                  const std::string& as);
 // Applies the shorthands given, in order, to *trial.

@@ -116,7 +116,7 @@ StatusOr<SweepPlan> ParseSweep(const YAML::Node& root, const std::string& path,
   const auto names = sim::ScenarioNames();
   for (const auto& s : scenarios)
     if (std::find(names.begin(), names.end(), s) == names.end())
-      return Status::Invalid(path + ": unknown scenario '" + s + "'");
+      return Status::Invalid(path + ": " + UnknownName("scenario", s, names));
   for (const auto& seed : seeds)
     if (auto sets = ShorthandSets(*FindShorthand("--seed"), seed, "seeds"); !sets.ok())
       return Status::Invalid(path + ": " + sets.status().message());

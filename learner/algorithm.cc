@@ -79,7 +79,7 @@ std::vector<std::string> AlgorithmNames() {
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name) {
   for (const auto& t : AllTraits())
     if (t.name == name) return t;
-  return Status::Invalid("unknown algorithm '" + name + "'; valid: " + JoinNames(AlgorithmNames()));
+  return Status::Invalid(UnknownName("algorithm", name, AlgorithmNames()));
 }
 
 StatusOr<std::unique_ptr<Algorithm>> Algorithm::Create(const proto::AlgorithmConfig& config,

@@ -77,9 +77,7 @@ MultiAgentEnv::~MultiAgentEnv() = default;
 
 StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvConfig& config) {
   std::shared_ptr<const ScenarioMap> map = SharedScenario(config.scenario());
-  if (!map)
-    return Status::Invalid("unknown scenario '" + config.scenario() +
-                           "'; valid: " + JoinNames(ScenarioNames()));
+  if (!map) return Status::Invalid(UnknownName("scenario", config.scenario(), ScenarioNames()));
   // What only the scenario decides, first (its capacity is the tighter bound on num_agents),
   // then the ranges of the schema (proto/env_config.proto).
   const int capacity = map->SpawnCapacity();

@@ -91,6 +91,35 @@ if [ $rc -eq 0 ] && printf '%s' "$version" | grep -Eq '^copo [0-9]+\.[0-9]+\.[0-
 else
   echo "FAIL: copo --version exited $rc, said '$version'"; failures=$((failures + 1))
 fi
+# --env and --algo take the registries' names (sim/scenario.cc, learner/algorithm.cc): every
+# command's --help lists them, and a near miss is refused with the nearest name.
+scenarios="bottleneck, intersection, parkinglot, roundabout, tollgate"
+algorithms="ipo, copo, mfpo, cl, copo_fixed_lcf, ipo_global, ipo_neighbour, ipo_lcf_sweep"
+for cmd in eval render train "bench sim" "bench train"; do
+  # shellcheck disable=SC2086
+  if "$copo" $cmd --help 2>&1 | grep -qE -- "--env [A-Z]+ +scenario: $scenarios( |$)"; then
+    echo "ok: copo $cmd --help lists the scenarios"; passes=$((passes + 1))
+  else
+    echo "FAIL: copo $cmd --help: $("$copo" $cmd --help 2>&1 | grep -- --env)"; failures=$((failures + 1))
+  fi
+done
+for cmd in train "bench learner" "bench train"; do
+  # shellcheck disable=SC2086
+  if "$copo" $cmd --help 2>&1 | grep -qE -- "--algo [A-Z]+ +algorithm: $algorithms( |$)"; then
+    echo "ok: copo $cmd --help lists the algorithms"; passes=$((passes + 1))
+  else
+    echo "FAIL: copo $cmd --help: $("$copo" $cmd --help 2>&1 | grep -- --algo)"; failures=$((failures + 1))
+  fi
+done
+expect_error "^copo: error: --env: unknown scenario 'roundabot' (did you mean 'roundabout'?); valid: $scenarios" \
+  eval --env roundabot --policy heuristic
+expect_error "unknown scenario 'tolgate' (did you mean 'tollgate'?); valid: $scenarios" \
+  render --env tolgate --policy random --out "$work/r.png"
+expect_error "^copo: error: --algo: unknown algorithm 'cooo' (did you mean 'copo'?); valid: $algorithms" \
+  bench learner --algo cooo
+expect_error "unknown algorithm 'ippo' (did you mean 'ipo'?)" train --algo ippo --out "$work/t"
+expect_error "unknown scenario 'moon'; valid: $scenarios" bench train --env moon
+[ -e "$work/t" ] && { echo "FAIL: a refused name created $work/t"; failures=$((failures + 1)); }
 expect_error "^copo: error: unknown command 'trian' (did you mean 'train'?)$" trian --env roundabout
 expect_error "unknown 'copo bench' command 'simm' (did you mean 'sim'?)" bench simm
 expect_error "unknown command 'frobnicate' (commands: eval, render, train," frobnicate
