@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coordinator/commands.h"
+#include "evaluation/published_success.h"
 #include "learner/npz_policy.h"
 #include "learner/server.h"
 
@@ -17,36 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What the CoPO authors published about their best populations (CoPO repository, commit
-// 86975e9), which learned in pgdrive of mid 2021 (docs/simulator.md): success rates. (The LCF
-// each CoPO population is tested with is the authors' too: learner/published_lcf.h, which
-// LearnedPolicy::FromNpz applies.) `benchmark` is the repository's
-// MetaDrive-0.2.5 benchmark table (mean over 8 seeds of each seed's best training success,
-// %, other trials in the later world); `paper` the paper's Table 1 for the algorithm and
-// scenario (tests of 8 seeds' populations, %, in the world of 2021); `checkpoint` the
-// authors' own figure for the kept checkpoint where they give one.
-struct Published {
-  const char* file;
-  double benchmark;
-  double paper;
-  const char* checkpoint;
-};
-const Published kPublished[] = {
-    {"ippo_inter.npz", 71.91, 60.47, "27 - 65 (20-episode evaluations)"},
-    {"copo_inter.npz", 79.47, 78.97, "65 - 85 (20-episode evaluations)"},
-    {"ippo_round.npz", 66.43, 70.81, ""},
-    {"copo_round.npz", 72.82, 73.67, "85.8"},
-    {"ippo_bottle.npz", 24.04, 72.43, ""},
-    {"copo_bottle.npz", 47.39, 79.68, "86.7"},
-    {"ippo_tollgate.npz", 4.41, 82.90, ""},
-    {"copo_tollgate.npz", 27.19, 86.13, ""},
-    {"ippo_parking.npz", 16.98, 61.05, ""},
-    {"copo_parking.npz", 19.51, 65.04, ""},
-};
-
-const Published* FindPublished(const std::string& name) {
-  for (const Published& p : kPublished)
-    if (name == p.file) return &p;
+// What the CoPO authors published about their best population in file `npz`: the
+// benchmark's and the paper's success for its algorithm and scenario, and their own figure
+// for the file (evaluation/published_success.h); nullptr for a file of no row.
+const evaluation::PublishedSuccess* FindPublished(
+    const std::vector<evaluation::PublishedSuccess>& rows, const std::string& npz) {
+  for (const evaluation::PublishedSuccess& p : rows)
+    if (p.npz == npz) return &p;
   return nullptr;
 }
 
@@ -94,6 +72,8 @@ Status RunTransplant(const TransplantOptions& opt) {
     if (e.path().extension() == ".npz") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   if (files.empty()) return Status::NotFound("no .npz files in " + opt.dir);
+  const auto& published = evaluation::PublishedSuccessRows();
+  if (!published.ok()) return published.status();
 
   std::string table =
       "| population | scenario | episodes | agents / episode | success (%) | crash (%) | out of "
@@ -106,7 +86,7 @@ Status RunTransplant(const TransplantOptions& opt) {
       return Status::Invalid(f.string() +
                              ": the file name names no scenario (inter, round, "
                              "parking, bottle, tollgate)");
-    const Published* pub = FindPublished(name);
+    const evaluation::PublishedSuccess* pub = FindPublished(published.value(), name);
     EvalOptions eval;
     eval.scenario = scenario;
     eval.policy_npz = f.string();
@@ -131,15 +111,19 @@ Status RunTransplant(const TransplantOptions& opt) {
       timeout += s.counts.horizon;
     }
     auto pct = [&](int k) { return agents ? 100.0 * k / agents : 0.0; };
+    // A published figure as written, "-" where there is none.
+    auto cell = [pub](std::string evaluation::PublishedSuccess::*figure) {
+      return pub && !(pub->*figure).empty() ? pub->*figure : std::string("-");
+    };
     char row[512];
     std::snprintf(row, sizeof(row),
                   "| %s | %s | %d | %.1f | %.1f ± %.1f | %.1f | %.1f | %.1f | %s | %s | %s |\n",
                   name.c_str(), scenario.c_str(), opt.episodes,
                   static_cast<double>(agents) / opt.episodes, 100 * r->summary.success_rate.mean,
                   100 * r->summary.success_rate.std, pct(crash), pct(oor), pct(timeout),
-                  pub ? (std::to_string(pub->benchmark).substr(0, 5)).c_str() : "-",
-                  pub ? (std::to_string(pub->paper).substr(0, 5)).c_str() : "-",
-                  pub && *pub->checkpoint ? pub->checkpoint : "-");
+                  cell(&evaluation::PublishedSuccess::benchmark_mean).c_str(),
+                  cell(&evaluation::PublishedSuccess::paper_mean).c_str(),
+                  cell(&evaluation::PublishedSuccess::authors_checkpoint).c_str());
     std::printf("%s", row);
     std::fflush(stdout);
     table += row;

@@ -39,7 +39,8 @@ RUN apt-get update -qq \
 # copo finds copo-learner and copo-worker next to itself, so the three stay together.
 COPY --from=build /opt/copo/bin/ /usr/local/bin/
 # `copo plot` and `copo experiment` look in ../share/copo next to the binary.
-COPY plot/copo_plot.py /usr/local/share/copo/plot/copo_plot.py
+COPY plot/ /usr/local/share/copo/plot/
+COPY data/published_success.csv /usr/local/share/copo/data/published_success.csv
 COPY experiments/ /usr/local/share/copo/experiments/
 # Fails the build here, not at run time, if a shared library is missing.
 RUN ! ldd /usr/local/bin/copo /usr/local/bin/copo-learner /usr/local/bin/copo-worker \

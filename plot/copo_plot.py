@@ -23,6 +23,7 @@ the best checkpoint's test, with every seed's value and CoPO's difference from e
 algorithm with a Welch 95 % interval. The other columns are exploratory.
 """
 import argparse
+import csv as csvlib
 import json
 import math
 import os
@@ -39,17 +40,11 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from seed_stats import welch  # noqa: E402  (plot/seed_stats.py, beside this file)
 
-# Paper Table 1 success rates (%), docs/spec.md 4, for the reports' comparison rows.
-PAPER_SUCCESS = {
-    "ipo": {"roundabout": (70.81, 1.95), "intersection": (60.47, 5.79), "tollgate": (82.90, 2.81),
-            "bottleneck": (72.43, 3.79), "parkinglot": (61.05, 2.81)},
-    "mfpo": {"roundabout": (64.27, 3.68), "intersection": (67.74, 4.19), "tollgate": (81.05, 3.07),
-             "bottleneck": (67.40, 4.77), "parkinglot": (53.96, 4.65)},
-    "cl": {"roundabout": (65.48, 3.96), "intersection": (62.03, 4.41), "tollgate": (73.72, 3.46),
-           "bottleneck": (68.81, 4.39), "parkinglot": (60.62, 2.25)},
-    "copo": {"roundabout": (73.67, 3.71), "intersection": (78.97, 4.23), "tollgate": (86.13, 1.76),
-             "bottleneck": (79.68, 2.91), "parkinglot": (65.04, 1.59)},
-}
+# The published success rates (%): the paper's Table 1 and the CoPO repository's MetaDrive
+# 0.2.5 benchmark, with their sources, in one file that the copo binary embeds too. It sits
+# in data/ beside this script's plot/ folder, in the source tree and in share/copo alike.
+PUBLISHED_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "data",
+                             "published_success.csv")
 SCENARIO_ORDER = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot"]
 ALGO_ORDER = ["ipo", "mfpo", "cl", "copo", "copo_fixed_lcf", "ipo_global", "ipo_neighbour",
               "ipo_lcf_sweep"]
@@ -58,6 +53,36 @@ LCF_ALGOS = {"copo", "copo_fixed_lcf"}
 
 class PlotError(Exception):
     pass
+
+
+def read_published(path=PUBLISHED_CSV):
+    """The rows of data/published_success.csv, each a dict of its columns (text as written)."""
+    try:
+        with open(path, newline="") as f:
+            lines = [line for line in f if line.strip() and not line.startswith("#")]
+    except OSError as e:
+        raise PlotError(f"cannot read the published figures: {e}")
+    return list(csvlib.DictReader(lines))
+
+
+def paper_success(rows):
+    """{algorithm: {scenario: (mean, std)}}, the paper's Table 1, as text."""
+    table = {}
+    for r in rows:
+        if r["paper_mean"]:
+            table.setdefault(r["algorithm"], {})[r["scenario"]] = (r["paper_mean"], r["paper_std"])
+    return table
+
+
+def benchmark_success(rows):
+    """{(algorithm, variant): {scenario: (mean, std)}}, the MetaDrive 0.2.5 benchmark's best
+    training success per seed, mean and std over its 8 seeds, as text."""
+    table = {}
+    for r in rows:
+        if r["benchmark_mean"]:
+            table.setdefault((r["algorithm"], r["variant"]), {})[r["scenario"]] = (
+                r["benchmark_mean"], r["benchmark_std"])
+    return table
 
 
 def read_params(trial_dir):
@@ -517,15 +542,28 @@ def write_report(trials, path, title):
             cells.append(pm([final_metrics(t)[0] for t in trials
                              if t["scenario"] == s and t["algorithm"] == a], 100))
         lines.append(f"| {a} | " + " | ".join(cells) + " |")
-    paper = [a for a in algorithms if a in PAPER_SUCCESS]
+    published = read_published()
+    paper_table, benchmark_table = paper_success(published), benchmark_success(published)
+
+    def published_rows(label, table):
+        return [f"| {label(key)} | " + " | ".join(
+            ("%s ± %s" % table[key][s]) if s in table[key] else "-" for s in scenarios) + " |"
+            for key in table]
+
+    paper = {a: paper_table[a] for a in algorithms if a in paper_table}
     if paper:
         lines += ["", "The paper's Table 1 (docs/spec.md 4), for comparison:", "",
                   "| Algorithm | " + " | ".join(scenarios) + " |",
                   "|---|" + "---|" * len(scenarios)]
-        for a in paper:
-            cells = [("%.2f ± %.2f" % PAPER_SUCCESS[a][s]) if s in PAPER_SUCCESS[a] else "-"
-                     for s in scenarios]
-            lines.append(f"| {a} (paper) | " + " | ".join(cells) + " |")
+        lines += published_rows(lambda a: f"{a} (paper)", paper)
+    benchmark = {k: v for a in algorithms for k, v in benchmark_table.items() if k[0] == a}
+    if benchmark:
+        lines += ["", "The CoPO repository's MetaDrive 0.2.5 benchmark (of each of 8 seeds the "
+                  "best training success, as M2 here):", "",
+                  "| Algorithm | " + " | ".join(scenarios) + " |",
+                  "|---|" + "---|" * len(scenarios)]
+        lines += published_rows(
+            lambda k: f"{k[0]} (benchmark{', ' + k[1] if k[1] else ''})", benchmark)
     lines += measures_section(trials, scenarios, algorithms)
     lines += ["", "The tables below are exploratory (measures added before and after the "
               "experiments' trials; docs/spec.md 3.2 says which back a claim)."]

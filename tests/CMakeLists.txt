@@ -59,7 +59,9 @@ copo_test(sim_test sim/geometry_test.cc sim/lidar_test.cc sim/lidar_mask_test.cc
   LIBS copo_sim copo_config)
 copo_test(driver_test sim/heuristic_driver_test.cc LIBS copo_worker LONG)
 copo_test(render_test render/render_test.cc LIBS copo_render copo_worker PkgConfig::CAIRO)
-copo_test(evaluation_test evaluation/metrics_test.cc evaluation/agent_table_test.cc LIBS copo_evaluation copo_worker)
+copo_test(evaluation_test evaluation/metrics_test.cc evaluation/agent_table_test.cc
+  evaluation/published_success_test.cc LIBS copo_evaluation copo_worker
+  DEFINES COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 copo_test(nn_test common/nn_test.cc LIBS copo_common)
 copo_test(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
   learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc
@@ -99,6 +101,8 @@ copo_test(cli_policy_npz cli/policy_npz_test.sh ARGS ${COPO_BIN} ${COPO_DATA}/pu
 copo_test(cli_bad_input cli/bad_input_test.sh ARGS ${COPO_BIN})
 copo_test(cli_train cli/train_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(docs_links docs/links_test.py ARGS ${CMAKE_SOURCE_DIR})
+# data/published_success.csv: copo plot, copo transplant and docs/spec.md show its figures.
+copo_test(published_success docs/published_success_test.py ARGS ${CMAKE_SOURCE_DIR} ${COPO_BIN})
 copo_test(tools_seed_intervals tools/seed_intervals_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
 copo_test(tools_crash_table tools/crash_table_test.sh

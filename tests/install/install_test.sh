@@ -24,7 +24,8 @@ cmake --install "$build" --prefix "$prefix" > "$work/install.log" 2>&1 \
   && ok "cmake --install --prefix $prefix" || bad "install: $(tail -3 "$work/install.log")"
 site="$prefix/lib/python$pyver/dist-packages"
 for f in bin/copo bin/copo-learner bin/copo-worker share/copo/profiles/paper.txtpb \
-  share/copo/plot/copo_plot.py share/copo/experiments/table1.yaml; do
+  share/copo/plot/copo_plot.py share/copo/data/published_success.csv \
+  share/copo/experiments/table1.yaml; do
   [ -e "$prefix/$f" ] || bad "missing $f"
 done
 ls "$site"/copo/_copo*.so "$site"/copo/__init__.py > /dev/null 2>&1 \
@@ -52,6 +53,13 @@ PY
   --steps 128 --workers 1 --no-picture --out "$work/run" > "$work/train.log" 2>&1 \
   && [ -d "$work/run/checkpoints" ] && ok "the installed copo trains with its own learner and worker" \
   || bad "copo train: $(tail -3 "$work/train.log")"
+# The installed copo_plot.py finds the published figures in share/copo/data, as in the tree.
+env -u PYTHONPATH $py -c "import sys; sys.path.insert(0, sys.argv[1]); import copo_plot; \
+rows = copo_plot.read_published(); assert copo_plot.PUBLISHED_CSV.startswith(sys.argv[2]), \
+copo_plot.PUBLISHED_CSV; assert len(rows) == 25, len(rows)" \
+  "$prefix/share/copo/plot" "$prefix/share/copo/plot/../data/" > "$work/plot.log" 2>&1 \
+  && ok "the installed copo_plot.py reads share/copo/data/published_success.csv" \
+  || bad "installed copo_plot.py: $(tail -2 "$work/plot.log")"
 "$prefix/bin/copo" experiment table1 --dry-run > "$work/exp.log" 2>&1 \
   && grep -q "($prefix/share/copo/experiments/table1.yaml)" "$work/exp.log" \
   && ok "the installed copo reads its experiments from share/copo" \

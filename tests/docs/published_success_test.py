@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""The published success rates have one home, data/published_success.csv, and every reader
+shows its figures: copo plot's report (plot/copo_plot.py reads the file), copo transplant's
+table (the binary embeds it) and docs/spec.md 4's table. A figure changed in the file
+without a reader following, or a figure a reader still holds of its own, fails here.
+    published_success_test.py SOURCE_DIR COPO_BINARY"""
+import csv
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+repo = pathlib.Path(sys.argv[1]).resolve()
+copo = sys.argv[2]
+failures = []
+
+
+def check(ok, what):
+    print(("ok: " if ok else "FAIL: ") + what)
+    if not ok:
+        failures.append(what)
+
+
+lines = [l for l in (repo / "data" / "published_success.csv").read_text().splitlines()
+         if l.strip() and not l.startswith("#")]
+rows = list(csv.DictReader(lines))
+scenarios = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot"]
+
+# The file itself: each row's source names exactly the sources whose columns it fills.
+for r in rows:
+    given = {"paper": bool(r["paper_mean"]), "benchmark": bool(r["benchmark_mean"]),
+             "authors_notes": bool(r["authors_checkpoint"])}
+    check(set(r["source"].split("+")) == {k for k, v in given.items() if v},
+          f"{r['algorithm']} {r['variant']} {r['scenario']}: source '{r['source']}' names "
+          "the columns it fills")
+paper = {(r["algorithm"], r["scenario"]): (r["paper_mean"], r["paper_std"])
+         for r in rows if r["paper_mean"]}
+check(set(paper) == {(a, s) for a in ["ipo", "mfpo", "cl", "copo"] for s in scenarios},
+      "the paper's Table 1: IPO, MFPO, CL and CoPO in every scenario")
+
+# 1. copo plot: its tables are the file's, in the report it writes.
+sys.path.insert(0, str(repo / "plot"))
+import copo_plot  # noqa: E402
+
+check(copo_plot.read_published() == rows, "copo_plot.py reads the file's rows")
+check(not re.search(r"\b(82\.90|60\.47|78\.97)\b", (repo / "plot" / "copo_plot.py").read_text()),
+      "copo_plot.py holds no figure of its own")
+work = pathlib.Path(tempfile.mkdtemp())
+try:
+    trials = copo_plot.find_trials([str(repo / "tests" / "data" / "results_small")])
+    report = pathlib.Path(copo_plot.write_report(trials, str(work / "report.md"), "t")).read_text()
+    for a in ["ipo", "copo"]:
+        want = f"| {a} (paper) | " + " | ".join(
+            "%s ± %s" % paper[(a, s)] for s in ["intersection"]) + " |"
+        check(want in report.splitlines(), f"the report's paper row: {want}")
+        b = next(r for r in rows if (r["algorithm"], r["variant"], r["scenario"])
+                 == (a, "", "intersection"))
+        want = f"| {a} (benchmark) | {b['benchmark_mean']} ± {b['benchmark_std']} |"
+        check(want in report.splitlines(), f"the report's benchmark row: {want}")
+
+    # 2. copo transplant: the published columns of an authors' file are its row's.
+    pop = work / "pop"
+    pop.mkdir()
+    shutil.copy(repo / "tests" / "data" / "published" / "ippo_parking.npz", pop)
+    out = subprocess.run([copo, "transplant", str(pop), "--episodes", "1", "--out",
+                          str(work / "table.md")], capture_output=True, text=True)
+    r = next(r for r in rows if r["npz"] == "ippo_parking.npz")
+    want = f"| {r['benchmark_mean']} | {r['paper_mean']} | {r['authors_checkpoint'] or '-'} |"
+    table = (work / "table.md").read_text() if out.returncode == 0 else out.stderr
+    line = next((l for l in table.splitlines() if l.startswith("| ippo_parking.npz |")), table)
+    check(line.endswith(want), f"copo transplant's ippo_parking.npz row ends {want}: {line}")
+finally:
+    shutil.rmtree(work)
+
+# 3. docs/spec.md 4: its table of the paper's figures is the file's.
+spec = (repo / "docs" / "spec.md").read_text()
+names = {"IPO": "ipo", "MFPO": "mfpo", "CL": "cl", "CoPO": "copo"}
+for label, a in names.items():
+    want = f"| {label} | " + " | ".join("%s +- %s" % paper[(a, s)] for s in scenarios) + " |"
+    check(want in spec.splitlines(), f"docs/spec.md 4: {want}")
+
+print(f"{len(failures)} failed")
+sys.exit(1 if failures else 0)
