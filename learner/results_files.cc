@@ -193,9 +193,9 @@ std::string JsonRow(const proto::IterationMetrics& row, const std::string& confi
 // hashes as the trials written before it existed.
 std::string TrialId(const proto::TrialConfig& trial) {
   proto::TrialConfig t = trial;
-  for (const char* name :
-       {"out_dir", "total_env_steps", "workers", "learner_address", "learner_port", "keys_dir",
-        "allow_any_client", "max_message_bytes", "keep_checkpoints", "smoothing_episodes"})
+  for (const char* name : {"out_dir", "total_env_steps", "workers", "learner_address",
+                           "learner_port", "keys_dir", "allow_any_client", "max_message_bytes",
+                           "keep_checkpoints", "smoothing_episodes", "worker_silence_limit_s"})
     if (const auto* f = t.GetDescriptor()->FindFieldByName(name))
       t.GetReflection()->ClearField(&t, f);
   config::ClearStoredDefaults(&t);

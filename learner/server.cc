@@ -78,9 +78,6 @@ std::string NonFinite(const UpdateStats& s) {
 // A worker's Hello sends the batch back to the checkpoint: one identity gets that at most
 // once in this many seconds, so that a flood of them cannot hold the trial there.
 constexpr double kRollbackSpacingS = 5.0;
-// A worker not heard from (fragments, heartbeats, hellos) for this long is logged as lost;
-// a worker samples its spans between heartbeats, and a span seldom takes seconds.
-constexpr double kWorkerSilentS = 15.0;
 constexpr size_t kMaxTrackedWorkers = 1024;  // ids beyond are made up by a flood
 
 // Iterations behind success_rate: about the span of the 20-episode window when episodes
@@ -301,9 +298,10 @@ struct LearnerServer::Impl {
   }
   void LookForLostWorkers() {
     for (auto& [id, peer] : peers)
-      if (!peer.lost && Since(peer.last_heard) > kWorkerSilentS) {
+      if (!peer.lost && Since(peer.last_heard) > trial.worker_silence_limit_s()) {
         peer.lost = true;
-        logging::Warn("%s lost: nothing heard from it for %.0f s", id.c_str(), kWorkerSilentS);
+        logging::Warn("%s lost: nothing heard from it for %g s", id.c_str(),
+                      trial.worker_silence_limit_s());
       }
   }
 };
