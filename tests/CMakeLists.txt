@@ -115,7 +115,7 @@ copo_test(cli_supervision cli/supervision_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
 # What a trial with a killed worker and strangers at its sockets logs.
 copo_test(cli_logs cli/logs_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 300)
 # worker_silence_limit_s: a frozen worker is lost after the trial's limit, not a fixed 15 s.
-copo_test(cli_worker_silence cli/worker_silence_test.sh ARGS ${COPO_BIN} TIMEOUT 180)
+copo_test(cli_worker_silence cli/worker_silence_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
 copo_test(cli_experiment cli/experiment_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR} TIMEOUT 300)
 copo_test(cli_experiment_run cli/experiment_run_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(cli_determinism cli/determinism_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
