@@ -59,7 +59,9 @@ copo_test(sim_test sim/geometry_test.cc sim/lidar_test.cc sim/lidar_mask_test.cc
   LIBS copo_sim copo_config)
 copo_test(driver_test sim/heuristic_driver_test.cc LIBS copo_worker LONG)
 copo_test(render_test render/render_test.cc LIBS copo_render copo_worker PkgConfig::CAIRO)
-copo_test(evaluation_test evaluation/metrics_test.cc evaluation/agent_table_test.cc LIBS copo_evaluation copo_worker)
+copo_test(evaluation_test evaluation/metrics_test.cc evaluation/agent_table_test.cc
+  evaluation/published_success_test.cc LIBS copo_evaluation copo_worker
+  DEFINES COPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 copo_test(nn_test common/nn_test.cc LIBS copo_common)
 copo_test(learner_test learner/gae_loss_test.cc learner/algorithm_test.cc
   learner/npz_policy_test.cc learner/meta_gradient_test.cc learner/lcf_step_test.cc
@@ -99,10 +101,14 @@ copo_test(cli_policy_npz cli/policy_npz_test.sh ARGS ${COPO_BIN} ${COPO_DATA}/pu
 copo_test(cli_bad_input cli/bad_input_test.sh ARGS ${COPO_BIN})
 copo_test(cli_train cli/train_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(docs_links docs/links_test.py ARGS ${CMAKE_SOURCE_DIR})
+# data/published_success.csv: copo plot, copo transplant and docs/spec.md show its figures.
+copo_test(published_success docs/published_success_test.py ARGS ${CMAKE_SOURCE_DIR} ${COPO_BIN})
 copo_test(tools_seed_intervals tools/seed_intervals_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
 copo_test(tools_crash_table tools/crash_table_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/crash_table.py)
+copo_test(tools_benchmark_evaluations tools/benchmark_evaluations_test.sh
+  ARGS ${CMAKE_SOURCE_DIR}/tools/benchmark_evaluations.py)
 copo_test(cli_demo cli/demo_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/scripts/demo.sh
   LONG TIMEOUT 600)
 copo_test(cli_tune_logs cli/tune_logs_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py
@@ -110,6 +116,8 @@ copo_test(cli_tune_logs cli/tune_logs_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DI
 copo_test(cli_supervision cli/supervision_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
 # What a trial with a killed worker and strangers at its sockets logs.
 copo_test(cli_logs cli/logs_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 300)
+# worker_silence_limit_s: a frozen worker is lost after the trial's limit, not a fixed 15 s.
+copo_test(cli_worker_silence cli/worker_silence_test.sh ARGS ${COPO_BIN} TIMEOUT 300)
 copo_test(cli_experiment cli/experiment_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR} TIMEOUT 300)
 copo_test(cli_experiment_run cli/experiment_run_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(cli_determinism cli/determinism_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
