@@ -23,7 +23,7 @@ Status RunBenchTrain(const BenchTrainOptions& opt) {
   // Only the last checkpoint in a bench run (checkpoint_every's largest value).
   t.shorthands = {{"--env", "intersection"},
                   {"--algo", "copo"},
-                  {"--steps", "10240"},
+                  {"--steps", "16000"},
                   {"--workers", "2"},
                   {"--checkpoint-every", "100000"}};
   t.shorthands.insert(t.shorthands.end(), opt.shorthands.begin(), opt.shorthands.end());

@@ -12,7 +12,7 @@ namespace copo::coordinator {
 
 struct BenchTrainOptions {
   // Shorthands of copo train (coordinator/shorthands.h: --env, --algo, --steps, --workers),
-  // over the bench's own trial: CoPO on the Intersection for 10240 env steps (10 iterations
+  // over the bench's own trial: CoPO on the Intersection for 16000 env steps (10 iterations
   // of the default batch), 2 workers.
   std::vector<std::pair<std::string, std::string>> shorthands;
   bool json = false;

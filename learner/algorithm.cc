@@ -24,21 +24,31 @@ using nn::VectorF;
 
 constexpr double kHalfPi = M_PI / 2;
 
+constexpr auto kChange = proto::AlgorithmConfig::CLIPPED_CHANGE;
+constexpr auto kClamped = proto::AlgorithmConfig::CLAMPED_SQUARE;
+
 const std::vector<AlgorithmTraits>& AllTraits() {
   static const auto* all = new std::vector<AlgorithmTraits>{
       // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field,
-      // curriculum, neighbour ablation
-      {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false, false, false},
-      {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false, false, false},
-      {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true, false, false},
-      {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false, true, false},
+      // curriculum, neighbour ablation, the reference code's value loss (CoPO's trainer for
+      // copo and copo_fixed_lcf, algo_copo/copo.py:312-320; RLlib's PPO policy for the rest:
+      // algo_ippo/ippo.py:29-33, ippo_cl.py, algo_ccppo/ccppo.py:316, the ablation scripts)
+      {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false, false, false,
+       kClamped},
+      {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false, false, false,
+       kChange},
+      {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true, false, false,
+       kClamped},
+      {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false, true, false,
+       kClamped},
       {"copo_fixed_lcf", Objective::kCoordinated, LcfMode::kFixed, true, true, false, false, false,
-       false},
-      {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false, false, false},
+       false, kChange},
+      {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false, false, false,
+       kClamped},
       {"ipo_neighbour", Objective::kNeighbour, LcfMode::kNone, false, false, false, false, false,
-       true},
+       true, kClamped},
       {"ipo_lcf_sweep", Objective::kCoordinated, LcfMode::kUniform, true, true, false, false, false,
-       false},
+       false, kClamped},
   };
   return *all;
 }
@@ -74,6 +84,13 @@ std::vector<std::string> AlgorithmNames() {
   std::vector<std::string> names;
   for (const auto& t : AllTraits()) names.push_back(t.name);
   return names;
+}
+
+proto::AlgorithmConfig::ValueLossClip ValueLossOf(const proto::AlgorithmConfig& config,
+                                                  const AlgorithmTraits& traits) {
+  return config.value_loss_clip() == proto::AlgorithmConfig::BY_ALGORITHM
+             ? traits.reference_value_loss
+             : config.value_loss_clip();
 }
 
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name) {
@@ -332,7 +349,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
       w.b[j] = returns[k][idx[j]];
     }
     const MatrixF& v = critics_[k].Forward(minibatch_in, &w.ws);
-    ValueLoss vl = config_.value_loss_clip() == proto::AlgorithmConfig::CLAMPED_SQUARE
+    ValueLoss vl = ValueLossOf(config_, traits_) == proto::AlgorithmConfig::CLAMPED_SQUARE
                        ? ClampedSquareValueLoss(v, w.b, vclip)
                        : ClippedValueLoss(v, w.a, w.b, vclip);
     vl.d_v *= config_.value_loss_weight();

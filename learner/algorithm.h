@@ -39,7 +39,17 @@ struct AlgorithmTraits {
   // Ablation (c): with neighbour_ablation_reference, the reference's own reward mix
   // (docs/spec.md 2.5) instead of r_N.
   bool neighbour_ablation = false;
+  // The value loss of the CoPO repository's code for this algorithm (algorithm.value_loss_clip
+  // BY_ALGORITHM): its own clipped-change loss for CoPO, RLlib's stock PPO loss (the clamped
+  // square since ray 1.11) for the others.
+  proto::AlgorithmConfig::ValueLossClip reference_value_loss =
+      proto::AlgorithmConfig::CLAMPED_SQUARE;
 };
+
+// The value loss a trial's algorithm trains with: value_loss_clip, BY_ALGORITHM resolved by
+// the traits.
+proto::AlgorithmConfig::ValueLossClip ValueLossOf(const proto::AlgorithmConfig& config,
+                                                  const AlgorithmTraits& traits);
 
 // Critic extras per transition the algorithm's critics take (MFPO), or -1 for an unknown
 // mfpo_critic; 0 for the others.

@@ -76,9 +76,11 @@ namespace {
 // range). Its step reward is +10 on success, -10 for a crash or leaving the road, or else
 // the progress along the route in 0.1 s plus at most 0.5 x km/h / 80: beyond 100 a car
 // would cover 90 m in one step, 40 times its top speed. r_N and r_G are means of other
-// agents' r_I (or cos / sin mixes of them): the same bound holds. A policy's action means
-// of 1000 (the env clips actions to [-1, 1]) or standard deviations beyond e^10 are a
-// diverged network, not a trial. Checked in double; one line names the first bad value.
+// agents' r_I (or cos / sin mixes of them): the same bound holds. The env clips actions to
+// [-1, 1], so once a policy saturates, its means and samples can drift far past 1 and the
+// trial goes on, as RLlib's does (a reference IPO trial in the Tollgate sampled 1200 after
+// 240k env steps); 1e6 is beyond any drift a 1M-step trial's Adam steps allow. Means of
+// 1e6 or standard deviations beyond e^10 are a diverged network or a corrupt message. Checked in double; one line names the first bad value.
 Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
   auto range = [](const std::vector<float>& v, double lo, double hi, const char* what,
                   int width) -> Status {

@@ -43,7 +43,7 @@ int64_t MaxFragmentMessageBytes(const proto::TrialConfig& trial);
 
 // Bounds on what a fragment carries, from the simulator's ranges (see batch_assembler.cc).
 inline constexpr double kMaxAbsReward = 100;  // per step, r_I, r_N and r_G alike
-inline constexpr double kMaxAbsAction = 1e3;  // sampled actions and the policy's means
+inline constexpr double kMaxAbsAction = 1e6;  // sampled actions and the policy's means
 inline constexpr double kMinLogStd = -30, kMaxLogStd = 10;
 
 class BatchAssembler {

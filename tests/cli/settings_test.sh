@@ -106,7 +106,7 @@ for c in "$work/k/checkpoints/best" "$work/k/checkpoints/$(cat "$work/k/checkpoi
 done
 
 "$copo" train --help > "$work/h.txt" 2>&1
-grep -q "intersection" "$work/h.txt" && grep -q "train_batch_env_steps 1024" "$work/h.txt" \
+grep -q "intersection" "$work/h.txt" && grep -q "train_batch_env_steps 1600" "$work/h.txt" \
   && grep -q "sets total_env_steps 1000000)" "$work/h.txt" && grep -q -- "--set" "$work/h.txt" \
   && ok "--help lists the names, the settings each shorthand sets with the schema's defaults, and --set" \
   || bad "help: $(head -5 "$work/h.txt")"

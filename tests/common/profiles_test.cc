@@ -88,7 +88,7 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   ASSERT_TRUE(config::MergeProfile("reference", &t).ok());
   const proto::AlgorithmConfig& a = t.algorithm();
   const proto::EnvConfig& e = t.env();
-  EXPECT_EQ(t.train_batch_env_steps(), 1024);  // algo_ippo/ippo.py:12
+  EXPECT_EQ(t.train_batch_env_steps(), 1600);  // algo_ippo/ippo.py:12,15: 2 rounds of 4 x 200
   EXPECT_EQ(t.fragment_env_steps(), 200);      // algo_ippo/ippo.py:10
   EXPECT_EQ(e.neighbour_radius_m(), 40.0);     // train_all_copo_dist.py:36
   EXPECT_TRUE(e.neighbours_after_step());      // ccenv.py:19-32
@@ -102,6 +102,7 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_FLOAT_EQ(a.learning_rate(), 3e-4f);      // algo_ippo/ippo.py:14
   EXPECT_FLOAT_EQ(a.clip_epsilon(), 0.3f);        // RLlib clip_param
   EXPECT_FLOAT_EQ(a.value_clip(), 10.0f);         // RLlib vf_clip_param
+  EXPECT_EQ(a.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM);  // copo.py:312-320, RLlib 2.2
   EXPECT_FLOAT_EQ(a.kl_coeff_initial(), 0.2f);    // RLlib kl_coeff
   EXPECT_FLOAT_EQ(a.kl_target(), 0.01f);          // RLlib kl_target
   EXPECT_FLOAT_EQ(a.gae_lambda(), 0.95f);         // algo_ippo/ippo.py:16

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 
 #include "tests/learner/test_batch.h"
 
@@ -74,6 +75,7 @@ TEST(Algorithm, ValueLossClipSettingChangesOnlyTheCritics) {
   // it started, the clipped change moves it; the policy's update is the same in both (its
   // advantages come from the values at sampling).
   proto::AlgorithmConfig change = SmallConfig("ipo", 7), clamped = change;
+  change.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
   clamped.set_value_loss_clip(proto::AlgorithmConfig::CLAMPED_SQUARE);
   change.set_value_clip(1.0f);
   clamped.set_value_clip(1.0f);
@@ -85,6 +87,48 @@ TEST(Algorithm, ValueLossClipSettingChangesOnlyTheCritics) {
   EXPECT_FALSE(SameBits(a->critic(0)->params(), fresh->critic(0)->params()));
   EXPECT_TRUE(SameBits(b->critic(0)->params(), fresh->critic(0)->params()));
   EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params()));
+}
+
+// BY_ALGORITHM (the default) trains each algorithm with the value loss of the CoPO
+// repository's code for it: CoPO's trainer clips the value's change, RLlib's PPO policy
+// (IPPO, CL, CCPPO, the ablation scripts) clamps the squared error.
+TEST(Algorithm, ByAlgorithmIsTheReferenceCodesValueLoss) {
+  const std::map<std::string, proto::AlgorithmConfig::ValueLossClip> expected = {
+      {"ipo", proto::AlgorithmConfig::CLAMPED_SQUARE},
+      {"copo", proto::AlgorithmConfig::CLIPPED_CHANGE},
+      {"mfpo", proto::AlgorithmConfig::CLAMPED_SQUARE},
+      {"cl", proto::AlgorithmConfig::CLAMPED_SQUARE},
+      {"copo_fixed_lcf", proto::AlgorithmConfig::CLIPPED_CHANGE},
+      {"ipo_global", proto::AlgorithmConfig::CLAMPED_SQUARE},
+      {"ipo_neighbour", proto::AlgorithmConfig::CLAMPED_SQUARE},
+      {"ipo_lcf_sweep", proto::AlgorithmConfig::CLAMPED_SQUARE}};
+  ASSERT_EQ(expected.size(), AlgorithmNames().size());
+  for (const std::string& name : AlgorithmNames()) {
+    proto::AlgorithmConfig config;
+    config.set_name(name);
+    EXPECT_EQ(config.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM) << "the default";
+    auto traits = TraitsOf(name);
+    ASSERT_TRUE(traits.ok());
+    ASSERT_TRUE(expected.count(name)) << name;
+    EXPECT_EQ(ValueLossOf(config, traits.value()), expected.at(name)) << name;
+    config.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
+    EXPECT_EQ(ValueLossOf(config, traits.value()), proto::AlgorithmConfig::CLIPPED_CHANGE)
+        << name << ": a forced loss wins";
+  }
+  // And in an update: IPO by default moves its critic as the clamped square does, CoPO as
+  // the clipped change does.
+  for (const auto& [name, loss] : {std::pair{"ipo", proto::AlgorithmConfig::CLAMPED_SQUARE},
+                                   std::pair{"copo", proto::AlgorithmConfig::CLIPPED_CHANGE}}) {
+    proto::AlgorithmConfig by = SmallConfig(name, 11), forced = by;
+    by.set_value_loss_clip(proto::AlgorithmConfig::BY_ALGORITHM);
+    forced.set_value_loss_clip(loss);
+    auto a = Make(by), b = Make(forced);
+    TrainBatch batch = MakeBatch(*a, BatchSpec{}, 17);
+    for (float& r : batch.reward) r = 50.0f;
+    ASSERT_TRUE(a->Update(batch).ok());
+    ASSERT_TRUE(b->Update(batch).ok());
+    EXPECT_TRUE(SameBits(a->critic(0)->params(), b->critic(0)->params())) << name;
+  }
 }
 
 TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {

@@ -394,7 +394,7 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
       {"observation -0.01", [](proto::FragmentBatch* f) { f->set_obs(0, -0.01f); }},
       {"bootstrap observation 2", [](proto::FragmentBatch* f) { f->set_bootstrap_obs(1, 2.f); }},
       {"LCF 1.5", [](proto::FragmentBatch* f) { f->set_lcf(3, 1.5f); }},
-      {"action 1e6", [](proto::FragmentBatch* f) { f->set_actions(1, 1e6f); }},
+      {"action 2e6", [](proto::FragmentBatch* f) { f->set_actions(1, 2e6f); }},
       {"log-std 50", [](proto::FragmentBatch* f) { f->set_behaviour_dist(2, 50.f); }},
       {"a log-probability that is not its action's",
        [](proto::FragmentBatch* f) { f->set_behaviour_logp(5, f->behaviour_logp(5) + 30); }},
@@ -419,6 +419,20 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
   std::string why;
   EXPECT_EQ(a.Offer(Fragments(t, tag).fragments(), &why), BatchAssembler::Verdict::kAccepted)
       << why;
+  // A saturated policy's drift is a trial, not bad data: means and actions moved by 1500
+  // together (the log-probability unchanged), as a reference IPO trial sampled in the
+  // Tollgate, are accepted.
+  {
+    BatchAssembler drift(t);
+    drift.Begin(0, 0);
+    proto::Envelope e = Fragments(t, tag);
+    proto::FragmentBatch* f = e.mutable_fragments();
+    for (int i = 0; i < f->actions_size() / 2; ++i) {
+      f->set_actions(2 * i, f->actions(2 * i) - 1500.f);
+      f->set_behaviour_dist(4 * i, f->behaviour_dist(4 * i) - 1500.f);
+    }
+    EXPECT_EQ(drift.Offer(e.fragments(), &why), BatchAssembler::Verdict::kAccepted) << why;
+  }
   // The socket refuses frames beyond the largest message a worker of the trial can send.
   EXPECT_GT(MaxFragmentMessageBytes(t), Fragments(t, tag).ByteSizeLong());
   EXPECT_LT(MaxFragmentMessageBytes(t), 1 << 20);
