@@ -137,7 +137,10 @@ TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   copo.set_lcf_meta_update(false);
   copo.set_lcf_mu_initial(0);
   copo.set_lcf_sigma_initial(1e-30f);
-  auto a = Make(copo), b = Make(SmallConfig("ipo", 3));
+  // The same value loss as CoPO's (IPO's reference loss is RLlib's clamped square).
+  proto::AlgorithmConfig ipo = SmallConfig("ipo", 3);
+  ipo.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
+  auto a = Make(copo), b = Make(ipo);
   BatchSpec spec;
   spec.lcf = 0.0f;  // phi = 0 for every agent: A_C = A_I
   const TrainBatch batch = MakeBatch(*b, spec, 5);
@@ -222,8 +225,13 @@ TEST(Algorithm, CopoWithLcfOneFollowsTheNeighbourhoodAdvantage) {
   proto::AlgorithmConfig copo = SmallConfig("copo", 3);
   copo.set_lcf_in_observation(false);
   copo.set_lcf_meta_update(false);
-  auto a = Make(copo), nb = Make(SmallConfig("ipo_neighbour", 3)),
-       ipo = Make(SmallConfig("ipo", 3));
+  // Every one with CoPO's value loss, so that only the policy objectives differ.
+  auto clipped = [](const std::string& name) {
+    proto::AlgorithmConfig c = SmallConfig(name, 3);
+    c.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
+    return c;
+  };
+  auto a = Make(copo), nb = Make(clipped("ipo_neighbour")), ipo = Make(clipped("ipo"));
   BatchSpec spec;
   spec.lcf = 1.0f;
   const TrainBatch batch = MakeBatch(*nb, spec, 5);
