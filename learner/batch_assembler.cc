@@ -80,7 +80,8 @@ namespace {
 // [-1, 1], so once a policy saturates, its means and samples can drift far past 1 and the
 // trial goes on, as RLlib's does (a reference IPO trial in the Tollgate sampled 1200 after
 // 240k env steps); 1e6 is beyond any drift a 1M-step trial's Adam steps allow. Means of
-// 1e6 or standard deviations beyond e^10 are a diverged network or a corrupt message. Checked in double; one line names the first bad value.
+// 1e6 or standard deviations beyond e^10 are a diverged network or a corrupt message.
+// Checked in double; one line names the first bad value.
 Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
   auto range = [](const std::vector<float>& v, double lo, double hi, const char* what,
                   int width) -> Status {

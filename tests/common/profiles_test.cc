@@ -98,12 +98,13 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_EQ(e.num_agents(), 0);                // MetaDrive's per-scenario default
   EXPECT_EQ(a.hidden_units(), 256);            // RLlib fcnet_hiddens [256, 256]
   EXPECT_EQ(a.hidden_layers(), 2);
-  EXPECT_EQ(a.sgd_epochs(), 5);                   // algo_ippo/ippo.py:13
-  EXPECT_EQ(a.minibatch_size(), 512);             // algo_ippo/ippo.py:11
-  EXPECT_FLOAT_EQ(a.learning_rate(), 3e-4f);      // algo_ippo/ippo.py:14
-  EXPECT_FLOAT_EQ(a.clip_epsilon(), 0.3f);        // RLlib clip_param
-  EXPECT_FLOAT_EQ(a.value_clip(), 10.0f);         // RLlib vf_clip_param
-  EXPECT_EQ(a.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM);  // copo.py:312-320, RLlib 2.2
+  EXPECT_EQ(a.sgd_epochs(), 5);               // algo_ippo/ippo.py:13
+  EXPECT_EQ(a.minibatch_size(), 512);         // algo_ippo/ippo.py:11
+  EXPECT_FLOAT_EQ(a.learning_rate(), 3e-4f);  // algo_ippo/ippo.py:14
+  EXPECT_FLOAT_EQ(a.clip_epsilon(), 0.3f);    // RLlib clip_param
+  EXPECT_FLOAT_EQ(a.value_clip(), 10.0f);     // RLlib vf_clip_param
+  // copo.py:312-320 for CoPO, RLlib 2.2's PPO loss for the others
+  EXPECT_EQ(a.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM);
   EXPECT_FLOAT_EQ(a.kl_coeff_initial(), 0.2f);    // RLlib kl_coeff
   EXPECT_FLOAT_EQ(a.kl_target(), 0.01f);          // RLlib kl_target
   EXPECT_FLOAT_EQ(a.gae_lambda(), 0.95f);         // algo_ippo/ippo.py:16
