@@ -81,5 +81,22 @@ for label, a in names.items():
     want = f"| {label} | " + " | ".join("%s +- %s" % paper[(a, s)] for s in scenarios) + " |"
     check(want in spec.splitlines(), f"docs/spec.md 4: {want}")
 
+# 4. The README's results table: its paper and benchmark rows for the Intersection are the
+# file's (IPO, CoPO, and CoPO - IPO as the difference of the two means).
+readme = (repo / "README.md").read_text().splitlines()
+ipo_b = next(r for r in rows if r["algorithm"] == "ipo" and r["scenario"] == "intersection"
+             and r["benchmark_mean"])
+copo_b = next(r for r in rows if r["algorithm"] == "copo" and r["scenario"] == "intersection"
+              and r["benchmark_mean"])
+pi, pc = paper[("ipo", "intersection")], paper[("copo", "intersection")]
+want = (f"| paper Table 1 (8 seeds, mean ± std) | {pi[0]} ± {pi[1]} | {pc[0]} ± {pc[1]} | "
+        f"+{float(pc[0]) - float(pi[0]):.1f} |")
+check(want in readme, f"README: {want}")
+want = (f"| CoPO repository's MetaDrive 0.2.5 benchmark (8 seeds, mean ± std): M2 | "
+        f"{ipo_b['benchmark_mean']} ± {ipo_b['benchmark_std']} | "
+        f"{copo_b['benchmark_mean']} ± {copo_b['benchmark_std']} | "
+        f"+{float(copo_b['benchmark_mean']) - float(ipo_b['benchmark_mean']):.1f} |")
+check(want in readme, f"README: {want}")
+
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
