@@ -395,6 +395,41 @@ def measures_section(trials, scenarios, algorithms):
     return lines
 
 
+def with_count(values, scale=100.0):
+    """'mean ± std (n seeds)' over the seeds that have a value, '-' when none has."""
+    got = finite(values)
+    if not got:
+        return "-"
+    return f"{pm(got, scale)} ({len(got)} seed{'s' if len(got) != 1 else ''})"
+
+
+def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table):
+    """The paper's Table 1 as one table: each cell's M1 and M2 beside the CoPO benchmark's M2
+    and the paper's figure, every figure with its seeds."""
+    lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
+             "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
+             "population's test; M2: the highest success_rate_smoothed in training, the "
+             "benchmark's own measure (docs/spec.md 3.2). Benchmark: the CoPO repository's "
+             "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO); paper: "
+             "Table 1 (tests of 8 seeds' populations, pgdrive's world of 2021); "
+             "data/published_success.csv.", "",
+             "| Scenario | Algorithm | M1 final test | M2 training success | "
+             "benchmark M2 (8 seeds) | paper (8 seeds) |", "|---|---|---|---|---|---|"]
+    variant = {"mfpo": "mean_field"}
+    for s in scenarios:
+        for a in algorithms:
+            ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
+            if not ts:
+                continue
+            m1, m2, _ = zip(*[measures(t) for t in ts])
+            bench = benchmark_table.get((a, variant.get(a, "")), {}).get(s)
+            paper = paper_table.get(a, {}).get(s)
+            lines.append(f"| {s} | {a} | {with_count(m1)} | {with_count(m2)} | " +
+                         ("%s ± %s" % bench if bench else "-") + " | " +
+                         ("%s ± %s" % paper if paper else "-") + " |")
+    return lines
+
+
 def best_training_success(t):
     """The highest success_rate of a trial's progress rows: the measure of the CoPO
     repository's MetaDrive 0.2.5 benchmark (each seed's maximum training success)."""
@@ -564,6 +599,7 @@ def write_report(trials, path, title):
                   "|---|" + "---|" * len(scenarios)]
         lines += published_rows(
             lambda k: f"{k[0]} (benchmark{', ' + k[1] if k[1] else ''})", benchmark)
+    lines += table1_section(trials, scenarios, algorithms, paper_table, benchmark_table)
     lines += measures_section(trials, scenarios, algorithms)
     lines += ["", "The tables below are exploratory (measures added before and after the "
               "experiments' trials; docs/spec.md 3.2 says which back a claim)."]

@@ -59,6 +59,10 @@ try:
                  == (a, "", "intersection"))
         want = f"| {a} (benchmark) | {b['benchmark_mean']} ± {b['benchmark_std']} |"
         check(want in report.splitlines(), f"the report's benchmark row: {want}")
+        suffix = (f" | {b['benchmark_mean']} ± {b['benchmark_std']} | "
+                  f"{paper[(a, 'intersection')][0]} ± {paper[(a, 'intersection')][1]} |")
+        check(any(l.startswith(f"| intersection | {a} | ") and l.endswith(suffix)
+                  for l in report.splitlines()), f"the report's Table 1 row ends {suffix}")
 
     # 2. copo transplant: the published columns of an authors' file are its row's.
     pop = work / "pop"
