@@ -198,8 +198,10 @@ printf 'algorithms: [ipo]\nscenarios: [bottleneck]\nseeds: [0]\nout: x\nstepz: 5
        || bad "bad key: $(cat "$work/b2.log")"; }
 
 # The benchmarks are programs users run: each must run to its figures.
-"$copo" bench train --env parkinglot --algo ipo --steps 2048 --json > "$work/bt.json" 2>&1 \
-  && grep -q '"env_steps_per_s"' "$work/bt.json" && ok "copo bench train runs a trial and reports it" \
+"$copo" bench train --env parkinglot --algo ipo --steps 2048 --batch-steps 1024 --json \
+  > "$work/bt.json" 2>&1 && grep -q '"env_steps_per_s"' "$work/bt.json" \
+  && grep -q '"iterations":2,' "$work/bt.json" \
+  && ok "copo bench train runs a trial of --batch-steps batches and reports it" \
   || bad "bench train: $(tail -2 "$work/bt.json")"
 "$copo" bench learner --algo ipo --transitions 600 --json > "$work/bl.json" 2>&1 \
   && grep -q '"seconds_2t"' "$work/bl.json" && ok "copo bench learner reports its update" \
