@@ -77,10 +77,12 @@ namespace {
 // the progress along the route in 0.1 s plus at most 0.5 x km/h / 80: beyond 100 a car
 // would cover 90 m in one step, 40 times its top speed. r_N and r_G are means of other
 // agents' r_I (or cos / sin mixes of them): the same bound holds. The env clips actions to
-// [-1, 1], so once a policy saturates, its means and samples can drift far past 1 and the
-// trial goes on, as RLlib's does (a reference IPO trial in the Tollgate sampled 1200 after
-// 240k env steps); 1e6 is beyond any drift a 1M-step trial's Adam steps allow. Means of
-// 1e6 or standard deviations beyond e^10 are a diverged network or a corrupt message.
+// [-1, 1], so once a policy saturates, its means, standard deviations and samples can drift
+// far past it and the trial goes on, as RLlib's does, which bounds neither (a reference IPO
+// trial in the Tollgate sampled 1200 after 240k env steps, and its log-std passed 10 after
+// 670k). Means of 1e6 (beyond any drift a 1M-step trial's Adam steps allow), log-stds
+// beyond 40 (where the KL's e^(2 log-std) nears the float range) or samples beyond 1e20
+// are a diverged network or a corrupt message.
 // Checked in double; one line names the first bad value.
 Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
   auto range = [](const std::vector<float>& v, double lo, double hi, const char* what,
@@ -113,7 +115,7 @@ Status CheckBounds(const TrainBatch& b, const proto::TrialConfig& trial) {
     double logp = 0, slack = 0;
     for (int k = 0; k < 2; ++k) {
       const double mean = h[k], log_std = h[2 + k];
-      if (!(std::fabs(mean) <= kMaxAbsAction) || !(log_std >= kMinLogStd && log_std <= kMaxLogStd))
+      if (!(std::fabs(mean) <= kMaxAbsMean) || !(log_std >= kMinLogStd && log_std <= kMaxLogStd))
         return Status::Invalid("row " + std::to_string(i) + ": a policy mean of " +
                                std::to_string(mean) + " or log-std of " + std::to_string(log_std));
       const double a = b.actions[static_cast<size_t>(i) * 2 + k], sd = std::exp(log_std);

@@ -42,9 +42,10 @@ uint64_t StreamSeed(uint64_t trial_seed, int stream, int64_t version, int purpos
 int64_t MaxFragmentMessageBytes(const proto::TrialConfig& trial);
 
 // Bounds on what a fragment carries, from the simulator's ranges (see batch_assembler.cc).
-inline constexpr double kMaxAbsReward = 100;  // per step, r_I, r_N and r_G alike
-inline constexpr double kMaxAbsAction = 1e6;  // sampled actions and the policy's means
-inline constexpr double kMinLogStd = -30, kMaxLogStd = 10;
+inline constexpr double kMaxAbsReward = 100;                // per step, r_I, r_N and r_G alike
+inline constexpr double kMaxAbsMean = 1e6;                  // the policy's action means
+inline constexpr double kMinLogStd = -30, kMaxLogStd = 40;  // e^80 still a float (the KL)
+inline constexpr double kMaxAbsAction = 1e20;  // sampled actions: 400 x e^40 from a mean
 
 class BatchAssembler {
  public:

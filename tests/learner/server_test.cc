@@ -394,7 +394,8 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
       {"observation -0.01", [](proto::FragmentBatch* f) { f->set_obs(0, -0.01f); }},
       {"bootstrap observation 2", [](proto::FragmentBatch* f) { f->set_bootstrap_obs(1, 2.f); }},
       {"LCF 1.5", [](proto::FragmentBatch* f) { f->set_lcf(3, 1.5f); }},
-      {"action 2e6", [](proto::FragmentBatch* f) { f->set_actions(1, 2e6f); }},
+      {"action 1e21", [](proto::FragmentBatch* f) { f->set_actions(1, 1e21f); }},
+      {"a mean of 2e6", [](proto::FragmentBatch* f) { f->set_behaviour_dist(0, 2e6f); }},
       {"log-std 50", [](proto::FragmentBatch* f) { f->set_behaviour_dist(2, 50.f); }},
       {"a log-probability that is not its action's",
        [](proto::FragmentBatch* f) { f->set_behaviour_logp(5, f->behaviour_logp(5) + 30); }},
@@ -421,7 +422,7 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
       << why;
   // A saturated policy's drift is a trial, not bad data: means and actions moved by 1500
   // together (the log-probability unchanged), as a reference IPO trial sampled in the
-  // Tollgate, are accepted.
+  // Tollgate, are accepted; so is a log-std of 12 (its later standard deviations).
   {
     BatchAssembler drift(t);
     drift.Begin(0, 0);
@@ -430,6 +431,17 @@ TEST(BatchAssembler, NumbersOutsideTheSimulatorsRangesAreDropped) {
     for (int i = 0; i < f->actions_size() / 2; ++i) {
       f->set_actions(2 * i, f->actions(2 * i) - 1500.f);
       f->set_behaviour_dist(4 * i, f->behaviour_dist(4 * i) - 1500.f);
+    }
+    // Dimension 1 with log-std 12: its action drawn from that Gaussian, its log-probability
+    // recomputed.
+    for (int i = 0; i < f->actions_size() / 2; ++i) {
+      const double mean = f->behaviour_dist(4 * i + 1), log_std0 = f->behaviour_dist(4 * i + 3);
+      const double z = (f->actions(2 * i + 1) - mean) / std::exp(log_std0);
+      f->set_behaviour_dist(4 * i + 3, 12.f);
+      f->set_actions(2 * i + 1, static_cast<float>(mean + z * std::exp(12.0)));
+      const double a = f->actions(2 * i + 1), z12 = (a - mean) / std::exp(12.0);
+      f->set_behaviour_logp(i, static_cast<float>(f->behaviour_logp(i) + 0.5 * z * z -
+                                                  0.5 * z12 * z12 + log_std0 - 12.0));
     }
     EXPECT_EQ(drift.Offer(e.fragments(), &why), BatchAssembler::Verdict::kAccepted) << why;
   }
