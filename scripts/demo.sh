@@ -5,7 +5,7 @@
 # learning curves and a short test. Then, so that the newcomer sees what training gives, it
 # tests and draws in the same way a population shipped with copo that was trained for 1M env
 # steps on the same scenario, and prints both successes side by side.
-#   COPO_DEMO_STEPS=N            the short run's budget in env steps (30720)
+#   COPO_DEMO_STEPS=N            the short run's budget in env steps (32000: 20 batches)
 #   COPO_DEMO_TRAINED=FILE.npz   the 1M-step Intersection population (docs/results/...)
 #   COPO_DEMO_NO_BUILD=1 COPO_BIN=DIR COPO_DEMO_OUT=DIR   use built binaries, results in DIR
 #                                (tests/cli/demo_test.sh runs the demo so)
@@ -16,7 +16,7 @@ if [ "${COPO_DEMO_NO_BUILD:-0}" != 1 ]; then
   bash scripts/build.sh
 fi
 copo="${COPO_BIN:-./build/bin}/copo"
-steps="${COPO_DEMO_STEPS:-30720}"
+steps="${COPO_DEMO_STEPS:-32000}"
 # CoPO seed 1 of the three 1M-step trials with the CoPO repository's settings: the seed
 # whose final population is nearest the three seeds' mean (docs/results/README.md).
 trained="${COPO_DEMO_TRAINED:-docs/results/2026-12-15-intersection-1m-reference/copo_seed1.npz}"
