@@ -106,15 +106,14 @@ CLI::Option* AddShorthandOption(CLI::App* cmd, const Shorthand& s, std::string* 
   return option;
 }
 
-CLI::Option* AddPolicyOption(CLI::App* cmd, std::string* policy) {
-  // Checked where the policy is made (coordinator/commands.cc), with the valid names.
+void AddPopulationOptions(CLI::App* cmd, PopulationSource* src) {
+  // --policy is checked where the policy is made (coordinator/commands.cc), with the names.
   std::string names;
   for (const std::string& name : worker::BuiltinPolicyNames())
     names += (names.empty() ? "" : " | ") + name;
-  return cmd->add_option("--policy", *policy, names);
-}
-
-void AddNpzOptions(CLI::App* cmd, PopulationSource* src) {
+  cmd->add_option("--policy", src->policy, names);
+  cmd->add_option("--checkpoint", src->checkpoint,
+                  "a results folder: its trained population drives every agent");
   cmd->add_option("--policy-npz", src->policy_npz,
                   "a .npz policy (CoPO-repo TensorFlow or torch layout, or copo export)");
   cmd->add_option("--lcf-mean", src->lcf_mean,

@@ -62,10 +62,10 @@ CLI::Option* AddAlgorithmOption(CLI::App* cmd, std::string* algorithm);
 // A shorthand of the trial's settings (coordinator/shorthands.h) as a flag; one that names
 // a registry's entry (--env, --algo) is checked against it.
 CLI::Option* AddShorthandOption(CLI::App* cmd, const Shorthand& s, std::string* value);
-// --policy: a built-in policy (rollout_worker/policy.h), its help listing them.
-CLI::Option* AddPolicyOption(CLI::App* cmd, std::string* policy);
-// --policy-npz and the options of the world a population is tested in (eval, render).
-void AddNpzOptions(CLI::App* cmd, PopulationSource* src);
+// What drives the agents and the world it drives in (eval, render): --policy (a built-in
+// policy, rollout_worker/policy.h, its help listing them), --checkpoint, --policy-npz and
+// the world options.
+void AddPopulationOptions(CLI::App* cmd, PopulationSource* src);
 // Where the trials of an experiment or a sweep run (coordinator/launcher.h).
 void AddLaunchOptions(CLI::App* cmd, LaunchOptions* launch);
 

@@ -11,10 +11,7 @@ Command AddEvalCommand(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("eval", "run whole episodes and print the test metrics of docs/spec.md 3");
   AddScenarioOption(cmd, &opt->scenario, "default with --checkpoint: its");
-  AddPolicyOption(cmd, &opt->policy);
-  cmd->add_option("--checkpoint", opt->checkpoint,
-                  "a results folder: its trained population drives every agent");
-  AddNpzOptions(cmd, opt.get());
+  AddPopulationOptions(cmd, opt.get());
   cmd->add_option("--heuristic-fraction", opt->heuristic_fraction,
                   "with --checkpoint: this share of the agents driven by the heuristic");
   cmd->add_option("--lcf", opt->lcf_degrees,
@@ -41,10 +38,7 @@ Command AddRenderCommand(CLI::App& app) {
   auto opt = std::make_shared<RenderCommandOptions>();
   CLI::App* cmd = app.add_subcommand("render", "draw one episode: trajectories PNG, optional MP4");
   AddScenarioOption(cmd, &opt->scenario, "default with --checkpoint: its");
-  AddPolicyOption(cmd, &opt->policy);
-  cmd->add_option("--checkpoint", opt->checkpoint,
-                  "a results folder: its trained population drives every agent");
-  AddNpzOptions(cmd, opt.get());
+  AddPopulationOptions(cmd, opt.get());
   cmd->add_flag("--cross-scenario", opt->cross_scenario,
                 "with --checkpoint and --env: draw the population in another scenario");
   cmd->add_option("--seed", opt->seed, "episode seed")->check(IntegerIn(0, kMaxSeed));
