@@ -8,6 +8,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace copo::evaluation {
 namespace {
@@ -50,24 +51,19 @@ TEST(PublishedSuccess, ADamagedFileIsRefusedNamingItsLine) {
   const std::string good =
       "ipo,,roundabout,70.81,1.95,66.43,4.99,ippo_round.npz,,paper+benchmark\n";
   EXPECT_TRUE(ParsePublishedSuccess(std::string("# a comment\n") + kHeader + good).ok());
-  EXPECT_NE(refused(good).find("line 1: the header is not algorithm, variant"), std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + "ipo,,roundabout,70.81,1.95\n")
-                .find("line 2: 5 fields, not 10"),
-            std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + "ipo,,roundabout,70.81,,,,,,paper\n")
-                .find("line 2: a mean without its std"),
-            std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + "ipo,,roundabout,70,81,1.95,,,,,paper\n")
-                .find("line 2: 11 fields, not 10"),
-            std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + "ipo,,roundabout,7O.81,1.95,,,,,paper\n")
-                .find("'7O.81' / '1.95' is not a number"),
-            std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + "ipo,,roundabot,70.81,1.95,,,,,paper\n")
-                .find("unknown scenario 'roundabot' (did you mean 'roundabout'?)"),
-            std::string::npos);
-  EXPECT_NE(refused(std::string(kHeader) + good + good).find("line 3: a second row of ipo"),
-            std::string::npos);
+  const std::string header = kHeader;
+  // Each damaged file and the words its refusal must hold.
+  const std::pair<std::string, std::string> damaged[] = {
+      {good, "line 1: the header is not algorithm, variant"},
+      {header + "ipo,,roundabout,70.81,1.95\n", "line 2: 5 fields, not 10"},
+      {header + "ipo,,roundabout,70.81,,,,,,paper\n", "line 2: a mean without its std"},
+      {header + "ipo,,roundabout,70,81,1.95,,,,,paper\n", "line 2: 11 fields, not 10"},
+      {header + "ipo,,roundabout,7O.81,1.95,,,,,paper\n", "'7O.81' / '1.95' is not a number"},
+      {header + "ipo,,roundabot,70.81,1.95,,,,,paper\n",
+       "unknown scenario 'roundabot' (did you mean 'roundabout'?)"},
+      {header + good + good, "line 3: a second row of ipo"}};
+  for (const auto& [csv, why] : damaged)
+    EXPECT_NE(refused(csv).find(why), std::string::npos) << why << ": " << refused(csv);
   EXPECT_EQ(refused(""), "published_success.csv: no header line");
 }
 
