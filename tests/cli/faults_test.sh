@@ -26,7 +26,6 @@ peer="$(dirname "$0")/peer.py"
 common=(--env bottleneck --agents 5 --batch-steps 256 --episode-steps 100 --workers 2
         --learner-threads 1 --no-picture --algo ipo)
 iterations() { tail -n +2 "$1/progress.csv" 2>/dev/null | cut -d, -f1 | tr '\n' ' '; }
-endpoint() { awk -v k="$2" '$1 == k { print $2 }' "$1/learner.endpoints" 2>/dev/null; }
 wait_file() { for _ in $(seq 300); do [ -s "$1" ] && return 0; sleep 0.1; done; return 1; }
 learner_pid() { pgrep -f "copo-learner --trial $1/params.txtpb" | head -1; }
 

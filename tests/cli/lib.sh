@@ -18,5 +18,9 @@ steady() {
            { line = ""; for (i = 1; i <= NF; i++) if (!skip[i]) line = line $i ","; print line }' \
     "$1/progress.csv"
 }
+# endpoint DIR KEY: a learner's endpoint from its learner.endpoints file.
+endpoint() { awk -v k="$2" '$1 == k { print $2 }' "$1/learner.endpoints" 2>/dev/null; }
+# worker_pid DIR N: the pid of worker N of the trial in DIR.
+worker_pid() { pgrep -f "copo-worker --trial $1/params.txtpb.* --index $2\$" | head -1; }
 # The trained policy of a results folder, as the .npz export writes it.
 policy() { "$copo" export --checkpoint "$1" --npz "$1.npz" > /dev/null 2>&1 && md5sum < "$1.npz"; }

@@ -18,8 +18,6 @@ peer="$(dirname "$0")/peer.py"
 . "$(dirname "$0")/lib.sh"
 common=(--env bottleneck --agents 5 --batch-steps 256 --episode-steps 100 --workers 2
         --learner-threads 1 --no-picture --algo ipo)
-endpoint() { awk -v k="$2" '$1 == k { print $2 }' "$1/learner.endpoints" 2>/dev/null; }
-worker_pid() { pgrep -f "copo-worker --trial $1/params.txtpb.* --index $2\$" | head -1; }
 line='^\[[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}\.[0-9]{3}Z\] \[(copo|learner|worker-[0-9]+)\] \[(trace|debug|info|warning|error)\] .'
 
 a="$work/a"

@@ -8,7 +8,6 @@ copo="$1"
 . "$(dirname "$0")/lib.sh"
 common=(--env bottleneck --agents 5 --batch-steps 256 --episode-steps 100 --workers 2
         --learner-threads 1 --no-picture --algo ipo --steps 2048)
-worker_pid() { pgrep -f "copo-worker --trial $1/params.txtpb.* --index $2\$" | head -1; }
 
 # freeze DIR: train in DIR (with the extra settings after it), stop worker 0 for 5 s once the
 # trial has made 2 iterations, then let the trial end. Sets rc and frozen.
