@@ -28,3 +28,12 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/lcf_sweep-reduced
+  # This 2-core machine, one 1M-step trial at a time with 2 workers (pick seeds with --seeds).
+  local_1m:
+    algorithms: [ipo_lcf_sweep]
+    scenarios: [roundabout]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/lcf_sweep-local-1m

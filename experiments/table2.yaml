@@ -22,3 +22,13 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/table1-reduced
+  # This 2-core machine, one 1M-step trial at a time with 2 workers; pick cells with
+  # --scenarios / --algorithms / --seeds. Shares the CoPO populations of table1's local_1m.
+  local_1m:
+    algorithms: [copo_fixed_lcf, ipo_global, ipo_neighbour, copo]
+    scenarios: [roundabout, intersection, tollgate, bottleneck, parkinglot]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/table1-local-1m

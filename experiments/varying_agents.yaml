@@ -32,3 +32,13 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/table1-reduced
+  # Tests the populations of table1's local_1m (trains any cell not yet there, one at a
+  # time with 2 workers; pick cells with --scenarios / --algorithms / --seeds).
+  local_1m:
+    algorithms: [ipo, mfpo, cl, copo]
+    scenarios: [roundabout, intersection, parkinglot]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/table1-local-1m

@@ -33,12 +33,16 @@ table1 reduced 24 48
 table1 local_1m 160 320
 table2 full 160 160
 table2 reduced 12 12
+table2 local_1m 160 160
 generalisation full 80 320
 generalisation reduced 12 48
+generalisation local_1m 80 320
 varying_agents full 96 576
 varying_agents reduced 6 36
+varying_agents local_1m 96 576
 lcf_sweep full 8 56
 lcf_sweep reduced 3 21
+lcf_sweep local_1m 8 56
 intersection_1m reference 6 12
 intersection_1m paper 6 12
 intersection_1m reference_lcf_per_sample 3 6
