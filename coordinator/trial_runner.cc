@@ -247,6 +247,10 @@ std::vector<std::string> SettingsThatDiffer(proto::TrialConfig was, proto::Trial
     t->clear_learner_address();
     t->clear_learner_port();
     config::SetDefaultsExplicitly(t);
+    // Two spellings of one loss are one trial: BY_ALGORITHM is the clipped change for CoPO.
+    if (auto traits = learner::TraitsOf(t->algorithm().name()); traits.ok())
+      t->mutable_algorithm()->set_value_loss_clip(
+          learner::ValueLossOf(t->algorithm(), traits.value()));
   }
   return config::DifferingFields(was, now);
 }

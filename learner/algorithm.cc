@@ -30,9 +30,9 @@ constexpr auto kClamped = proto::AlgorithmConfig::CLAMPED_SQUARE;
 const std::vector<AlgorithmTraits>& AllTraits() {
   static const auto* all = new std::vector<AlgorithmTraits>{
       // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field,
-      // curriculum, neighbour ablation, the reference code's value loss (CoPO's trainer for
-      // copo and copo_fixed_lcf, algo_copo/copo.py:312-320; RLlib's PPO policy for the rest:
-      // algo_ippo/ippo.py:29-33, ippo_cl.py, algo_ccppo/ccppo.py:316, the ablation scripts)
+      // curriculum, neighbour ablation, the value loss under BY_ALGORITHM (the clipped change
+      // for the two CoPO trainers, RLlib 1.11's clamped square for the rest: not a reference
+      // loss, kept for the trials of 2026-12-24 that trained with it)
       {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false, false, false,
        kClamped},
       {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false, false, false,
@@ -89,7 +89,7 @@ std::vector<std::string> AlgorithmNames() {
 proto::AlgorithmConfig::ValueLossClip ValueLossOf(const proto::AlgorithmConfig& config,
                                                   const AlgorithmTraits& traits) {
   return config.value_loss_clip() == proto::AlgorithmConfig::BY_ALGORITHM
-             ? traits.reference_value_loss
+             ? traits.value_loss_by_algorithm
              : config.value_loss_clip();
 }
 

@@ -39,10 +39,10 @@ struct AlgorithmTraits {
   // Ablation (c): with neighbour_ablation_reference, the reference's own reward mix
   // (docs/spec.md 2.5) instead of r_N.
   bool neighbour_ablation = false;
-  // The value loss of the CoPO repository's code for this algorithm (algorithm.value_loss_clip
-  // BY_ALGORITHM): its own clipped-change loss for CoPO, RLlib's stock PPO loss (the clamped
-  // square since ray 1.11) for the others.
-  proto::AlgorithmConfig::ValueLossClip reference_value_loss =
+  // The value loss under algorithm.value_loss_clip BY_ALGORITHM: the clipped change for CoPO,
+  // the clamped square for the others (copo's default for some hours of 2026-12-24, kept so
+  // that trials stored with it resume as they ran; every reference script clips the change).
+  proto::AlgorithmConfig::ValueLossClip value_loss_by_algorithm =
       proto::AlgorithmConfig::CLAMPED_SQUARE;
 };
 

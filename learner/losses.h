@@ -28,8 +28,8 @@ struct ValueLoss {
 // docs/spec.md 2.2 value clipping.
 ValueLoss ClippedValueLoss(const nn::MatrixF& v, std::span<const float> v_old,
                            std::span<const float> targets, float clip);
-// RLlib 2.2's PPO value loss (algorithm.value_loss_clip CLAMPED_SQUARE): mean(min((V - R)^2,
-// clip)); a sample whose squared error exceeds the clip gives no gradient.
+// RLlib's stock PPO value loss since ray 1.11 (algorithm.value_loss_clip CLAMPED_SQUARE):
+// mean(min((V - R)^2, clip)); a sample whose squared error exceeds the clip gives no gradient.
 ValueLoss ClampedSquareValueLoss(const nn::MatrixF& v, std::span<const float> targets, float clip);
 
 struct LcfObjective {

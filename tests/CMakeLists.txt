@@ -86,6 +86,8 @@ copo_test(profiles_test common/profiles_test.cc rollout_worker/reference_rewards
 # The world a tested population drives in (coordinator/commands.h PopulationWorld).
 copo_test(world_test coordinator/world_test.cc LIBS copo_coordinator
   DEFINES COPO_TEST_DATA_DIR="${COPO_DATA}")
+# Which stored trial is the one asked for (coordinator/trial_runner.h SettingsThatDiffer).
+copo_test(same_trial_test coordinator/same_trial_test.cc LIBS copo_coordinator)
 
 # Whole-update goldens, once per pinned OpenBLAS kernel (Prescott runs on any x86-64,
 # Haswell needs AVX2 and skips without it): one executable discovered twice, so by hand.

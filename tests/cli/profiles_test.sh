@@ -64,7 +64,7 @@ for a in ipo copo; do for s in 0 1 2; do
   echo "$out" | grep -q "intersection/$a/$s .* 1000000 steps" || bad "missing intersection/$a/$s"
 done; done
 out=$("$copo" experiment intersection_1m --profile paper --dry-run 2>&1)
-echo "$out" | grep -q "settings paper: env.neighbour_radius_m=10, env.neighbours_after_step=false, algorithm.value_loss_clip=CLIPPED_CHANGE, algorithm.kl_coeff_initial=1, algorithm.lcf_per_sample=true, algorithm.lcf_sigma_scaled=true, .*train_batch_env_steps=1024" \
+echo "$out" | grep -q "settings paper: env.neighbour_radius_m=10, env.neighbours_after_step=false, algorithm.kl_coeff_initial=1, algorithm.lcf_per_sample=true, algorithm.lcf_sigma_scaled=true, .*train_batch_env_steps=1024" \
   && [ "$(echo "$out" | grep -c "intersection-1m-paper/.*(settings paper)$")" -eq 6 ] \
   && ok "intersection_1m paper: 6 trials, and what the paper profile changes" || bad "paper dry run: $out"
 summary

@@ -78,7 +78,7 @@ TEST(Profiles, PaperSetsWhatReferenceSetsAndDiffersWhereThePaperDoes) {
                      "algorithm.kl_coeff_initial=1", "algorithm.lcf_per_sample=true",
                      "algorithm.lcf_sigma_scaled=true", "algorithm.neighbour_ablation_radius_m=0",
                      "algorithm.neighbour_ablation_reference=false",
-                     "algorithm.value_loss_clip=CLIPPED_CHANGE", "env.neighbour_radius_m=10",
+                     "env.neighbour_radius_m=10",
                      "env.neighbours_after_step=false", "train_batch_env_steps=1024"}))
       << "sorted";
 }
@@ -103,8 +103,8 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_FLOAT_EQ(a.learning_rate(), 3e-4f);  // algo_ippo/ippo.py:14
   EXPECT_FLOAT_EQ(a.clip_epsilon(), 0.3f);    // RLlib clip_param
   EXPECT_FLOAT_EQ(a.value_clip(), 10.0f);     // RLlib vf_clip_param
-  // copo.py:312-320 for CoPO, RLlib 2.2's PPO loss for the others
-  EXPECT_EQ(a.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM);
+  // RLlib 1.2's PPO loss (the ray the TF code pins), copo.py:312-320 for CoPO
+  EXPECT_EQ(a.value_loss_clip(), proto::AlgorithmConfig::CLIPPED_CHANGE);
   EXPECT_FLOAT_EQ(a.kl_coeff_initial(), 0.2f);    // RLlib kl_coeff
   EXPECT_FLOAT_EQ(a.kl_target(), 0.01f);          // RLlib kl_target
   EXPECT_FLOAT_EQ(a.gae_lambda(), 0.95f);         // algo_ippo/ippo.py:16

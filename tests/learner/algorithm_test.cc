@@ -71,7 +71,7 @@ TEST(Algorithm, TwoThreadsGiveTheSameWeightsAsOne) {
 }
 
 TEST(Algorithm, ValueLossClipSettingChangesOnlyTheCritics) {
-  // Returns far beyond sqrt(value_clip): RLlib 2.2's clamped square leaves the critic where
+  // Returns far beyond sqrt(value_clip): RLlib 1.11's clamped square leaves the critic where
   // it started, the clipped change moves it; the policy's update is the same in both (its
   // advantages come from the values at sampling).
   proto::AlgorithmConfig change = SmallConfig("ipo", 7), clamped = change;
@@ -89,11 +89,11 @@ TEST(Algorithm, ValueLossClipSettingChangesOnlyTheCritics) {
   EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params()));
 }
 
-// BY_ALGORITHM (the default) trains each algorithm with the value loss of the CoPO
-// repository's code for it: CoPO's trainer clips the value's change, RLlib's PPO policy
-// (IPPO, CL, CCPPO, the ablation scripts) clamps the squared error.
-TEST(Algorithm, ByAlgorithmIsTheReferenceCodesValueLoss) {
-  const std::map<std::string, proto::AlgorithmConfig::ValueLossClip> expected = {
+// The default is the clipped change for every algorithm, as every CoPO script trained
+// (RLlib 1.2's PPO loss and CoPO's own). BY_ALGORITHM, kept for the trials of 2026-12-24,
+// resolves to the clipped change for the two CoPO trainers and the clamped square for the rest.
+TEST(Algorithm, DefaultClipsTheChangeAndByAlgorithmResolvesPerAlgorithm) {
+  const std::map<std::string, proto::AlgorithmConfig::ValueLossClip> by_algorithm = {
       {"ipo", proto::AlgorithmConfig::CLAMPED_SQUARE},
       {"copo", proto::AlgorithmConfig::CLIPPED_CHANGE},
       {"mfpo", proto::AlgorithmConfig::CLAMPED_SQUARE},
@@ -102,21 +102,23 @@ TEST(Algorithm, ByAlgorithmIsTheReferenceCodesValueLoss) {
       {"ipo_global", proto::AlgorithmConfig::CLAMPED_SQUARE},
       {"ipo_neighbour", proto::AlgorithmConfig::CLAMPED_SQUARE},
       {"ipo_lcf_sweep", proto::AlgorithmConfig::CLAMPED_SQUARE}};
-  ASSERT_EQ(expected.size(), AlgorithmNames().size());
+  ASSERT_EQ(by_algorithm.size(), AlgorithmNames().size());
   for (const std::string& name : AlgorithmNames()) {
     proto::AlgorithmConfig config;
     config.set_name(name);
-    EXPECT_EQ(config.value_loss_clip(), proto::AlgorithmConfig::BY_ALGORITHM) << "the default";
     auto traits = TraitsOf(name);
     ASSERT_TRUE(traits.ok());
-    ASSERT_TRUE(expected.count(name)) << name;
-    EXPECT_EQ(ValueLossOf(config, traits.value()), expected.at(name)) << name;
-    config.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
-    EXPECT_EQ(ValueLossOf(config, traits.value()), proto::AlgorithmConfig::CLIPPED_CHANGE)
+    EXPECT_EQ(config.value_loss_clip(), proto::AlgorithmConfig::CLIPPED_CHANGE) << "the default";
+    EXPECT_EQ(ValueLossOf(config, traits.value()), proto::AlgorithmConfig::CLIPPED_CHANGE) << name;
+    config.set_value_loss_clip(proto::AlgorithmConfig::BY_ALGORITHM);
+    ASSERT_TRUE(by_algorithm.count(name)) << name;
+    EXPECT_EQ(ValueLossOf(config, traits.value()), by_algorithm.at(name)) << name;
+    config.set_value_loss_clip(proto::AlgorithmConfig::CLAMPED_SQUARE);
+    EXPECT_EQ(ValueLossOf(config, traits.value()), proto::AlgorithmConfig::CLAMPED_SQUARE)
         << name << ": a forced loss wins";
   }
-  // And in an update: IPO by default moves its critic as the clamped square does, CoPO as
-  // the clipped change does.
+  // And in an update: under BY_ALGORITHM IPO moves its critic as the clamped square does,
+  // CoPO as the clipped change does.
   for (const auto& [name, loss] : {std::pair{"ipo", proto::AlgorithmConfig::CLAMPED_SQUARE},
                                    std::pair{"copo", proto::AlgorithmConfig::CLIPPED_CHANGE}}) {
     proto::AlgorithmConfig by = SmallConfig(name, 11), forced = by;
@@ -137,9 +139,7 @@ TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   copo.set_lcf_meta_update(false);
   copo.set_lcf_mu_initial(0);
   copo.set_lcf_sigma_initial(1e-30f);
-  // The same value loss as CoPO's (IPO's reference loss is RLlib's clamped square).
   proto::AlgorithmConfig ipo = SmallConfig("ipo", 3);
-  ipo.set_value_loss_clip(proto::AlgorithmConfig::CLIPPED_CHANGE);
   auto a = Make(copo), b = Make(ipo);
   BatchSpec spec;
   spec.lcf = 0.0f;  // phi = 0 for every agent: A_C = A_I

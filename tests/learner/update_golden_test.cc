@@ -6,8 +6,9 @@
 //   they show that trials stored with those settings still train, and resume, bit for bit.
 // - "stored": also the clipped-change value loss for every algorithm (before
 //   algorithm.value_loss_clip existed).
-// - "defaults": today's defaults (profiles/reference.txtpb), with both LCF estimators; IPO
-//   and MFPO with RLlib's clamped-square value loss since 2026-12-24.
+// - "defaults": today's defaults (profiles/reference.txtpb), with both LCF estimators. IPO and
+//   MFPO's are again the goldens of before 2026-12-24, when for some hours their default was
+//   the clamped-square value loss.
 // Any change to an update's arithmetic is then a visible, deliberate test update.
 #include <gtest/gtest.h>
 
@@ -75,8 +76,8 @@ const Golden kGoldens[] = {
     {{"stored", "mfpo", false, true}, 0xaa7fe78c72b59cdaULL, 0x3d58d33f8a1384c0ULL},
     {{"stored", "copo", false, true}, 0xc704884b610c500aULL, 0xb2ae1247f512cabbULL},
     {{"stored", "copo", true, true}, 0x4ef044fb8cffd7cfULL, 0xd8f7d42874680deaULL},
-    {{"defaults", "ipo", false, false}, 0xa6dc187c7ab443a1ULL, 0xb5f59dd5a7475d7aULL},
-    {{"defaults", "mfpo", false, false}, 0x9cca409042113849ULL, 0x598894ecfc504f37ULL},
+    {{"defaults", "ipo", false, false}, 0xe619a7b2e7399792ULL, 0x9eec14ba6726ea34ULL},
+    {{"defaults", "mfpo", false, false}, 0x2c18d1501fd10de3ULL, 0x5e0d268cba1086b7ULL},
     {{"defaults", "copo", false, false}, 0xb05d4d6e107fc953ULL, 0xbb206bb3577be320ULL},
     {{"defaults", "copo", true, false}, 0x615d8535fbd18d17ULL, 0x41c35643ac03c7c8ULL},
     {{"defaults", "copo", true, true}, 0x45dc080aa624349aULL, 0x7c196fdec7897f2dULL},
