@@ -257,6 +257,11 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     }
   });
   value_ws.clear();
+  // Where a return stops: at a terminal step, and at the horizon too unless it bootstraps
+  // (algorithm.bootstrap_at_horizon; RLlib 1.2 ends there, MetaDrive calling it done).
+  std::vector<uint8_t> ends(batch.terminated.begin(), batch.terminated.end());
+  if (!config_.bootstrap_at_horizon())
+    for (int i = 0; i < n; ++i) ends[i] = ends[i] || batch.truncated[i];
   for (int k : ks) {
     nn::Workspace ws;
     const MatrixF& vb = critics_[k].Forward(bootstrap_in, &ws);
@@ -265,7 +270,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     const float gamma =
         (k == 2 && traits_.objective == Objective::kGlobal) ? config_.gamma() : gammas[k];
     GaeResult g =
-        ComputeGae(*rewards[k], values[k], batch.terminated, batch.fragment_begin,
+        ComputeGae(*rewards[k], values[k], ends, batch.fragment_begin,
                    std::span<const float>(vb.data(), vb.size()), gamma, config_.gae_lambda());
     adv[k] = std::move(g.advantages);
     returns[k] = std::move(g.returns);

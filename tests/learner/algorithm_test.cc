@@ -133,6 +133,36 @@ TEST(Algorithm, DefaultClipsTheChangeAndByAlgorithmResolvesPerAlgorithm) {
   }
 }
 
+// An agent ended by its horizon: by default its return stops there with value 0, as at a
+// terminal step (RLlib 1.2 under MetaDrive's done); with bootstrap_at_horizon it takes the
+// value of its last observation, and the update differs.
+TEST(Algorithm, HorizonEndsAReturnUnlessItBootstraps) {
+  for (const char* name : {"ipo", "copo"}) {
+    proto::AlgorithmConfig config = SmallConfig(name, 5);
+    EXPECT_FALSE(config.bootstrap_at_horizon()) << "the default";
+    proto::AlgorithmConfig bootstraps = config;
+    bootstraps.set_bootstrap_at_horizon(true);
+    BatchSpec spec;
+    spec.terminate_last = false;  // every fragment's last step is a horizon (truncated)
+    auto probe = Make(config);
+    const TrainBatch horizon = MakeBatch(*probe, spec, 21);
+    TrainBatch terminal = horizon;
+    for (size_t i = 0; i < terminal.truncated.size(); ++i)
+      if (terminal.truncated[i]) {
+        terminal.truncated[i] = 0;
+        terminal.terminated[i] = 1;
+      }
+    auto a = Make(config), b = Make(config), c = Make(bootstraps);
+    ASSERT_TRUE(a->Update(horizon).ok());
+    ASSERT_TRUE(b->Update(terminal).ok());
+    ASSERT_TRUE(c->Update(horizon).ok());
+    EXPECT_TRUE(SameBits(a->policy().params(), b->policy().params())) << name;
+    EXPECT_TRUE(SameBits(a->critic(0)->params(), b->critic(0)->params())) << name;
+    EXPECT_FALSE(SameBits(a->policy().params(), c->policy().params())) << name;
+    EXPECT_FALSE(SameBits(a->critic(0)->params(), c->critic(0)->params())) << name;
+  }
+}
+
 TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   proto::AlgorithmConfig copo = SmallConfig("copo", 3);
   copo.set_lcf_in_observation(false);

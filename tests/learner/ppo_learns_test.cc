@@ -82,7 +82,7 @@ struct PointMassTask {
           b.reward_neighbour.push_back(rn_t[row]);
           b.reward_global.push_back(rg_t[row]);
           b.terminated.push_back(0);
-          b.truncated.push_back(t == kSteps - 1);  // the episode's time limit: bootstrap
+          b.truncated.push_back(t == kSteps - 1);  // the episode's time limit, its horizon
           b.lcf.push_back(lcf[i]);
         }
         b.fragment_begin.push_back(b.size());
