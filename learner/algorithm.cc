@@ -32,23 +32,24 @@ const std::vector<AlgorithmTraits>& AllTraits() {
       // name, objective, lcf, lcf_in_obs, neighbour critic, global critic, mean field,
       // curriculum, neighbour ablation, the value loss under BY_ALGORITHM (the clipped change
       // for the two CoPO trainers, RLlib 1.11's clamped square for the rest: not a reference
-      // loss, kept for the trials of 2026-12-24 that trained with it)
+      // loss, kept for the trials of 2026-12-24 that trained with it), the individual critic's
+      // bootstrap at a cut from its own last value (CoPO's trainer and CCPPO)
       {"ipo", Objective::kIndividual, LcfMode::kNone, false, false, false, false, false, false,
-       kClamped},
+       kClamped, false},
       {"copo", Objective::kCoordinated, LcfMode::kLearned, true, true, true, false, false, false,
-       kChange},
+       kChange, true},
       {"mfpo", Objective::kIndividual, LcfMode::kNone, false, false, false, true, false, false,
-       kClamped},
+       kClamped, true},
       {"cl", Objective::kIndividual, LcfMode::kNone, false, false, false, false, true, false,
-       kClamped},
+       kClamped, false},
       {"copo_fixed_lcf", Objective::kCoordinated, LcfMode::kFixed, true, true, false, false, false,
-       false, kChange},
+       false, kChange, true},
       {"ipo_global", Objective::kGlobal, LcfMode::kNone, false, false, false, false, false, false,
-       kClamped},
+       kClamped, false},
       {"ipo_neighbour", Objective::kNeighbour, LcfMode::kNone, false, false, false, false, false,
-       true, kClamped},
+       true, kClamped, false},
       {"ipo_lcf_sweep", Objective::kCoordinated, LcfMode::kUniform, true, true, false, false, false,
-       false, kClamped},
+       false, kClamped, false},
   };
   return *all;
 }
@@ -265,13 +266,18 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
   for (int k : ks) {
     nn::Workspace ws;
     const MatrixF& vb = critics_[k].Forward(bootstrap_in, &ws);
+    std::vector<float> bootstrap(vb.data(), vb.data() + vb.size());
+    // CoPO's trainer and CCPPO bootstrap the individual value at a cut from the cut step's
+    // own value, VF_PREDS[-1] (docs/spec.md 2.2).
+    if (k == 0 && config_.cut_bootstrap_reference() && traits_.cut_bootstrap_from_own_value)
+      for (size_t f = 0; f + 1 < batch.fragment_begin.size(); ++f)
+        bootstrap[f] = values[0][batch.fragment_begin[f + 1] - 1];
     // The global value of CoPO is discounted with gamma 1; as the single critic of the
     // IPO-on-global ablation it keeps IPO's gamma.
     const float gamma =
         (k == 2 && traits_.objective == Objective::kGlobal) ? config_.gamma() : gammas[k];
-    GaeResult g =
-        ComputeGae(*rewards[k], values[k], ends, batch.fragment_begin,
-                   std::span<const float>(vb.data(), vb.size()), gamma, config_.gae_lambda());
+    GaeResult g = ComputeGae(*rewards[k], values[k], ends, batch.fragment_begin, bootstrap, gamma,
+                             config_.gae_lambda());
     adv[k] = std::move(g.advantages);
     returns[k] = std::move(g.returns);
   }

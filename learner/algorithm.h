@@ -44,6 +44,10 @@ struct AlgorithmTraits {
   // that trials stored with it resume as they ran; every reference script clips the change).
   proto::AlgorithmConfig::ValueLossClip value_loss_by_algorithm =
       proto::AlgorithmConfig::CLAMPED_SQUARE;
+  // Under algorithm.cut_bootstrap_reference: the reference code bootstraps the individual
+  // critic (critic 0) at a fragment's cut from the cut step's own value (CoPO's trainer,
+  // CCPPO), not from the next observation.
+  bool cut_bootstrap_from_own_value = false;
 };
 
 // The value loss a trial's algorithm trains with: value_loss_clip, BY_ALGORITHM resolved by

@@ -110,6 +110,7 @@ TEST(Profiles, ReferenceHoldsTheCoPOScriptsValues) {
   EXPECT_FLOAT_EQ(a.gae_lambda(), 0.95f);         // algo_ippo/ippo.py:16
   EXPECT_FLOAT_EQ(a.gamma(), 0.99f);              // RLlib gamma
   EXPECT_FALSE(a.bootstrap_at_horizon());         // RLlib 1.2: MetaDrive's done ends it
+  EXPECT_TRUE(a.cut_bootstrap_reference());       // copo.py:179-183, ccppo.py:296-301
   EXPECT_FLOAT_EQ(a.gamma_global(), 1.0f);        // algo_copo/copo.py:115
   EXPECT_FLOAT_EQ(a.value_loss_weight(), 1.0f);   // RLlib vf_loss_coeff
   EXPECT_EQ(a.lcf_epochs(), 5);                   // train_all_copo_dist.py:48

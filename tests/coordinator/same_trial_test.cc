@@ -1,7 +1,8 @@
 // Which stored trials a resume or an experiment takes as the one asked for
 // (coordinator/trial_runner.h SettingsThatDiffer): the value loss compares as the loss it
 // resolves to, so a CoPO trial stored with BY_ALGORITHM is today's default CoPO trial, and
-// an IPO trial stored with it (the clamped square) is not.
+// an IPO trial stored with it (the clamped square) is not; a switch that does not change an
+// algorithm's update does not tell its trials apart.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -39,6 +40,23 @@ TEST(SameTrial, ValueLossComparesAsTheLossItResolvesTo) {
   unset.mutable_algorithm()->clear_value_loss_clip();
   EXPECT_TRUE(SettingsThatDiffer(unset, Trial("ipo", kChange)).empty());
   EXPECT_EQ(SettingsThatDiffer(unset, Trial("ipo", kBy)), loss);
+}
+
+// cut_bootstrap_reference changes only CoPO's and MFPO's updates: an IPO trial stored before
+// it existed (false) is today's IPO trial, a CoPO one is not.
+TEST(SameTrial, CutBootstrapDiffersOnlyWhereItChangesTheTrial) {
+  for (const char* name : {"ipo", "cl", "ipo_global"}) {
+    proto::TrialConfig stored = Trial(name, kChange);
+    stored.mutable_algorithm()->set_cut_bootstrap_reference(false);
+    EXPECT_TRUE(SettingsThatDiffer(stored, Trial(name, kChange)).empty()) << name;
+  }
+  for (const char* name : {"copo", "copo_fixed_lcf", "mfpo"}) {
+    proto::TrialConfig stored = Trial(name, kChange);
+    stored.mutable_algorithm()->set_cut_bootstrap_reference(false);
+    EXPECT_EQ(SettingsThatDiffer(stored, Trial(name, kChange)),
+              (std::vector<std::string>{"algorithm.cut_bootstrap_reference"}))
+        << name;
+  }
 }
 
 TEST(SameTrial, OtherSettingsStillDiffer) {

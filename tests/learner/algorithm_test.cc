@@ -163,6 +163,40 @@ TEST(Algorithm, HorizonEndsAReturnUnlessItBootstraps) {
   }
 }
 
+// At a fragment's cut the reference bootstraps CoPO's individual value and MFPO's (CCPPO's)
+// from the cut step's own value, every other value from the next observation: so with
+// cut_bootstrap_reference on, another next observation leaves critic 0 of CoPO and MFPO
+// untouched and moves IPO's; off, it moves every critic 0.
+TEST(Algorithm, CutBootstrapFollowsTheReferenceCode) {
+  for (const auto& [name, own_value] :
+       {std::pair{"copo", true}, std::pair{"mfpo", true}, std::pair{"copo_fixed_lcf", true},
+        std::pair{"ipo", false}, std::pair{"cl", false}}) {
+    for (bool reference : {true, false}) {
+      proto::AlgorithmConfig config = SmallConfig(name, 9);
+      EXPECT_TRUE(config.cut_bootstrap_reference()) << "the default";
+      config.set_cut_bootstrap_reference(reference);
+      BatchSpec spec;
+      spec.terminate_last = false;
+      const int extra = CriticExtraDim(config, 6);
+      auto probe = Make(config, 6, extra);
+      ASSERT_TRUE(probe) << name;
+      TrainBatch cut = MakeBatch(*probe, spec, 23);
+      std::fill(cut.truncated.begin(), cut.truncated.end(), 0);  // cuts, not horizons
+      TrainBatch other = cut;
+      for (float& x : other.bootstrap_obs) x = 1.0f - x;
+      for (float& x : other.bootstrap_extra) x = 1.0f - x;
+      auto a = Make(config, 6, extra), b = Make(config, 6, extra);
+      ASSERT_TRUE(a->Update(cut).ok());
+      ASSERT_TRUE(b->Update(other).ok());
+      EXPECT_EQ(SameBits(a->critic(0)->params(), b->critic(0)->params()), reference && own_value)
+          << name << (reference ? " reference" : " next observation");
+      if (a->critic(1)) {  // CoPO's neighbourhood value bootstraps from the next observation
+        EXPECT_FALSE(SameBits(a->critic(1)->params(), b->critic(1)->params())) << name;
+      }
+    }
+  }
+}
+
 TEST(Algorithm, CopoWithLcfPinnedAtZeroAndNoMetaUpdateIsIpo) {
   proto::AlgorithmConfig copo = SmallConfig("copo", 3);
   copo.set_lcf_in_observation(false);
