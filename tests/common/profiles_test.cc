@@ -77,8 +77,7 @@ TEST(Profiles, PaperSetsWhatReferenceSetsAndDiffersWhereThePaperDoes) {
   EXPECT_EQ(got, (std::vector<std::string>{
                      "algorithm.kl_coeff_initial=1", "algorithm.lcf_per_sample=true",
                      "algorithm.lcf_sigma_scaled=true", "algorithm.neighbour_ablation_radius_m=0",
-                     "algorithm.neighbour_ablation_reference=false",
-                     "env.neighbour_radius_m=10",
+                     "algorithm.neighbour_ablation_reference=false", "env.neighbour_radius_m=10",
                      "env.neighbours_after_step=false", "train_batch_env_steps=1024"}))
       << "sorted";
 }
