@@ -247,14 +247,9 @@ std::vector<std::string> SettingsThatDiffer(proto::TrialConfig was, proto::Trial
     t->clear_learner_address();
     t->clear_learner_port();
     config::SetDefaultsExplicitly(t);
-    // Two spellings of one loss are one trial: BY_ALGORITHM is the clipped change for CoPO.
-    if (auto traits = learner::TraitsOf(t->algorithm().name()); traits.ok()) {
-      t->mutable_algorithm()->set_value_loss_clip(
-          learner::ValueLossOf(t->algorithm(), traits.value()));
-      // Where the reference bootstraps from the next observation anyway, the switch is moot.
-      if (!traits->cut_bootstrap_from_own_value)
-        t->mutable_algorithm()->set_cut_bootstrap_reference(true);
-    }
+    // Settings that train alike are one trial (BY_ALGORITHM is the clipped change for CoPO).
+    if (auto traits = learner::TraitsOf(t->algorithm().name()); traits.ok())
+      *t->mutable_algorithm() = learner::ResolvedSettings(t->algorithm(), traits.value());
   }
   return config::DifferingFields(was, now);
 }

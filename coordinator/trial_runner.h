@@ -41,9 +41,9 @@ StatusOr<proto::TrialConfig> ResolveResume(const TrainOptions& opt,
                                            const proto::TrialConfig& stored);
 // The settings in which two trials differ, beyond the budget and how they are run (workers,
 // kept checkpoints, folder, keys, address): a stored trial read with ReadStoredTrial against
-// another, fields unset taken at their defaults, the value loss compared as the loss it
-// resolves to (BY_ALGORITHM is CLIPPED_CHANGE for CoPO) and cut_bootstrap_reference only
-// where it changes the trial (CoPO, copo_fixed_lcf, MFPO).
+// another, fields unset taken at their defaults, the algorithm's settings compared as the
+// update reads them (learner::ResolvedSettings: BY_ALGORITHM is CLIPPED_CHANGE for CoPO;
+// cut_bootstrap_reference counts only for CoPO, copo_fixed_lcf and MFPO).
 std::vector<std::string> SettingsThatDiffer(proto::TrialConfig was, proto::TrialConfig now);
 
 // Runs (or resumes) the trial in opt.out until its env-step budget is spent.

@@ -94,6 +94,18 @@ proto::AlgorithmConfig::ValueLossClip ValueLossOf(const proto::AlgorithmConfig& 
              : config.value_loss_clip();
 }
 
+bool CutBootstrapsFromOwnValue(const proto::AlgorithmConfig& config,
+                               const AlgorithmTraits& traits) {
+  return config.cut_bootstrap_reference() && traits.cut_bootstrap_from_own_value;
+}
+
+proto::AlgorithmConfig ResolvedSettings(proto::AlgorithmConfig config,
+                                        const AlgorithmTraits& traits) {
+  config.set_value_loss_clip(ValueLossOf(config, traits));
+  if (!traits.cut_bootstrap_from_own_value) config.clear_cut_bootstrap_reference();
+  return config;
+}
+
 StatusOr<AlgorithmTraits> TraitsOf(const std::string& name) {
   for (const auto& t : AllTraits())
     if (t.name == name) return t;
@@ -269,7 +281,7 @@ StatusOr<UpdateStats> Algorithm::Update(const TrainBatch& batch) {
     std::vector<float> bootstrap(vb.data(), vb.data() + vb.size());
     // CoPO's trainer and CCPPO bootstrap the individual value at a cut from the cut step's
     // own value, VF_PREDS[-1] (docs/spec.md 2.2).
-    if (k == 0 && config_.cut_bootstrap_reference() && traits_.cut_bootstrap_from_own_value)
+    if (k == 0 && CutBootstrapsFromOwnValue(config_, traits_))
       for (size_t f = 0; f + 1 < batch.fragment_begin.size(); ++f)
         bootstrap[f] = values[0][batch.fragment_begin[f + 1] - 1];
     // The global value of CoPO is discounted with gamma 1; as the single critic of the

@@ -54,6 +54,14 @@ struct AlgorithmTraits {
 // the traits.
 proto::AlgorithmConfig::ValueLossClip ValueLossOf(const proto::AlgorithmConfig& config,
                                                   const AlgorithmTraits& traits);
+// Whether the individual critic bootstraps at a fragment's cut from the cut step's own value
+// (cut_bootstrap_reference, for the algorithms whose reference code does so).
+bool CutBootstrapsFromOwnValue(const proto::AlgorithmConfig& config, const AlgorithmTraits& traits);
+// The settings as the update reads them: value_loss_clip resolved, and
+// cut_bootstrap_reference at its default where the algorithm never reads it. Two configs
+// with equal resolved settings train alike (the trial check, coordinator/trial_runner.h).
+proto::AlgorithmConfig ResolvedSettings(proto::AlgorithmConfig config,
+                                        const AlgorithmTraits& traits);
 
 // Critic extras per transition the algorithm's critics take (MFPO), or -1 for an unknown
 // mfpo_critic; 0 for the others.
