@@ -102,6 +102,10 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     return Status::Invalid(
         "crash_done = false cannot hold with freeze_on_contact = true: a "
         "car freezes at its crash");
+  if (config.bullet_2_83_rolling_friction() && config.dynamics() == proto::EnvConfig::KINEMATIC)
+    return Status::Invalid(
+        "bullet_2_83_rolling_friction = true needs dynamics RAYCAST: the kinematic car has "
+        "no tyres");
 
   std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
   env->config_ = config;
@@ -128,6 +132,7 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     env->params_.engine_force_per_wheel = body.max_engine_force;
     lidar_height = kPgdrive2021LidarHeight;
   }
+  body.bullet_2_83_rolling_friction = config.bullet_2_83_rolling_friction();
   env->mask_half_span_ = (env->params_.length + env->params_.width) / 2;
   // Lidar rays miss a chassis whose box bottom is above them (a car still falling after its
   // spawn).

@@ -1,10 +1,12 @@
 #include "sim/raycast_vehicle.h"
 
+#include <BulletDynamics/ConstraintSolver/btContactConstraint.h>
 #include <BulletDynamics/Vehicle/btRaycastVehicle.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace copo::sim {
 namespace {
@@ -22,6 +24,115 @@ class GroundRaycaster : public btVehicleRaycaster {
     result.m_distFraction = t;
     return this;
   }
+};
+
+// btRaycastVehicle with, as an option, Bullet 2.83.7's tyre friction (Panda3D's Bullet,
+// thirdparty pin 2fb92bc = tag 2.83.7). The vehicle code of 2.83.7 and 3.24 differs in one
+// term only: 3.x divides the rolling-friction impulse that would bring a wheel's contact to
+// rest by the number of wheels on the ground (bullet3 src/BulletDynamics/Vehicle/
+// btRaycastVehicle.cpp, calcRollingFriction; 2.83.7 does not). updateFriction is the same
+// steps as Bullet's: side impulses from the bilateral constraint, forward impulses from the
+// engine or the rolling friction capped by the brake, both scaled down on a sliding wheel,
+// then applied (with ROLLING_INFLUENCE_FIX, on in both versions). Kept in the same order of
+// operations, so that it reproduces Bullet's own bits wherever the two rules agree.
+class FrictionRuleVehicle : public btRaycastVehicle {
+ public:
+  FrictionRuleVehicle(const btVehicleTuning& tuning, btRigidBody* chassis,
+                      btVehicleRaycaster* raycaster, bool bullet_2_83)
+      : btRaycastVehicle(tuning, chassis, raycaster), bullet_2_83_(bullet_2_83) {}
+
+  void updateFriction(btScalar dt) override {
+    if (!bullet_2_83_) {
+      btRaycastVehicle::updateFriction(dt);
+      return;
+    }
+    const int n = getNumWheels();
+    if (n == 0) return;
+    forward_.resize(n);
+    axle_.resize(n);
+    forward_impulse_.assign(n, 0);
+    side_impulse_.assign(n, 0);
+    btRigidBody& chassis = *getRigidBody();
+    for (int i = 0; i < n; ++i) {
+      btWheelInfo& w = m_wheelInfo[i];
+      auto* ground = static_cast<btRigidBody*>(w.m_raycastInfo.m_groundObject);
+      if (!ground) continue;
+      // The axle in the contact plane, and forward across it (3.x negates the basis column
+      // that 2.83.7 builds negated: the same axle).
+      const btMatrix3x3& basis = getWheelTransformWS(i).getBasis();
+      const int r = getRightAxis();
+      btVector3 axle = -btVector3(basis[0][r], basis[1][r], basis[2][r]);
+      const btVector3& normal = w.m_raycastInfo.m_contactNormalWS;
+      axle -= normal * axle.dot(normal);
+      axle_[i] = axle.normalize();
+      forward_[i] = normal.cross(axle_[i]);
+      forward_[i].normalize();
+      resolveSingleBilateral(chassis, w.m_raycastInfo.m_contactPointWS, *ground,
+                             w.m_raycastInfo.m_contactPointWS, btScalar(0), axle_[i],
+                             side_impulse_[i], dt);
+    }
+    bool sliding = false;
+    for (int i = 0; i < n; ++i) {
+      btWheelInfo& w = m_wheelInfo[i];
+      w.m_skidInfo = 1;
+      auto* ground = static_cast<btRigidBody*>(w.m_raycastInfo.m_groundObject);
+      if (!ground) continue;
+      forward_impulse_[i] = w.m_engineForce != 0 ? w.m_engineForce * dt
+                                                 : RollingImpulse(chassis, *ground, w, forward_[i]);
+      // The friction circle, the forward impulse at half weight.
+      const btScalar limit = w.m_wheelsSuspensionForce * dt * w.m_frictionSlip;
+      const btScalar x = forward_impulse_[i] * btScalar(0.5), y = side_impulse_[i];
+      const btScalar squared = x * x + y * y;
+      if (squared > limit * limit) {
+        sliding = true;
+        w.m_skidInfo *= limit / btSqrt(squared);
+      }
+    }
+    if (sliding) {
+      for (int i = 0; i < n; ++i) {
+        if (side_impulse_[i] != 0 && m_wheelInfo[i].m_skidInfo < 1) {
+          forward_impulse_[i] *= m_wheelInfo[i].m_skidInfo;
+          side_impulse_[i] *= m_wheelInfo[i].m_skidInfo;
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      btWheelInfo& w = m_wheelInfo[i];
+      btVector3 rel = w.m_raycastInfo.m_contactPointWS - chassis.getCenterOfMassPosition();
+      if (forward_impulse_[i] != 0) chassis.applyImpulse(forward_[i] * forward_impulse_[i], rel);
+      if (side_impulse_[i] == 0) continue;
+      auto* ground = static_cast<btRigidBody*>(w.m_raycastInfo.m_groundObject);
+      const btVector3 rel_ground =
+          w.m_raycastInfo.m_contactPointWS - ground->getCenterOfMassPosition();
+      const btVector3 impulse = axle_[i] * side_impulse_[i];
+      // Roll influence: the side impulse acts nearer the centre of mass's height.
+      const btVector3 up = chassis.getCenterOfMassTransform().getBasis().getColumn(getUpAxis());
+      rel -= up * (up.dot(rel) * (1.f - w.m_rollInfluence));
+      chassis.applyImpulse(impulse, rel);
+      ground->applyImpulse(-impulse, rel_ground);
+    }
+  }
+
+ private:
+  // 2.83.7's rolling friction: the impulse that stops the contact point's motion along
+  // `forward` by itself, capped by the brake (no brake: no rolling friction).
+  static btScalar RollingImpulse(btRigidBody& chassis, btRigidBody& ground, const btWheelInfo& w,
+                                 const btVector3& forward) {
+    const btVector3& at = w.m_raycastInfo.m_contactPointWS;
+    const btScalar cap = w.m_brake ? w.m_brake : btScalar(0);
+    const btScalar inverse_mass = btScalar(1) / (chassis.computeImpulseDenominator(at, forward) +
+                                                 ground.computeImpulseDenominator(at, forward));
+    const btVector3 v = chassis.getVelocityInLocalPoint(at - chassis.getCenterOfMassPosition()) -
+                        ground.getVelocityInLocalPoint(at - ground.getCenterOfMassPosition());
+    btScalar j = -forward.dot(v) * inverse_mass;
+    btSetMin(j, cap);
+    btSetMax(j, -cap);
+    return j;
+  }
+
+  bool bullet_2_83_;
+  std::vector<btVector3> forward_, axle_;
+  std::vector<btScalar> forward_impulse_, side_impulse_;
 };
 
 // Collision groups of this world. The chassis meet the ground, and with chassis contacts
@@ -54,7 +165,7 @@ struct RaycastFleet::Impl {
 
   struct Car {
     std::unique_ptr<btRigidBody> body;
-    std::unique_ptr<btRaycastVehicle> vehicle;
+    std::unique_ptr<FrictionRuleVehicle> vehicle;
     double steer = 0;
     bool in_world = false;
     bool fixed = false;  // made static: in the world without its vehicle action
@@ -167,7 +278,8 @@ void RaycastFleet::Spawn(int slot, Vec2 pos, double heading, double speed, bool 
   c.body->setAngularVelocity(btVector3(0, 0, 0));
   c.body->clearForces();
 
-  c.vehicle = std::make_unique<btRaycastVehicle>(m.tuning, c.body.get(), &m.raycaster);
+  c.vehicle = std::make_unique<FrictionRuleVehicle>(m.tuning, c.body.get(), &m.raycaster,
+                                                    p.bullet_2_83_rolling_friction);
   c.vehicle->setCoordinateSystem(0, 2, 1);  // right x, up z, forward y
   const double z = p.wheel_radius - p.wheel_to_axis;
   const btVector3 points[4] = {{static_cast<btScalar>(p.wheel_x), static_cast<btScalar>(p.front_y),

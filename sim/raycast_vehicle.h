@@ -45,6 +45,13 @@ struct RaycastVehicleParams {
   double max_steering_deg = 40;        // front wheels
   double max_speed_kmh = 80;           // no engine force above
   double spawn_height = 0.595 + 1.0;   // BaseVehicle.reset: HEIGHT / 2 + 1 above the road
+  // The rolling-friction (brake) impulse of Bullet 2.83.7, which Panda3D's wheels (and so
+  // MetaDrive and pgdrive) link: each wheel's impulse is the one that would stop the car at
+  // that wheel alone, not divided by the wheels on the ground as in Bullet 3.x, so below its
+  // cap (under 1 m/s at full brake) the four wheels together overshoot and a braked car
+  // never comes to rest: it jitters under 1 km/h and creeps backwards. false: the linked
+  // Bullet's own rule.
+  bool bullet_2_83_rolling_friction = false;
 };
 
 // The vehicle of PGDrive's multi-agent envs before 2021-08-11, which the CoPO authors'

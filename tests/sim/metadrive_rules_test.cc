@@ -286,5 +286,17 @@ TEST(MetaDriveCrashDone, RefusedWhereACrashedCarFreezes) {
   }
 }
 
+TEST(Bullet283RollingFriction, RefusedWithTheKinematicCar) {
+  proto::EnvConfig c;
+  c.set_scenario("tollgate");
+  c.set_bullet_2_83_rolling_friction(true);
+  c.set_dynamics(proto::EnvConfig::KINEMATIC);
+  auto env = MultiAgentEnv::Create(c);
+  ASSERT_FALSE(env.ok());
+  EXPECT_NE(env.status().message().find("bullet_2_83_rolling_friction"), std::string::npos);
+  c.set_dynamics(proto::EnvConfig::RAYCAST);
+  EXPECT_TRUE(MultiAgentEnv::Create(c).ok());
+}
+
 }  // namespace
 }  // namespace copo::sim

@@ -131,6 +131,66 @@ TEST(RaycastVehicle, SameControlsSameTrajectory) {
   EXPECT_EQ(run(), run());
 }
 
+// Bullet 2.83.7's rolling friction (Panda3D's) differs from the linked Bullet's only where
+// a wheel's impulse to stop the car, divided by the 4 wheels, is under its brake cap: near
+// rest. Driving, steering, sliding and braking from speed give Bullet's own bits.
+RaycastVehicleParams Bullet283() {
+  RaycastVehicleParams p;
+  p.bullet_2_83_rolling_friction = true;
+  return p;
+}
+
+TEST(RaycastVehicle, Bullet283FrictionIsBulletsOwnWhereTheRulesAgree) {
+  RaycastFleet own(1), old(1, Bullet283());
+  for (RaycastFleet* f : {&own, &old}) f->Spawn(0, {0, 0}, 0.2, 0, /*drop=*/true);
+  auto same = [&](int t) {
+    const VehicleState a = own.State(0), b = old.State(0);
+    EXPECT_EQ(a.pos.x, b.pos.x) << t;
+    EXPECT_EQ(a.pos.y, b.pos.y) << t;
+    EXPECT_EQ(a.heading, b.heading) << t;
+    EXPECT_EQ(a.speed, b.speed) << t;
+    EXPECT_EQ(own.YawRate(0), old.YawRate(0)) << t;
+  };
+  // Off the drop and up to speed with the wheel swinging to full lock (the tyres slide),
+  // then full and half brake down to about 1 m/s.
+  for (int t = 0; t < 120; ++t) {
+    for (RaycastFleet* f : {&own, &old}) EnvStep(*f, std::sin(t * 0.15), t < 20 ? 0.3 : 1.0);
+    same(t);
+  }
+  int braked = 0;
+  for (int t = 0; t < 100 && own.State(0).speed > 2.6; ++t, ++braked) {
+    for (RaycastFleet* f : {&own, &old}) EnvStep(*f, 0.3, t % 2 ? -1.0 : -0.5);
+    same(t);
+  }
+  EXPECT_GT(braked, 5);
+  EXPECT_GT(own.State(0).speed, 0.7);  // still above the speeds where the rules part
+}
+
+TEST(RaycastVehicle, Bullet283BrakeNeverHoldsTheCarStill) {
+  RaycastFleet own(1), old(1, Bullet283());
+  for (RaycastFleet* f : {&own, &old}) f->Spawn(0, {0, 0}, 0, 10 / 3.6, /*drop=*/false);
+  for (int t = 0; t < 20; ++t)
+    for (RaycastFleet* f : {&own, &old}) EnvStep(*f, 0, -1);  // stopped after about 0.3 s
+  const Vec2 stop = old.State(0).pos;
+  double fastest = 0, slowest = 1e9;
+  for (int t = 0; t < 50; ++t) {
+    for (RaycastFleet* f : {&own, &old}) EnvStep(*f, 0, -1);
+    EXPECT_LT(std::fabs(own.State(0).speed), 1e-3) << t;  // Bullet 3: at rest
+    fastest = std::max(fastest, std::fabs(old.State(0).speed));
+    slowest = std::min(slowest, std::fabs(old.State(0).speed));
+  }
+  // 2.83.7: the four wheels' impulses add to about 3.4 times the one that stops the car, so
+  // the speed flips sign each substep and grows until the friction circle caps each wheel
+  // at twice mu x its load x 0.02 s: 2 x 0.9 x 1100 x 9.81 x 0.02 / 1100 = 0.35 m/s of
+  // change a substep in all, which bounds the jitter (1.3 km/h, under the Tollgate's 3).
+  EXPECT_GT(slowest, 0.02);
+  EXPECT_LT(fastest, 0.36);
+  // The jitter is lopsided (0.11 m/s forward, 0.24 m/s back at full brake, the chassis
+  // pitching on its springs): the car creeps backwards, 0.33 m in these 5 s.
+  EXPECT_LT(old.State(0).pos.x, stop.x - 0.1);
+  EXPECT_GT(old.State(0).pos.x, stop.x - 0.5);
+}
+
 TEST(RaycastVehicle, IsTheDefaultModel) {
   proto::EnvConfig c;
   EXPECT_EQ(c.dynamics(), proto::EnvConfig::RAYCAST);
