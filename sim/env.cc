@@ -102,10 +102,6 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
     return Status::Invalid(
         "crash_done = false cannot hold with freeze_on_contact = true: a "
         "car freezes at its crash");
-  if (config.bullet_2_83_rolling_friction() && config.dynamics() == proto::EnvConfig::KINEMATIC)
-    return Status::Invalid(
-        "bullet_2_83_rolling_friction = true needs dynamics RAYCAST: the kinematic car has "
-        "no tyres");
 
   std::unique_ptr<MultiAgentEnv> env(new MultiAgentEnv());
   env->config_ = config;

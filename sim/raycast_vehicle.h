@@ -50,7 +50,8 @@ struct RaycastVehicleParams {
   // that wheel alone, not divided by the wheels on the ground as in Bullet 3.x, so below its
   // cap (under 1 m/s at full brake) the four wheels together overshoot and a braked car
   // never comes to rest: it jitters under 1 km/h and creeps backwards. false: the linked
-  // Bullet's own rule.
+  // Bullet's own rule (the env's setting, env.bullet_2_83_rolling_friction, defaults to
+  // MetaDrive's).
   bool bullet_2_83_rolling_friction = false;
 };
 

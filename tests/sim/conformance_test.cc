@@ -99,9 +99,9 @@ struct Golden {
   uint64_t hash;
 };
 constexpr Golden kGolden[] = {
-    {"bottleneck", 0x06d6836764c2898eULL}, {"intersection", 0x5a0acfb6026cd7dcULL},
-    {"parkinglot", 0xd139eb144e1b42e2ULL}, {"roundabout", 0x1d2820af4626c777ULL},
-    {"tollgate", 0xa813d6dbaafede11ULL},
+    {"bottleneck", 0xb2d8d30f4279dae3ULL}, {"intersection", 0x648faeafc42bd458ULL},
+    {"parkinglot", 0xd139eb144e1b42e2ULL}, {"roundabout", 0x5cb62c3353f65fb4ULL},
+    {"tollgate", 0xc99de13ec59e4893ULL},
 };
 // The same episodes with every rule at its stored_default: the goldens of before those
 // rules were added (commit 572a467), so that a trial stored then resumes in the world it

@@ -86,8 +86,10 @@ TEST(MetaDriveContacts, CarsBounceOnThroughTheStepThenLieStatic) {
   ASSERT_GT(frozen.crash_step, 0);
   // MetaDrive: the chassis collide, so the standing car is shoved forward in the rest of
   // the crash step's substeps; copo's earlier rule froze both at the contact.
+  // Frozen, B moves only as a braked car of Bullet 2.83.7 creeps (env.bullet_2_83_rolling_
+  // friction: under 0.07 m/s, 7 mm a step).
   EXPECT_GT(contact.b_pushed, 0.02);
-  EXPECT_LT(frozen.b_pushed, 1e-3);
+  EXPECT_LT(frozen.b_pushed, 0.008);
   // A bounced back off B instead of stopping inside it.
   EXPECT_LT(contact.a_after_crash, frozen.a_after_crash + 0.5);
   // From its finish on, a wreck is static: it does not move again.
@@ -284,18 +286,6 @@ TEST(MetaDriveCrashDone, RefusedWhereACrashedCarFreezes) {
               std::string::npos)
         << env.status().message();
   }
-}
-
-TEST(Bullet283RollingFriction, RefusedWithTheKinematicCar) {
-  proto::EnvConfig c;
-  c.set_scenario("tollgate");
-  c.set_bullet_2_83_rolling_friction(true);
-  c.set_dynamics(proto::EnvConfig::KINEMATIC);
-  auto env = MultiAgentEnv::Create(c);
-  ASSERT_FALSE(env.ok());
-  EXPECT_NE(env.status().message().find("bullet_2_83_rolling_friction"), std::string::npos);
-  c.set_dynamics(proto::EnvConfig::RAYCAST);
-  EXPECT_TRUE(MultiAgentEnv::Create(c).ok());
 }
 
 }  // namespace
