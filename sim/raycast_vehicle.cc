@@ -57,8 +57,9 @@ class FrictionRuleVehicle : public btRaycastVehicle {
       btWheelInfo& w = m_wheelInfo[i];
       auto* ground = static_cast<btRigidBody*>(w.m_raycastInfo.m_groundObject);
       if (!ground) continue;
-      // The axle in the contact plane, and forward across it (3.x negates the basis column
-      // that 2.83.7 builds negated: the same axle).
+      // The axle in the contact plane, and forward across it. 3.x keeps the right axis
+      // negated in the wheel's basis and negates it back here; 2.83.7 did neither: the same
+      // axle.
       const btMatrix3x3& basis = getWheelTransformWS(i).getBasis();
       const int r = getRightAxis();
       btVector3 axle = -btVector3(basis[0][r], basis[1][r], basis[2][r]);

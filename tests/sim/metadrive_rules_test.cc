@@ -86,8 +86,8 @@ TEST(MetaDriveContacts, CarsBounceOnThroughTheStepThenLieStatic) {
   ASSERT_GT(frozen.crash_step, 0);
   // MetaDrive: the chassis collide, so the standing car is shoved forward in the rest of
   // the crash step's substeps; copo's earlier rule froze both at the contact.
-  // Frozen, B moves only as a braked car of Bullet 2.83.7 creeps (env.bullet_2_83_rolling_
-  // friction: under 0.07 m/s, 7 mm a step).
+  // Frozen, B moves only as a braked car creeps with Bullet 2.83.7's friction
+  // (env.bullet_2_83_rolling_friction; 2.3 mm in this step, at most 7 mm).
   EXPECT_GT(contact.b_pushed, 0.02);
   EXPECT_LT(frozen.b_pushed, 0.008);
   // A bounced back off B instead of stopping inside it.

@@ -185,8 +185,8 @@ TEST(RaycastVehicle, Bullet283BrakeNeverHoldsTheCarStill) {
   // change a substep in all, which bounds the jitter (1.3 km/h, under the Tollgate's 3).
   EXPECT_GT(slowest, 0.02);
   EXPECT_LT(fastest, 0.36);
-  // The jitter is lopsided (0.11 m/s forward, 0.24 m/s back at full brake, the chassis
-  // pitching on its springs): the car creeps backwards, 0.33 m in these 5 s.
+  // The jitter is lopsided (measured: 0.11 m/s forward, 0.24 m/s back at full brake), so
+  // the car creeps backwards, 0.33 m in these 5 s.
   EXPECT_LT(old.State(0).pos.x, stop.x - 0.1);
   EXPECT_GT(old.State(0).pos.x, stop.x - 0.5);
 }
