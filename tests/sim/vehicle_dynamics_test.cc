@@ -179,10 +179,11 @@ TEST(RaycastVehicle, Bullet283BrakeNeverHoldsTheCarStill) {
     fastest = std::max(fastest, std::fabs(old.State(0).speed));
     slowest = std::min(slowest, std::fabs(old.State(0).speed));
   }
-  // 2.83.7: the four wheels' impulses add to about 3.4 times the one that stops the car, so
-  // the speed flips sign each substep and grows until the friction circle caps each wheel
-  // at twice mu x its load x 0.02 s: 2 x 0.9 x 1100 x 9.81 x 0.02 / 1100 = 0.35 m/s of
-  // change a substep in all, which bounds the jitter (1.3 km/h, under the Tollgate's 3).
+  // 2.83.7: each wheel applies the impulse that would stop the car at that wheel, up to four
+  // times what stops it, so the speed flips sign each substep and grows until the friction
+  // circle caps each wheel at twice mu x its load x 0.02 s: 2 x 0.9 x 1100 x 9.81 x 0.02 /
+  // 1100 = 0.35 m/s of change a substep in all, which bounds the jitter (1.3 km/h, under
+  // the Tollgate's 3).
   EXPECT_GT(slowest, 0.02);
   EXPECT_LT(fastest, 0.36);
   // The jitter is lopsided (measured: 0.11 m/s forward, 0.24 m/s back at full brake), so
