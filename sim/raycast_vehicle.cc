@@ -120,7 +120,7 @@ class FrictionRuleVehicle : public btRaycastVehicle {
   static btScalar RollingImpulse(btRigidBody& chassis, btRigidBody& ground, const btWheelInfo& w,
                                  const btVector3& forward) {
     const btVector3& at = w.m_raycastInfo.m_contactPointWS;
-    const btScalar cap = w.m_brake ? w.m_brake : btScalar(0);
+    const btScalar cap = w.m_brake;  // Bullet's "brake, else a default of 0"
     const btScalar inverse_mass = btScalar(1) / (chassis.computeImpulseDenominator(at, forward) +
                                                  ground.computeImpulseDenominator(at, forward));
     const btVector3 v = chassis.getVelocityInLocalPoint(at - chassis.getCenterOfMassPosition()) -
