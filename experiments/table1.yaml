@@ -39,3 +39,17 @@ profiles:
     concurrent: 1
     workers: 2
     out: ../results/table1-local-1m
+  # The Tollgate and the Bottleneck as MetaDrive's master built them from 2022-07-22, the
+  # Merge and Split blocks' centre line broken (env.broken_merge_split_centre_line), which
+  # the CoPO repository's benchmark of October 2022 very probably ran on (docs/simulator.md
+  # "Known differences"); otherwise local_1m.
+  local_1m_master_2022_10:
+    set:
+      env.broken_merge_split_centre_line: true
+    algorithms: [ipo, mfpo, cl, copo]
+    scenarios: [tollgate, bottleneck]
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7]
+    steps: 1000000
+    concurrent: 1
+    workers: 2
+    out: ../results/table1-local-1m-master-2022-10

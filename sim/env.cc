@@ -76,7 +76,9 @@ void StepBatch::Clear() {
 MultiAgentEnv::~MultiAgentEnv() = default;
 
 StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvConfig& config) {
-  std::shared_ptr<const ScenarioMap> map = SharedScenario(config.scenario());
+  MapOptions map_options;
+  map_options.broken_merge_split_centre_line = config.broken_merge_split_centre_line();
+  std::shared_ptr<const ScenarioMap> map = SharedScenario(config.scenario(), map_options);
   if (!map) return Status::Invalid(UnknownName("scenario", config.scenario(), ScenarioNames()));
   // What only the scenario decides, first (its capacity is the tighter bound on num_agents),
   // then the ranges of the schema (proto/env_config.proto).
@@ -301,6 +303,12 @@ void MultiAgentEnv::BuildStatics() {
   for (const Lane& lane : net.lanes()) {
     for (double side : {1.0, -1.0}) {
       const LineType t = side > 0 ? lane.left : lane.right;
+      // A line between two lanes is in both lanes' specs. MetaDrive builds it once
+      // (pg_block.py create_in_world: every lane its right line, lane 0 of a positive road
+      // also its left), which matters for a broken one: its dashes start at the building
+      // lane's start, and a westbound copy of the centre line would fill its gaps.
+      const bool metadrive_builds = side < 0 || (lane.index == 0 && !net.road(lane.road).negative);
+      if (!IsContinuous(t) && !metadrive_builds) continue;
       AddLineBoxes(lane, side * lane.width / 2, t, is_limit(t), &all_lines, &continuous_lines);
     }
     if (lane.curb_left) AddSidewalk(lane, lane.width / 2, 1.0);

@@ -2,6 +2,7 @@
 
 #include <map>
 #include <mutex>
+#include <utility>
 
 namespace copo::sim {
 namespace {
@@ -31,23 +32,26 @@ std::vector<std::string> ScenarioNames() {
   return names;
 }
 
-std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name) {
+std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name,
+                                                  const MapOptions& options) {
   // Built once per process and never changed after: every env of a worker reads the
   // same roads, lanes and grids.
   static std::mutex mu;
-  static auto* cache = new std::map<std::string, std::shared_ptr<const ScenarioMap>>();
+  static auto* cache =
+      new std::map<std::pair<std::string, MapOptions>, std::shared_ptr<const ScenarioMap>>();
   std::lock_guard<std::mutex> lock(mu);
-  auto it = cache->find(name);
+  const auto key = std::make_pair(name, options);
+  auto it = cache->find(key);
   if (it != cache->end()) return it->second;
-  std::shared_ptr<const ScenarioMap> map = BuildScenario(name);
-  if (map) (*cache)[name] = map;
+  std::shared_ptr<const ScenarioMap> map = BuildScenario(name, options);
+  if (map) (*cache)[key] = map;
   return map;
 }
 
-std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name) {
+std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name, const MapOptions& options) {
   auto it = Registry().find(name);
   if (it == Registry().end()) return nullptr;
-  return it->second();
+  return it->second(options);
 }
 
 }  // namespace copo::sim

@@ -98,21 +98,34 @@ struct ScenarioMap {
   int SpawnCapacity() const;
 };
 
-using ScenarioBuilder = std::function<std::unique_ptr<ScenarioMap>()>;
+// The env settings that change a map's roads themselves (a builder ignores those that do
+// not concern its scenario).
+struct MapOptions {
+  // env.broken_merge_split_centre_line: MetaDrive master's Merge and Split blocks of
+  // 2022-07-22 on, whose centre line is broken yellow (proto/env_config.proto).
+  bool broken_merge_split_centre_line = false;
+
+  bool operator<(const MapOptions& o) const {
+    return broken_merge_split_centre_line < o.broken_merge_split_centre_line;
+  }
+};
+
+using ScenarioBuilder = std::function<std::unique_ptr<ScenarioMap>(const MapOptions&)>;
 
 // The names of kScenarios, sorted.
 std::vector<std::string> ScenarioNames();
 // Builds the named scenario; nullptr for an unknown name.
-std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name);
-// The named scenario's map, built once per process and shared, immutable, by every env;
-// nullptr for an unknown name.
-std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name);
+std::unique_ptr<ScenarioMap> BuildScenario(const std::string& name, const MapOptions& options = {});
+// The named scenario's map, built once per process and options and shared, immutable, by
+// every env; nullptr for an unknown name.
+std::shared_ptr<const ScenarioMap> SharedScenario(const std::string& name,
+                                                  const MapOptions& options = {});
 
 // Builders of the paper's five scenarios (docs/spec.md 1.4).
-std::unique_ptr<ScenarioMap> BuildRoundabout();
-std::unique_ptr<ScenarioMap> BuildIntersection();
-std::unique_ptr<ScenarioMap> BuildTollgate();
-std::unique_ptr<ScenarioMap> BuildBottleneck();
-std::unique_ptr<ScenarioMap> BuildParkingLot();
+std::unique_ptr<ScenarioMap> BuildRoundabout(const MapOptions& options = {});
+std::unique_ptr<ScenarioMap> BuildIntersection(const MapOptions& options = {});
+std::unique_ptr<ScenarioMap> BuildTollgate(const MapOptions& options = {});
+std::unique_ptr<ScenarioMap> BuildBottleneck(const MapOptions& options = {});
+std::unique_ptr<ScenarioMap> BuildParkingLot(const MapOptions& options = {});
 
 }  // namespace copo::sim

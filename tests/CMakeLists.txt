@@ -56,6 +56,7 @@ copo_test(sim_test sim/geometry_test.cc sim/lidar_test.cc sim/lidar_mask_test.cc
   sim/spawn_test.cc sim/conformance_test.cc sim/scenario_test.cc sim/parking_lot_test.cc
   sim/parking_spaces_test.cc sim/driver_unit_test.cc sim/observation_test.cc
   sim/vehicle_dynamics_test.cc sim/pgdrive_2021_vehicle_test.cc sim/pgdrive_2021_rules_test.cc
+  sim/merge_split_centre_line_test.cc
   LIBS copo_sim copo_config)
 copo_test(driver_test sim/heuristic_driver_test.cc LIBS copo_worker LONG)
 copo_test(render_test render/render_test.cc LIBS copo_render copo_worker PkgConfig::CAIRO)

@@ -11,14 +11,17 @@
 //   x  120 .. 180   exit, 4 lanes               destination
 //
 // The centre line is continuous yellow everywhere, tapers and neck included, and crossing
-// it ends the agent (cross_yellow_line_done). The westbound half is the eastbound one
-// mirrored about the centre line; its destination ends at x = 10.
+// it ends the agent (cross_yellow_line_done). With env.broken_merge_split_centre_line
+// (MetaDrive master from 2022-07-22, Merge and Split with solid_center_line 0) it is broken
+// yellow over the merge, the neck (the Merge's socket) and the split, x 60 - 120. The
+// westbound half is the eastbound one mirrored about the centre line; its destination ends
+// at x = 10.
 #include "sim/scenario.h"
 #include "sim/scenarios/corridor.h"
 
 namespace copo::sim {
 
-std::unique_ptr<ScenarioMap> BuildBottleneck() {
+std::unique_ptr<ScenarioMap> BuildBottleneck(const MapOptions& options) {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "bottleneck";
   map->default_agents = 20;
@@ -34,9 +37,12 @@ std::unique_ptr<ScenarioMap> BuildBottleneck() {
   const std::vector<LaneLines> four = {{"Cy", "B"}, {"B", "B"}, {"B", "B"}, {"B", "S"}};
   road.Add("start", "first", "entrance", StraightLanes(0, 10, four));
   const auto entry = road.Add("first", "merge", "entry", StraightLanes(10, 60, four));
-  road.Add("merge", "neck", "merge", StraightLanes(60, 80, {{"Cy", "-"}}));
-  road.Add("neck", "split", "neck", StraightLanes(80, 100, {{"Cy", "S"}}));
-  road.Add("split", "widened", "split", StraightLanes(100, 120, {{"Cy", "-"}}));
+  // bottleneck.py Merge and Split: the taper roads and the Merge's socket take the block's
+  // centre line type; the Split's socket (the exit) keeps the default, continuous.
+  const char* centre = options.broken_merge_split_centre_line ? "By" : "Cy";
+  road.Add("merge", "neck", "merge", StraightLanes(60, 80, {{centre, "-"}}));
+  road.Add("neck", "split", "neck", StraightLanes(80, 100, {{centre, "S"}}));
+  road.Add("split", "widened", "split", StraightLanes(100, 120, {{centre, "-"}}));
   const auto exit = road.Add("widened", "end", "exit", StraightLanes(120, 180, four));
   // Lanes 1 - 3 wave into lane 0 over the merge and out of it over the split; the outer
   // wave carries the road edge.

@@ -12,6 +12,7 @@ LineType LineOf(const char* code) {
   if (std::strcmp(code, "B") == 0) return LineType::kBrokenWhite;
   if (std::strcmp(code, "C") == 0 || std::strcmp(code, "S") == 0) return LineType::kContinuousWhite;
   if (std::strcmp(code, "Cy") == 0) return LineType::kContinuousYellow;
+  if (std::strcmp(code, "By") == 0) return LineType::kBrokenYellow;
   return LineType::kNone;
 }
 

@@ -20,7 +20,7 @@
 
 namespace copo::sim {
 
-std::unique_ptr<ScenarioMap> BuildIntersection() {
+std::unique_ptr<ScenarioMap> BuildIntersection(const MapOptions& /*options: none concern it*/) {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "intersection";
   map->default_agents = 30;

@@ -186,7 +186,7 @@ std::vector<SpaceRoads> AddHalf(RoadNetwork& net, const HalfNodes& nodes, int fi
 
 }  // namespace
 
-std::unique_ptr<ScenarioMap> BuildParkingLot() {
+std::unique_ptr<ScenarioMap> BuildParkingLot(const MapOptions& /*options: none concern it*/) {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "parkinglot";
   map->default_agents = 10;

@@ -20,7 +20,7 @@
 #include "sim/scenarios/four_arm.h"
 
 namespace copo::sim {
-std::unique_ptr<ScenarioMap> BuildRoundabout() {
+std::unique_ptr<ScenarioMap> BuildRoundabout(const MapOptions& /*options: none concern it*/) {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "roundabout";
   map->default_agents = 40;

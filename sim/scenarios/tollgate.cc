@@ -14,6 +14,9 @@
 //
 // The westbound half is the eastbound one mirrored about the centre line, so it meets the
 // narrowing first and the toll block at the same x; its destination ends at x = 10.
+// With env.broken_merge_split_centre_line (MetaDrive master from 2022-07-22) the centre
+// line of the Split's taper (widen), the Merge's taper (narrow) and the Merge's socket (the
+// exit) is broken yellow.
 // Rules (marl_tollgate.py): out of road is a sidewalk or the yellow line only; at most
 // 3 km/h in the toll block, and at least 30 env steps there.
 #include "sim/scenario.h"
@@ -21,7 +24,7 @@
 
 namespace copo::sim {
 
-std::unique_ptr<ScenarioMap> BuildTollgate() {
+std::unique_ptr<ScenarioMap> BuildTollgate(const MapOptions& options) {
   auto map = std::make_unique<ScenarioMap>();
   map->name = "tollgate";
   map->default_agents = 40;
@@ -43,7 +46,11 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
 
   constexpr double kBoothLength = 10.0;
   const std::vector<LaneLines> three = {{"Cy", "B"}, {"B", "B"}, {"B", "S"}};
-  const std::vector<LaneLines> open3 = {{"Cy", "-"}, {"-", "-"}, {"-", "-"}};
+  // bottleneck.py Merge and Split: the tapers and the Merge's socket take the block's centre
+  // line type; the Split's socket (the apron) keeps the default, continuous.
+  const char* centre = options.broken_merge_split_centre_line ? "By" : "Cy";
+  const std::vector<LaneLines> open3 = {{centre, "-"}, {"-", "-"}, {"-", "-"}};
+  const std::vector<LaneLines> exit3 = {{centre, "B"}, {"B", "B"}, {"B", "S"}};
   std::vector<LaneLines> apron = {{"Cy", "B"}}, toll = {{"Cy", "C"}};
   for (int k = 1; k < 7; ++k) {
     apron.push_back({"B", "B"});
@@ -58,7 +65,7 @@ std::unique_ptr<ScenarioMap> BuildTollgate() {
   road.Add("apron", "toll", "apron", StraightLanes(105, 107, apron));
   const auto [toll_eb, toll_wb] = road.Add("toll", "narrow", "toll", StraightLanes(107, 117, toll));
   road.Add("narrow", "exit", "narrow", StraightLanes(117, 152, open3));
-  const auto exit = road.Add("exit", "end", "exit", StraightLanes(152, 222, three));
+  const auto exit = road.Add("exit", "end", "exit", StraightLanes(152, 222, exit3));
   // Lanes 3 - 7 fan out from lane 2 over the widening and wave back into it over the
   // narrowing; the outermost wave carries the road edge.
   for (int k = 1; k <= 5; ++k) {
