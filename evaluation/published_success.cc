@@ -34,9 +34,18 @@ bool IsNumber(const std::string& text) {
 }  // namespace
 
 StatusOr<std::vector<PublishedSuccess>> ParsePublishedSuccess(const std::string& csv) {
-  static const std::vector<std::string> kColumns = {
-      "algorithm",      "variant",       "scenario", "paper_mean",         "paper_std",
-      "benchmark_mean", "benchmark_std", "npz",      "authors_checkpoint", "source"};
+  static const std::vector<std::string> kColumns = {"algorithm",
+                                                    "variant",
+                                                    "scenario",
+                                                    "paper_mean",
+                                                    "paper_std",
+                                                    "benchmark_mean",
+                                                    "benchmark_std",
+                                                    "benchmark_2022_07_mean",
+                                                    "benchmark_2022_07_std",
+                                                    "npz",
+                                                    "authors_checkpoint",
+                                                    "source"};
   const std::vector<std::string> scenarios = sim::ScenarioNames();
   std::vector<PublishedSuccess> rows;
   std::stringstream in(csv);
@@ -55,13 +64,14 @@ StatusOr<std::vector<PublishedSuccess>> ParsePublishedSuccess(const std::string&
     if (f.size() != kColumns.size())
       return Status::Invalid(at + std::to_string(f.size()) + " fields, not " +
                              std::to_string(kColumns.size()));
-    PublishedSuccess r{f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9]};
+    PublishedSuccess r{f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10], f[11]};
     if (r.algorithm.empty()) return Status::Invalid(at + "no algorithm");
     if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end())
       return Status::Invalid(at + UnknownName("scenario", r.scenario, scenarios));
     // A figure comes with its spread: both, or neither.
     for (const auto& [mean, std] :
-         {std::pair{r.paper_mean, r.paper_std}, std::pair{r.benchmark_mean, r.benchmark_std}}) {
+         {std::pair{r.paper_mean, r.paper_std}, std::pair{r.benchmark_mean, r.benchmark_std},
+          std::pair{r.benchmark_2022_07_mean, r.benchmark_2022_07_std}}) {
       if (mean.empty() != std.empty()) return Status::Invalid(at + "a mean without its std");
       if (!mean.empty() && !(IsNumber(mean) && IsNumber(std)))
         return Status::Invalid(at + "'" + mean + "' / '" + std + "' is not a number");

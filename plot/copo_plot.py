@@ -74,14 +74,15 @@ def paper_success(rows):
     return table
 
 
-def benchmark_success(rows):
+def benchmark_success(rows, column="benchmark"):
     """{(algorithm, variant): {scenario: (mean, std)}}, the MetaDrive 0.2.5 benchmark's best
-    training success per seed, mean and std over its 8 seeds, as text."""
+    training success per seed, mean and std over its 8 seeds, as text; column
+    "benchmark_2022_07" for its first round (July 2022)."""
     table = {}
     for r in rows:
-        if r["benchmark_mean"]:
+        if r[column + "_mean"]:
             table.setdefault((r["algorithm"], r["variant"]), {})[r["scenario"]] = (
-                r["benchmark_mean"], r["benchmark_std"])
+                r[column + "_mean"], r[column + "_std"])
     return table
 
 
@@ -403,18 +404,20 @@ def with_count(values, scale=100.0):
     return f"{pm(got, scale)} ({len(got)} seed{'s' if len(got) != 1 else ''})"
 
 
-def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table):
+def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, july_table):
     """The paper's Table 1 as one table: each cell's M1 and M2 beside the CoPO benchmark's M2
-    and the paper's figure, every figure with its seeds."""
+    (both its rounds) and the paper's figure, every figure with its seeds."""
     lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
              "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
              "population's test; M2: the highest success_rate_smoothed in training, the "
              "benchmark's own measure (docs/spec.md 3.2). Benchmark: the CoPO repository's "
-             "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO); paper: "
-             "Table 1 (tests of 8 seeds' populations, pgdrive's world of 2021); "
-             "data/published_success.csv.", "",
+             "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO), trained "
+             "in October 2022; its July 2022 round: the same code on a MetaDrive with the "
+             "tag's rules (no CL); paper: Table 1 (tests of 8 seeds' populations, pgdrive's "
+             "world of 2021); data/published_success.csv.", "",
              "| Scenario | Algorithm | M1 final test | M2 training success | "
-             "benchmark M2 (8 seeds) | paper (8 seeds) |", "|---|---|---|---|---|---|"]
+             "benchmark M2 (8 seeds) | paper (8 seeds) | benchmark M2, July 2022 (8 seeds) |",
+             "|---|---|---|---|---|---|---|"]
     variant = {"mfpo": "mean_field"}
     for s in scenarios:
         for a in algorithms:
@@ -424,9 +427,11 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table):
             m1, m2, _ = zip(*[measures(t) for t in ts])
             bench = benchmark_table.get((a, variant.get(a, "")), {}).get(s)
             paper = paper_table.get(a, {}).get(s)
+            july = july_table.get((a, variant.get(a, "")), {}).get(s)
             lines.append(f"| {s} | {a} | {with_count(m1)} | {with_count(m2)} | " +
                          ("%s ± %s" % bench if bench else "-") + " | " +
-                         ("%s ± %s" % paper if paper else "-") + " |")
+                         ("%s ± %s" % paper if paper else "-") + " | " +
+                         ("%s ± %s" % july if july else "-") + " |")
     return lines
 
 
@@ -579,6 +584,7 @@ def write_report(trials, path, title):
         lines.append(f"| {a} | " + " | ".join(cells) + " |")
     published = read_published()
     paper_table, benchmark_table = paper_success(published), benchmark_success(published)
+    july_table = benchmark_success(published, "benchmark_2022_07")
 
     def published_rows(label, table):
         return [f"| {label(key)} | " + " | ".join(
@@ -599,7 +605,16 @@ def write_report(trials, path, title):
                   "|---|" + "---|" * len(scenarios)]
         lines += published_rows(
             lambda k: f"{k[0]} (benchmark{', ' + k[1] if k[1] else ''})", benchmark)
-    lines += table1_section(trials, scenarios, algorithms, paper_table, benchmark_table)
+    july = {k: v for a in algorithms for k, v in july_table.items() if k[0] == a}
+    if july:
+        lines += ["", "The same benchmark's first round, July 2022 (the same code and measure "
+                  "on a MetaDrive with the tag's rules; no CL row):", "",
+                  "| Algorithm | " + " | ".join(scenarios) + " |",
+                  "|---|" + "---|" * len(scenarios)]
+        lines += published_rows(
+            lambda k: f"{k[0]} (benchmark, July 2022{', ' + k[1] if k[1] else ''})", july)
+    lines += table1_section(trials, scenarios, algorithms, paper_table, benchmark_table,
+                            july_table)
     lines += measures_section(trials, scenarios, algorithms)
     lines += ["", "The tables below are exploratory (measures added before and after the "
               "experiments' trials; docs/spec.md 3.2 says which back a claim)."]

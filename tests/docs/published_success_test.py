@@ -31,6 +31,7 @@ scenarios = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot
 # The file itself: each row's source names exactly the sources whose columns it fills.
 for r in rows:
     given = {"paper": bool(r["paper_mean"]), "benchmark": bool(r["benchmark_mean"]),
+             "benchmark_2022_07": bool(r["benchmark_2022_07_mean"]),
              "authors_notes": bool(r["authors_checkpoint"])}
     check(set(r["source"].split("+")) == {k for k, v in given.items() if v},
           f"{r['algorithm']} {r['variant']} {r['scenario']}: source '{r['source']}' names "
@@ -59,8 +60,12 @@ try:
                  == (a, "", "intersection"))
         want = f"| {a} (benchmark) | {b['benchmark_mean']} ± {b['benchmark_std']} |"
         check(want in report.splitlines(), f"the report's benchmark row: {want}")
+        want = (f"| {a} (benchmark, July 2022) | {b['benchmark_2022_07_mean']} ± "
+                f"{b['benchmark_2022_07_std']} |")
+        check(want in report.splitlines(), f"the report's July 2022 row: {want}")
         suffix = (f" | {b['benchmark_mean']} ± {b['benchmark_std']} | "
-                  f"{paper[(a, 'intersection')][0]} ± {paper[(a, 'intersection')][1]} |")
+                  f"{paper[(a, 'intersection')][0]} ± {paper[(a, 'intersection')][1]} | "
+                  f"{b['benchmark_2022_07_mean']} ± {b['benchmark_2022_07_std']} |")
         check(any(l.startswith(f"| intersection | {a} | ") and l.endswith(suffix)
                   for l in report.splitlines()), f"the report's Table 1 row ends {suffix}")
 
