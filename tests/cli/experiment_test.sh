@@ -196,10 +196,10 @@ grep -qF "| intersection | ipo | 2 | 55.0 ± 5.0 (50.0, 60.0) | 65.0 ± 5.0 (60.
   && grep -qF "| intersection | copo | 2 | 72.0 ± 2.0 (70.0, 74.0) | 78.0 ± 2.0 (80.0, 76.0) | 78.0 ± 3.0 (75.0, 81.0) |" "$m/report.md" \
   && ok "report's measures M1 - M3: mean ± std and every seed's value" \
   || bad "measures table: $(grep -A8 'Measures M1' "$m/report.md")"
-# Table 1 as one table: M1 and M2 with their seeds beside the benchmark's and the paper's
-# figures (their values: tests/docs/published_success_test.py).
-grep -qE "^\| intersection \| ipo \| 55\.0 ± 5\.0 \(2 seeds\) \| 65\.0 ± 5\.0 \(2 seeds\) \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$" "$m/report.md" \
-  && grep -qE "^\| intersection \| copo \| 72\.0 ± 2\.0 \(2 seeds\) \| 78\.0 ± 2\.0 \(2 seeds\) \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$" "$m/report.md" \
+# Table 1 as one table: M1 and M2 with their seeds beside the benchmark's (October and July
+# 2022) and the paper's figures (their values: tests/docs/published_success_test.py).
+grep -qE "^\| intersection \| ipo \| 55\.0 ± 5\.0 \(2 seeds\) \| 65\.0 ± 5\.0 \(2 seeds\) \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$" "$m/report.md" \
+  && grep -qE "^\| intersection \| copo \| 72\.0 ± 2\.0 \(2 seeds\) \| 78\.0 ± 2\.0 \(2 seeds\) \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \| [0-9.]+ ± [0-9.]+ \|$" "$m/report.md" \
   && ok "report's Table 1: M1, M2 and their seeds beside the published figures" \
   || bad "Table 1: $(grep -A8 '## Table 1' "$m/report.md")"
 want=$(/usr/bin/python3 -c "
