@@ -412,11 +412,11 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
              "population's test; M2: the highest success_rate_smoothed in training, the "
              "benchmark's own measure (docs/spec.md 3.2). Benchmark: the CoPO repository's "
              "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO), trained "
-             "in October 2022; its July 2022 round: the same code on a MetaDrive with the "
-             "tag's rules (no CL); paper: Table 1 (tests of 8 seeds' populations, pgdrive's "
+             "in October 2022; its July 2022 round: the same code on a MetaDrive that, by "
+             "copo's reading of its commits, had the tag's rules (no CL); paper: Table 1 (tests of 8 seeds' populations, pgdrive's "
              "world of 2021); data/published_success.csv.", "",
              "| Scenario | Algorithm | M1 final test | M2 training success | "
-             "benchmark M2 (8 seeds) | paper (8 seeds) | benchmark M2, July 2022 (8 seeds) |",
+             "benchmark M2 (8 seeds) | benchmark M2, July 2022 (8 seeds) | paper (8 seeds) |",
              "|---|---|---|---|---|---|---|"]
     variant = {"mfpo": "mean_field"}
     for s in scenarios:
@@ -430,8 +430,8 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
             july = july_table.get((a, variant.get(a, "")), {}).get(s)
             lines.append(f"| {s} | {a} | {with_count(m1)} | {with_count(m2)} | " +
                          ("%s ± %s" % bench if bench else "-") + " | " +
-                         ("%s ± %s" % paper if paper else "-") + " | " +
-                         ("%s ± %s" % july if july else "-") + " |")
+                         ("%s ± %s" % july if july else "-") + " | " +
+                         ("%s ± %s" % paper if paper else "-") + " |")
     return lines
 
 
@@ -608,7 +608,8 @@ def write_report(trials, path, title):
     july = {k: v for a in algorithms for k, v in july_table.items() if k[0] == a}
     if july:
         lines += ["", "The same benchmark's first round, July 2022 (the same code and measure "
-                  "on a MetaDrive with the tag's rules; no CL row):", "",
+                  "on a MetaDrive that, by copo's reading of its commits, had the tag's rules; "
+                  "no CL row):", "",
                   "| Algorithm | " + " | ".join(scenarios) + " |",
                   "|---|" + "---|" * len(scenarios)]
         lines += published_rows(

@@ -95,6 +95,12 @@ StatusOr<std::unique_ptr<MultiAgentEnv>> MultiAgentEnv::Create(const proto::EnvC
   const double range =
       config.lidar_range_m() == 0 ? map->default_lidar_range : config.lidar_range_m();
 
+  // pgdrive's line cut of 2021 makes a straight broken line one box: the centre line of
+  // MetaDrive's master of 2022 would look unbroken, a mix of two worlds that never was.
+  if (config.broken_merge_split_centre_line() && config.pgdrive_2021_line_cut())
+    return Status::Invalid(
+        "broken_merge_split_centre_line = true cannot hold with pgdrive_2021_line_cut = true: "
+        "that cut draws a straight broken line as one box");
   // A car that drives on after its crash needs contacts that let it move.
   if (!config.crash_done() && config.dynamics() == proto::EnvConfig::KINEMATIC)
     return Status::Invalid(

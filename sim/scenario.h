@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "sim/road_network.h"
@@ -106,7 +107,8 @@ struct MapOptions {
   bool broken_merge_split_centre_line = false;
 
   bool operator<(const MapOptions& o) const {
-    return broken_merge_split_centre_line < o.broken_merge_split_centre_line;
+    // Every field, in order, so that the shared maps' cache keeps each variant apart.
+    return std::tie(broken_merge_split_centre_line) < std::tie(o.broken_merge_split_centre_line);
   }
 };
 

@@ -31,6 +31,7 @@ done <<'TABLE'
 table1 full 160 320
 table1 reduced 24 48
 table1 local_1m 160 320
+table1 local_1m_master_2022_10 64 128
 table2 full 160 160
 table2 reduced 12 12
 table2 local_1m 160 160

@@ -64,8 +64,8 @@ try:
                 f"{b['benchmark_2022_07_std']} |")
         check(want in report.splitlines(), f"the report's July 2022 row: {want}")
         suffix = (f" | {b['benchmark_mean']} ± {b['benchmark_std']} | "
-                  f"{paper[(a, 'intersection')][0]} ± {paper[(a, 'intersection')][1]} | "
-                  f"{b['benchmark_2022_07_mean']} ± {b['benchmark_2022_07_std']} |")
+                  f"{b['benchmark_2022_07_mean']} ± {b['benchmark_2022_07_std']} | "
+                  f"{paper[(a, 'intersection')][0]} ± {paper[(a, 'intersection')][1]} |")
         check(any(l.startswith(f"| intersection | {a} | ") and l.endswith(suffix)
                   for l in report.splitlines()), f"the report's Table 1 row ends {suffix}")
 

@@ -41,12 +41,12 @@ TEST(MergeSplitCentreLine, BrokenOnTheMergeAndSplitRoadsOnly) {
   const std::vector<std::string> tollgate_solid = {"entrance", "entry", "apron", "toll"};
   for (bool broken : {false, true}) {
     const LineType changed = broken ? LineType::kBrokenYellow : LineType::kContinuousYellow;
+    auto b = MakeEnv("bottleneck", broken);
+    auto t = MakeEnv("tollgate", broken);
     for (const char* dir : {"_eb", "_wb"}) {
-      auto b = MakeEnv("bottleneck", broken);
       for (const auto& r : bottleneck_broken) EXPECT_EQ(CentreLine(*b, r + dir), changed) << r;
       for (const auto& r : bottleneck_solid)
         EXPECT_EQ(CentreLine(*b, r + dir), LineType::kContinuousYellow) << r;
-      auto t = MakeEnv("tollgate", broken);
       for (const auto& r : tollgate_broken) EXPECT_EQ(CentreLine(*t, r + dir), changed) << r;
       for (const auto& r : tollgate_solid)
         EXPECT_EQ(CentreLine(*t, r + dir), LineType::kContinuousYellow) << r;
@@ -54,25 +54,39 @@ TEST(MergeSplitCentreLine, BrokenOnTheMergeAndSplitRoadsOnly) {
   }
 }
 
-// Steers gently left from lane 0 of the Bottleneck's neck; the first event in 12 steps.
-Event DriftLeftInTheNeck(bool broken) {
+struct Drift {
+  Event event = Event::kNone;
+  double y = 0;  // where the car's centre was at the end (the centre line is y = 1.75)
+};
+
+// Steers gently left from lane 0 of the Bottleneck's neck for 14 steps, then back, 20 in all.
+Drift DriftLeftInTheNeck(bool broken) {
   auto env = MakeEnv("bottleneck", broken);
   PlacedVehicle p{LaneOf(*env, "neck_eb", 0), 2.0, 0, 4.0, 0, RoadByName(*env, "exit_eb")};
   EXPECT_TRUE(env->ResetWith(1, {&p, 1}).ok());
+  const AgentId id = env->agent_ids()[0];
   const float hold = HoldSpeedThrottle(env->vehicle_params(), 4.0);
-  for (int t = 0; t < 12 && !env->agent_ids().empty(); ++t) {
-    const float a[2] = {t < 8 ? 0.25f : -0.1f, hold};
+  Drift d;
+  for (int t = 0; t < 20 && !env->agent_ids().empty(); ++t) {
+    const float a[2] = {t < 14 ? 0.25f : -0.1f, hold};
     const StepBatch& b = env->Step(a);
-    if (b.info[0].event != Event::kNone) return b.info[0].event;
+    if (const Vehicle* v = env->FindVehicle(id)) d.y = v->state.pos.y;
+    if (b.info[0].event != Event::kNone) {
+      d.event = b.info[0].event;
+      break;
+    }
   }
-  return Event::kNone;
+  return d;
 }
 
 TEST(MergeSplitCentreLine, CrossingItInTheNeckEndsNoAgent) {
   // The same drift over the centre line: out of road on the tag's continuous line
-  // (cross_yellow_line_done), nothing on the broken one, which no rule reads.
-  EXPECT_EQ(DriftLeftInTheNeck(false), Event::kOutOfRoad);
-  EXPECT_EQ(DriftLeftInTheNeck(true), Event::kNone);
+  // (cross_yellow_line_done), nothing on the broken one, which no rule reads, though the
+  // car's centre ends over the westbound lane (measured: 0.64 m past the line).
+  EXPECT_EQ(DriftLeftInTheNeck(false).event, Event::kOutOfRoad);
+  const Drift broken = DriftLeftInTheNeck(true);
+  EXPECT_EQ(broken.event, Event::kNone);
+  EXPECT_GT(broken.y, 1.75 + 0.3);
 }
 
 // The Bottleneck's observation: the side detector's 4 beams (0 .. 3), 6 ego numbers, then
@@ -107,6 +121,17 @@ TEST(MergeSplitCentreLine, DetectorsSeeOneSetOfDashes) {
       EXPECT_NEAR(on_dash[kSideLeft] * side_range, near_face, 1e-3);
     }
   }
+}
+
+TEST(MergeSplitCentreLine, RefusedWithPgdrivesLineCut) {
+  // pgdrive's cut of 2021 would draw the broken centre line as one box.
+  proto::EnvConfig c;
+  c.set_scenario("bottleneck");
+  c.set_broken_merge_split_centre_line(true);
+  c.set_pgdrive_2021_line_cut(true);
+  auto env = MultiAgentEnv::Create(c);
+  ASSERT_FALSE(env.ok());
+  EXPECT_NE(env.status().message().find("pgdrive_2021_line_cut"), std::string::npos);
 }
 
 }  // namespace
