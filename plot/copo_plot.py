@@ -413,8 +413,9 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
              "benchmark's own measure (docs/spec.md 3.2). Benchmark: the CoPO repository's "
              "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO), trained "
              "in October 2022; its July 2022 round: the same code on a MetaDrive that, by "
-             "copo's reading of its commits, had the tag's rules (no CL); paper: Table 1 (tests of 8 seeds' populations, pgdrive's "
-             "world of 2021); data/published_success.csv.", "",
+             "copo's reading of its commits, had the tag's rules (no CL); paper: Table 1 "
+             "(tests of 8 seeds' populations, pgdrive's world of 2021); "
+             "data/published_success.csv.", "",
              "| Scenario | Algorithm | M1 final test | M2 training success | "
              "benchmark M2 (8 seeds) | benchmark M2, July 2022 (8 seeds) | paper (8 seeds) |",
              "|---|---|---|---|---|---|---|"]
@@ -586,34 +587,31 @@ def write_report(trials, path, title):
     paper_table, benchmark_table = paper_success(published), benchmark_success(published)
     july_table = benchmark_success(published, "benchmark_2022_07")
 
-    def published_rows(label, table):
-        return [f"| {label(key)} | " + " | ".join(
-            ("%s ± %s" % table[key][s]) if s in table[key] else "-" for s in scenarios) + " |"
+    def published_block(intro, label, table):
+        """A table of published figures, one row per key, after its introducing sentence."""
+        if not table:
+            return []
+        return ["", intro, "", "| Algorithm | " + " | ".join(scenarios) + " |",
+                "|---|" + "---|" * len(scenarios)] + [
+            f"| {label(key)} | " + " | ".join(
+                ("%s ± %s" % table[key][s]) if s in table[key] else "-" for s in scenarios) + " |"
             for key in table]
 
-    paper = {a: paper_table[a] for a in algorithms if a in paper_table}
-    if paper:
-        lines += ["", "The paper's Table 1 (docs/spec.md 4), for comparison:", "",
-                  "| Algorithm | " + " | ".join(scenarios) + " |",
-                  "|---|" + "---|" * len(scenarios)]
-        lines += published_rows(lambda a: f"{a} (paper)", paper)
-    benchmark = {k: v for a in algorithms for k, v in benchmark_table.items() if k[0] == a}
-    if benchmark:
-        lines += ["", "The CoPO repository's MetaDrive 0.2.5 benchmark (of each of 8 seeds the "
-                  "best training success, as M2 here):", "",
-                  "| Algorithm | " + " | ".join(scenarios) + " |",
-                  "|---|" + "---|" * len(scenarios)]
-        lines += published_rows(
-            lambda k: f"{k[0]} (benchmark{', ' + k[1] if k[1] else ''})", benchmark)
-    july = {k: v for a in algorithms for k, v in july_table.items() if k[0] == a}
-    if july:
-        lines += ["", "The same benchmark's first round, July 2022 (the same code and measure "
-                  "on a MetaDrive that, by copo's reading of its commits, had the tag's rules; "
-                  "no CL row):", "",
-                  "| Algorithm | " + " | ".join(scenarios) + " |",
-                  "|---|" + "---|" * len(scenarios)]
-        lines += published_rows(
-            lambda k: f"{k[0]} (benchmark, July 2022{', ' + k[1] if k[1] else ''})", july)
+    def variant_label(key):
+        return f", {key[1]}" if key[1] else ""
+
+    lines += published_block(
+        "The paper's Table 1 (docs/spec.md 4), for comparison:", lambda a: f"{a} (paper)",
+        {a: paper_table[a] for a in algorithms if a in paper_table})
+    lines += published_block(
+        "The CoPO repository's MetaDrive 0.2.5 benchmark (of each of 8 seeds the best training "
+        "success, as M2 here):", lambda k: f"{k[0]} (benchmark{variant_label(k)})",
+        {k: v for a in algorithms for k, v in benchmark_table.items() if k[0] == a})
+    lines += published_block(
+        "The same benchmark's first round, July 2022 (the same code and measure on a MetaDrive "
+        "that, by copo's reading of its commits, had the tag's rules; no CL row):",
+        lambda k: f"{k[0]} (benchmark, July 2022{variant_label(k)})",
+        {k: v for a in algorithms for k, v in july_table.items() if k[0] == a})
     lines += table1_section(trials, scenarios, algorithms, paper_table, benchmark_table,
                             july_table)
     lines += measures_section(trials, scenarios, algorithms)

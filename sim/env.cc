@@ -309,12 +309,11 @@ void MultiAgentEnv::BuildStatics() {
   for (const Lane& lane : net.lanes()) {
     for (double side : {1.0, -1.0}) {
       const LineType t = side > 0 ? lane.left : lane.right;
-      // A line between two lanes is in both lanes' specs. MetaDrive builds it once
-      // (pg_block.py create_in_world: every lane its right line, lane 0 of a positive road
-      // also its left), which matters for a broken one: its dashes start at the building
-      // lane's start, and a westbound copy of the centre line would fill its gaps.
-      const bool metadrive_builds = side < 0 || (lane.index == 0 && !net.road(lane.road).negative);
-      if (!IsContinuous(t) && !metadrive_builds) continue;
+      // A line between two lanes is in both lanes' specs. A broken one is built once, from
+      // the lane MetaDrive builds it from: its dashes start at that lane's start, and a
+      // westbound copy of the centre line would fill their gaps. (Continuous lines keep
+      // both copies: they are also bodies, and one copy would move the goldens.)
+      if (!IsContinuous(t) && !MetaDriveBuildsLine(net.road(lane.road), lane, side > 0)) continue;
       AddLineBoxes(lane, side * lane.width / 2, t, is_limit(t), &all_lines, &continuous_lines);
     }
     if (lane.curb_left) AddSidewalk(lane, lane.width / 2, 1.0);

@@ -187,15 +187,13 @@ LaneSurfaceWorld::LaneSurfaceWorld(const ScenarioMap& map, const Options& option
   std::vector<int> order = map.surface_order;
   if (order.empty())
     for (int r = 0; r < net.num_roads(); ++r) order.push_back(r);
-  // PGBlock.create_in_world: each lane's surfaces, then its lines; lane 0 of a positive
-  // road builds both of its lines, every other lane only its right one (the left one is
-  // its neighbour's right, or the centre line of the positive road).
+  // PGBlock.create_in_world: each lane's surfaces, then the lines it builds.
   for (int rid : order) {
     const Road& road = net.road(rid);
     for (int lid : road.lanes) {
       const Lane& lane = net.lane(lid);
       w.Surfaces(lane);
-      if (lane.index == 0 && !road.negative)
+      if (MetaDriveBuildsLine(road, lane, /*left=*/true))
         w.Line(lane, lane.width / 2, lane.left, lane.curb_left);
       w.Line(lane, -lane.width / 2, lane.right, lane.curb_right);
     }

@@ -62,6 +62,13 @@ struct Road {
   bool negative = false;
 };
 
+// MetaDrive builds each lane line once (pg_block.py create_in_world): every lane its right
+// line; lane 0 of a positive road also its left (the centre line). Every other left line
+// is a neighbour's right line, or the positive road's centre line, built from there.
+inline bool MetaDriveBuildsLine(const Road& road, const Lane& lane, bool left) {
+  return !left || (lane.index == 0 && !road.negative);
+}
+
 // Where a lane look-up found a point.
 struct LanePoint {
   int lane = -1;

@@ -16,13 +16,6 @@ LineType LineOf(const char* code) {
   return LineType::kNone;
 }
 
-void SetLines(LaneSpec* spec, LaneLines lines) {
-  spec->left = LineOf(lines.first);
-  spec->right = LineOf(lines.second);
-  spec->curb_left = std::strcmp(lines.first, "S") == 0;
-  spec->curb_right = std::strcmp(lines.second, "S") == 0;
-}
-
 // MetaDrive's negative lane: mirrored about the centre line and reversed. Mirroring swaps
 // left and right and reversing swaps them back, so the lines keep their sides.
 LaneSpec Negative(const LaneSpec& east) {
@@ -39,6 +32,13 @@ LaneSpec Negative(const LaneSpec& east) {
 }
 
 }  // namespace
+
+void SetLines(LaneSpec* spec, LaneLines lines) {
+  spec->left = LineOf(lines.first);
+  spec->right = LineOf(lines.second);
+  spec->curb_left = std::strcmp(lines.first, "S") == 0;
+  spec->curb_right = std::strcmp(lines.second, "S") == 0;
+}
 
 int TwoWayCorridor::EastNode(const std::string& name) {
   auto [it, fresh] = east_nodes_.try_emplace(name, -1);

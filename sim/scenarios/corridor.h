@@ -20,8 +20,11 @@ namespace copo::sim {
 
 // MetaDrive's line types of one lane, [left, right]: "-" none, "B" broken white, "C"
 // continuous white, "S" continuous white with a sidewalk (MetaDrive's SIDE), "Cy"
-// continuous yellow. E.g. {"Cy", "B"}.
+// continuous yellow, "By" broken yellow. E.g. {"Cy", "B"}.
 using LaneLines = std::pair<const char*, const char*>;
+
+// Sets a lane's lines and sidewalks from their codes.
+void SetLines(LaneSpec* spec, LaneLines lines);
 
 class TwoWayCorridor {
  public:

@@ -36,7 +36,6 @@
 // from a road end parks in a free space, reserved until it ends; a car leaving a space drives
 // to one of the three ways out.
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "sim/scenario.h"
@@ -63,22 +62,11 @@ constexpr double kTExitLength = 10.0;
 // The lot's two halves are each other turned 180 degrees about this point.
 constexpr Vec2 kLotCentre{(kAisleStart + kAisleEnd) / 2, kW / 2};
 
-LineType LineOf(const char* code) {
-  if (std::strcmp(code, "B") == 0) return LineType::kBrokenWhite;
-  if (std::strcmp(code, "C") == 0 || std::strcmp(code, "S") == 0) return LineType::kContinuousWhite;
-  if (std::strcmp(code, "By") == 0) return LineType::kBrokenYellow;
-  if (std::strcmp(code, "Cy") == 0) return LineType::kContinuousYellow;
-  return LineType::kNone;
-}
-
-// One lane with MetaDrive's line codes [left, right] ("S": white line and sidewalk).
+// One lane with MetaDrive's line codes [left, right] (sim/scenarios/corridor.h).
 std::vector<LaneSpec> OneLane(const LaneShape& shape, LaneLines lines) {
   LaneSpec spec;
   spec.shape = shape;
-  spec.left = LineOf(lines.first);
-  spec.right = LineOf(lines.second);
-  spec.curb_left = std::strcmp(lines.first, "S") == 0;
-  spec.curb_right = std::strcmp(lines.second, "S") == 0;
+  SetLines(&spec, lines);
   return {spec};
 }
 
