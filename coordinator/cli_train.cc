@@ -95,7 +95,7 @@ Command AddExperimentCommand(CLI::App& app) {
 Command AddPlotCommand(CLI::App& app) {
   struct Parsed {
     std::vector<std::string> results;
-    std::string out, report, title;
+    std::string out, report, title, table1;
   };
   auto p = std::make_shared<Parsed>();
   CLI::App* cmd =
@@ -104,7 +104,10 @@ Command AddPlotCommand(CLI::App& app) {
   cmd->add_option("--out", p->out, "folder for the figures (default: the first folder)");
   cmd->add_option("--report", p->report, "also write Markdown tables to this file");
   cmd->add_option("--title", p->title, "title of the report");
-  return {cmd, [p] { return RunPlot(p->results, p->out, p->report, p->title); }};
+  cmd->add_option("--table1", p->table1,
+                  "write only the paper's Table 1 (M1 and M2 beside the published figures, "
+                  "every cell) to this file, and draw nothing");
+  return {cmd, [p] { return RunPlot(p->results, p->out, p->report, p->title, {}, p->table1); }};
 }
 
 }  // namespace copo::coordinator

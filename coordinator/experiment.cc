@@ -353,7 +353,7 @@ Status RunExperiment(const ExperimentOptions& opt) {
 
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,
                const std::string& report, const std::string& title,
-               const std::vector<std::string>& tests) {
+               const std::vector<std::string>& tests, const std::string& table1) {
   const char* env_script = std::getenv("COPO_PLOT_SCRIPT");
   const std::string script = env_script ? env_script : SharedFile("plot/copo_plot.py");
   if (!fs::exists(script))
@@ -365,6 +365,7 @@ Status RunPlot(const std::vector<std::string>& results, const std::string& out,
   if (!out.empty()) argv.insert(argv.end(), {"--out", out});
   if (!report.empty()) argv.insert(argv.end(), {"--report", report});
   if (!title.empty()) argv.insert(argv.end(), {"--title", title});
+  if (!table1.empty()) argv.insert(argv.end(), {"--table1", table1});
   if (!tests.empty()) {
     std::string list;
     for (const auto& t : tests) list += (list.empty() ? "" : ",") + t;

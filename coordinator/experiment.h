@@ -76,9 +76,11 @@ Status RunExperiment(const ExperimentOptions& opt);
 
 // `copo plot RESULTS_DIR...`: the figures (and with `report`, the Markdown tables) of
 // results folders, drawn by plot/copo_plot.py with Debian's python3-matplotlib; `tests`,
-// if given, are the only test results it reads (an experiment's own).
+// if given, are the only test results it reads (an experiment's own). With `table1` it
+// writes only the paper's Table 1 there (every cell, the untrained ones saying so) and draws
+// nothing.
 Status RunPlot(const std::vector<std::string>& results, const std::string& out,
                const std::string& report, const std::string& title,
-               const std::vector<std::string>& tests = {});
+               const std::vector<std::string>& tests = {}, const std::string& table1 = "");
 
 }  // namespace copo::coordinator

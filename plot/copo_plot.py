@@ -401,12 +401,21 @@ def with_count(values, scale=100.0):
     got = finite(values)
     if not got:
         return "-"
-    return f"{pm(got, scale)} ({len(got)} seed{'s' if len(got) != 1 else ''})"
+    if len(got) == 1:  # one seed has no spread to show
+        return f"{got[0] * scale:.1f} (1 seed)"
+    return f"{pm(got, scale)} ({len(got)} seeds)"
 
 
-def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, july_table):
+TABLE1_ALGORITHMS = ["ipo", "mfpo", "cl", "copo"]
+
+
+def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, july_table,
+                   every_cell=False):
     """The paper's Table 1 as one table: each cell's M1 and M2 beside the CoPO benchmark's M2
-    (both its rounds) and the paper's figure, every figure with its seeds."""
+    (both its rounds) and the paper's figure, every figure with its seeds. every_cell: all
+    of the paper's five scenarios and four algorithms, a cell without trials saying so."""
+    if every_cell:
+        scenarios, algorithms = SCENARIO_ORDER, TABLE1_ALGORITHMS
     lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
              "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
              "population's test; M2: the highest success_rate_smoothed in training, the "
@@ -423,13 +432,17 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
     for s in scenarios:
         for a in algorithms:
             ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
-            if not ts:
+            if ts:
+                m1, m2, _ = zip(*[measures(t) for t in ts])
+                ours = f"{with_count(m1)} | {with_count(m2)}"
+            elif every_cell:
+                ours = "not trained yet | not trained yet"
+            else:
                 continue
-            m1, m2, _ = zip(*[measures(t) for t in ts])
             bench = benchmark_table.get((a, variant.get(a, "")), {}).get(s)
             paper = paper_table.get(a, {}).get(s)
             july = july_table.get((a, variant.get(a, "")), {}).get(s)
-            lines.append(f"| {s} | {a} | {with_count(m1)} | {with_count(m2)} | " +
+            lines.append(f"| {s} | {a} | {ours} | " +
                          ("%s ± %s" % bench if bench else "-") + " | " +
                          ("%s ± %s" % july if july else "-") + " | " +
                          ("%s ± %s" % paper if paper else "-") + " |")
@@ -687,11 +700,24 @@ def main():
     ap.add_argument("--report", help="also write Markdown tables to this file")
     ap.add_argument("--title", default="copo results", help="title of the report")
     ap.add_argument("--tests", help="read only these test results (comma-separated names)")
+    ap.add_argument("--table1", metavar="FILE",
+                    help="write only Table 1 (M1 and M2 beside the published figures) with "
+                    "every cell of the paper's, the untrained ones too, and draw nothing")
     args = ap.parse_args()
     # Means over seeds of steps that only some seeds reached: NaN is the intended answer.
     warnings.simplefilter("ignore", RuntimeWarning)
     try:
         trials = find_trials(args.results, set(args.tests.split(",")) if args.tests else None)
+        if args.table1:
+            published = read_published()
+            lines = table1_section(trials, [], [], paper_success(published),
+                                   benchmark_success(published),
+                                   benchmark_success(published, "benchmark_2022_07"),
+                                   every_cell=True)
+            with open(args.table1, "w") as f:
+                f.write("\n".join(lines[3:]) + "\n")  # no heading: it goes into a page
+            print(f"{len(trials)} trials; wrote {args.table1}")
+            return 0
         out = args.out or args.results[0]
         os.makedirs(out, exist_ok=True)
         written = [

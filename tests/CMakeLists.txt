@@ -106,6 +106,8 @@ copo_test(cli_train cli/train_test.sh ARGS ${COPO_BIN} LONG TIMEOUT 600)
 copo_test(docs_links docs/links_test.py ARGS ${CMAKE_SOURCE_DIR})
 # data/published_success.csv: copo plot, copo transplant and docs/spec.md show its figures.
 copo_test(published_success docs/published_success_test.py ARGS ${CMAKE_SOURCE_DIR} ${COPO_BIN})
+# docs/results/README.md's Table 1: copo plot --table1 of the trials it names.
+copo_test(docs_table1 docs/table1_test.py ARGS ${CMAKE_SOURCE_DIR})
 copo_test(tools_seed_intervals tools/seed_intervals_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/seed_intervals.py)
 copo_test(tools_crash_table tools/crash_table_test.sh
