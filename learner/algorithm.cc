@@ -640,4 +640,8 @@ int CurriculumAgents(int num_agents, int64_t done, int64_t total) {
   return std::max(1, static_cast<int>((num_agents * (phase + 1) + 3) / 4));
 }
 
+bool CountsForMeasures(bool curriculum, int64_t env_steps, int64_t total_env_steps) {
+  return !curriculum || env_steps * 4 > total_env_steps * 3;
+}
+
 }  // namespace copo::learner

@@ -162,4 +162,11 @@ void KeepUpdateMemory();
 // CL (docs/spec.md 2.4): the share of num_agents active in each of 4 equal phases of training.
 int CurriculumAgents(int num_agents, int64_t env_steps_done, int64_t total_env_steps);
 
+// Whether a progress row at env_steps counts for M2 and checkpoints/best (docs/spec.md 3.2).
+// Every row does, except CL's before the last quarter of its budget: the CoPO benchmark's
+// notebook reads CL's training success only where timesteps_total > 1.5M of its 2M, the
+// phase in which every agent drives (its few-agent phases succeed easily, and the repository
+// warns that their checkpoints test poorly).
+bool CountsForMeasures(bool curriculum, int64_t env_steps, int64_t total_env_steps);
+
 }  // namespace copo::learner

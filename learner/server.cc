@@ -157,7 +157,11 @@ struct LearnerServer::Impl {
     ckpt.set_episodes_total(episodes_total);
     // The best checkpoint by success_rate_smoothed (measure M3's) stays, whatever
     // keep_checkpoints prunes.
-    const bool best = CarryBestCheckpoint(window, last_success, iteration, &ckpt);
+    const double rated =
+        CountsForMeasures(algo->traits().curriculum, env_steps, trial.total_env_steps())
+            ? last_success
+            : std::numeric_limits<double>::quiet_NaN();
+    const bool best = CarryBestCheckpoint(window, rated, iteration, &ckpt);
     // The record holds everything up to a checkpoint before the checkpoint exists.
     if (recorder)
       if (Status s = recorder->Sync(); !s.ok()) return s;

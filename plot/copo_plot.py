@@ -87,9 +87,9 @@ def benchmark_success(rows, column="benchmark"):
 
 
 def read_params(trial_dir):
-    """scenario, algorithm, seed and agents of a trial, from the params.json `copo train`
-    writes beside params.txtpb (protobuf's JSON mapping of the trial: 64-bit numbers are
-    strings); else from its <scenario>/<algo>/seed_<s> path."""
+    """scenario, algorithm, seed, agents and total env steps of a trial, from the params.json
+    `copo train` writes beside params.txtpb (protobuf's JSON mapping of the trial: 64-bit
+    numbers are strings); else from its <scenario>/<algo>/seed_<s> path (the last two None)."""
     params = {}
     path = os.path.join(trial_dir, "params.json")
     if os.path.exists(path):
@@ -103,10 +103,10 @@ def read_params(trial_dir):
         parts = os.path.normpath(trial_dir).split(os.sep)
         if len(parts) < 3:
             raise PlotError(f"{trial_dir}: no params.json and no <scenario>/<algo>/seed_<s> path")
-        return parts[-3], parts[-2], parts[-1].replace("seed_", ""), None
-    agents = env.get("num_agents")
+        return parts[-3], parts[-2], parts[-1].replace("seed_", ""), None, None
+    agents, total = env.get("num_agents"), params.get("total_env_steps")
     return (env["scenario"], algo["name"], str(algo.get("seed", "0")),
-            int(agents) if agents else None)
+            int(agents) if agents else None, int(total) if total else None)
 
 
 def find_trials(folders, tests=None):
@@ -132,9 +132,10 @@ def find_trials(folders, tests=None):
             for col in ("env_steps", "success_rate"):
                 if col not in progress.columns:
                     raise PlotError(f"{csv}: no '{col}' column (not a copo progress.csv)")
-            scenario, algorithm, seed, agents = read_params(root)
+            scenario, algorithm, seed, agents, total = read_params(root)
             trials.append({"dir": root, "scenario": scenario, "algorithm": algorithm,
-                           "seed": seed, "agents": agents, "progress": progress,
+                           "seed": seed, "agents": agents, "total_env_steps": total,
+                           "progress": progress,
                            "eval": read_evals(root, tests)})
         if found == 0:
             raise PlotError(f"{folder}: no progress.csv found (not a copo results folder)")
@@ -330,10 +331,16 @@ def end_of_training_success(t):
 
 def smoothed_training_success(t):
     """M2 (docs/spec.md 3.2): the highest success_rate_smoothed of a trial, the CoPO
-    benchmark's measure done its way; NaN for a trial trained before the column existed."""
+    benchmark's measure done its way; NaN for a trial trained before the column existed.
+    CL's rows count only in the last quarter of its budget, where every agent drives, as the
+    benchmark's notebook keeps CL's rows past 1.5M of 2M env steps (and the learner picks
+    CL's checkpoints/best, M3's, by the same rule)."""
     p = t["progress"]
     if "success_rate_smoothed" not in p:
         return math.nan
+    if t["algorithm"] == "cl":
+        total = t.get("total_env_steps") or p["env_steps"].max()
+        p = p[p["env_steps"] * 4 > total * 3]
     v = p["success_rate_smoothed"].dropna()
     return math.nan if v.empty else float(v.max())
 

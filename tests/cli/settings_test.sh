@@ -105,6 +105,18 @@ for c in "$work/k/checkpoints/best" "$work/k/checkpoints/$(cat "$work/k/checkpoi
     || bad "eval $c: $(tail -1 "$work/e.log")"
 done
 
+# CL's best checkpoint comes from the last quarter of its budget, where every agent drives
+# (the benchmark's measure leaves out CL's earlier phases: docs/spec.md 3.2).
+# Every checkpoint from the second on has a smoothed success here (0 or more), so without the
+# rule the first would already be "the best so far".
+"$copo" train --env bottleneck --agents 4 --batch-steps 64 --episode-steps 60 --steps 640 \
+  --workers 1 --learner-threads 1 --no-picture --algo cl --checkpoint-every 2 \
+  --out "$work/cl" > "$work/cl.log" 2>&1 || bad "CL trial: $(tail -2 "$work/cl.log")"
+bests=$(grep -o "([0-9]* env steps, the best so far)" "$work/cl/logs/learner.log" | grep -o "^([0-9]*" | tr -d '(')
+[ -n "$bests" ] && [ "$(echo "$bests" | sort -n | head -1)" -gt 480 ] && [ -s "$work/cl/checkpoints/best" ] \
+  && ok "CL's best checkpoints are all of the last quarter (at env steps $(echo $bests))" \
+  || bad "CL's best checkpoints at env steps '$(echo $bests)'"
+
 "$copo" train --help > "$work/h.txt" 2>&1
 grep -q "intersection" "$work/h.txt" && grep -q "train_batch_env_steps 1600" "$work/h.txt" \
   && grep -q "sets total_env_steps 1000000)" "$work/h.txt" && grep -q -- "--set" "$work/h.txt" \

@@ -66,5 +66,16 @@ import copo_plot  # noqa: E402
 
 check(copo_plot.with_count([0.5]) == "50.0 (1 seed)", "one seed: '50.0 (1 seed)'")
 check(copo_plot.with_count([0.5, 0.7]) == "60.0 ± 10.0 (2 seeds)", "two seeds: mean ± std")
+
+# 4. CL's M2 reads only the last quarter of its budget (the benchmark's notebook: CL's rows
+#    past 1.5M of 2M env steps); every other algorithm, every row.
+import pandas as pd  # noqa: E402
+
+rows_ = pd.DataFrame({"env_steps": [250, 500, 750, 751, 1000],
+                      "success_rate_smoothed": [0.9, 0.8, 0.7, 0.4, 0.5]})
+cl = {"algorithm": "cl", "total_env_steps": 1000, "progress": rows_}
+check(copo_plot.smoothed_training_success(cl) == 0.5, "CL's M2: the best row past 750 of 1000")
+check(copo_plot.smoothed_training_success(dict(cl, algorithm="ipo")) == 0.9,
+      "IPO's M2: the best row of all")
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)

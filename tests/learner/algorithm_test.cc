@@ -458,6 +458,15 @@ TEST(Curriculum, FourEqualPhases) {
   EXPECT_EQ(CurriculumAgents(10, 0, 1000), 3);
 }
 
+TEST(Curriculum, OnlyTheLastQuarterCountsForTheMeasures) {
+  // The benchmark's notebook: CL's rows with timesteps_total > 1.5M of 2M.
+  EXPECT_FALSE(CountsForMeasures(true, 1'500'000, 2'000'000));
+  EXPECT_TRUE(CountsForMeasures(true, 1'500'001, 2'000'000));
+  EXPECT_FALSE(CountsForMeasures(true, 750'000, 1'000'000));
+  EXPECT_TRUE(CountsForMeasures(true, 751'200, 1'000'000));
+  EXPECT_TRUE(CountsForMeasures(false, 0, 1'000'000));  // every other algorithm: every row
+}
+
 }  // namespace
 }  // namespace copo::learner
 
