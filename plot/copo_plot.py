@@ -5,7 +5,8 @@ Reads every trial folder below the given folders (a trial folder holds progress.
 params.json, as `copo train` writes them) and the test results that `copo experiment`
 keeps in each trial's eval/ folder, and writes PNG figures with matplotlib:
 
-  learning_curves.png  success rate over env steps, mean and std over seeds, per algorithm
+  learning_curves.png  success rate over env steps (success_rate_smoothed, M2's series, where
+                       every trial logs it), mean and std over seeds, per algorithm
   lcf.png              the LCF distribution's mean and std over training (CoPO family)
   entropy.png          the policy's entropy over training, one line per seed: a policy whose
                        entropy climbs back while its success falls is losing its signal
@@ -253,17 +254,32 @@ def scenario_panels(trials):
     return fig, algorithms, color_of(algorithms), panels
 
 
+def has_smoothed(t):
+    p = t["progress"]
+    return "success_rate_smoothed" in p and p["success_rate_smoothed"].notna().any()
+
+
 def plot_learning_curves(trials, out):
+    """M2's series, success_rate_smoothed (the benchmark's own curve), where every trial has
+    it; else the older success_rate with a moving mean over ~5 % of training (its rows are
+    noisy 10-iteration windows)."""
+    smoothed = all(has_smoothed(t) for t in trials)
     fig, algorithms, colors, panels = scenario_panels(trials)
     for ax, scenario, ts, grid in panels:
         for a in algorithms:
-            # A moving mean over ~5 % of training: progress rows are noisy test windows.
-            curves = seed_curves([t for t in ts if t["algorithm"] == a], "success_rate", grid)
-            if len(curves):
-                curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
+            sel = [t for t in ts if t["algorithm"] == a]
+            if smoothed:
+                curves = seed_curves(sel, "success_rate_smoothed", grid)
+            else:
+                curves = seed_curves(sel, "success_rate", grid)
+                if len(curves):
+                    curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
             band(ax, grid, curves, a, colors[a])
-        label_panel(ax, scenario, "env steps", "success rate", unit_range=True)
-    return save(fig, out, "Success rate during training (mean and std over seeds)")
+        label_panel(ax, scenario, "env steps",
+                    "success_rate_smoothed" if smoothed else "success rate", unit_range=True)
+    what = ("over the last 100 finished episodes (M2's series)" if smoothed else
+            "of the agents that ended in the last 10 iterations, moving mean of 10 rows")
+    return save(fig, out, f"Success rate during training, {what}; mean and std over seeds")
 
 
 def plot_lcf(trials, out):
