@@ -254,16 +254,18 @@ def scenario_panels(trials):
     return fig, algorithms, color_of(algorithms), panels
 
 
-def has_smoothed(t):
-    p = t["progress"]
-    return "success_rate_smoothed" in p and p["success_rate_smoothed"].notna().any()
+def curve_column(trials):
+    """The learning curves' column: success_rate_smoothed where every trial has it."""
+    return "success_rate_smoothed" if all(
+        "success_rate_smoothed" in t["progress"] and
+        t["progress"]["success_rate_smoothed"].notna().any() for t in trials) else "success_rate"
 
 
 def plot_learning_curves(trials, out):
     """M2's series, success_rate_smoothed (the benchmark's own curve), where every trial has
     it; else the older success_rate with a moving mean over ~5 % of training (its rows are
     noisy 10-iteration windows)."""
-    smoothed = all(has_smoothed(t) for t in trials)
+    smoothed = curve_column(trials) == "success_rate_smoothed"
     fig, algorithms, colors, panels = scenario_panels(trials)
     for ax, scenario, ts, grid in panels:
         for a in algorithms:

@@ -77,5 +77,11 @@ cl = {"algorithm": "cl", "total_env_steps": 1000, "progress": rows_}
 check(copo_plot.smoothed_training_success(cl) == 0.5, "CL's M2: the best row past 750 of 1000")
 check(copo_plot.smoothed_training_success(dict(cl, algorithm="ipo")) == 0.9,
       "IPO's M2: the best row of all")
+
+# 5. The learning curves draw M2's series where every trial has it, else the older column.
+old = {"progress": pd.DataFrame({"env_steps": [1], "success_rate": [0.1]})}
+check(copo_plot.curve_column([cl]) == "success_rate_smoothed", "curves: success_rate_smoothed")
+check(copo_plot.curve_column([cl, old]) == "success_rate",
+      "curves: success_rate when a trial predates the smoothed column")
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
