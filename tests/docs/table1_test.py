@@ -2,7 +2,8 @@
 """docs/results/README.md's Table 1 is what `copo plot --table1` makes of the trials it names:
 a figure edited by hand, a trial added without the table following, or a cell of the paper's
 grid left out fails here. Also: a cell without trials says so, one with trials shows its
-seeds' count, a single seed shows no spread.
+seeds' count, a single seed shows no spread, CL's M2 reads only its last quarter, and the
+learning curves draw M2's series.
     table1_test.py SOURCE_DIR"""
 import pathlib
 import re
