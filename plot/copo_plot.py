@@ -396,7 +396,7 @@ def measures_section(trials, scenarios, algorithms):
     lines = ["", "## Measures M1 - M3 (docs/spec.md 3.2)", "",
              "Success rate (%), mean ± std over seeds, then every seed's value. M1: the final "
              "population's test; M2: the highest success_rate_smoothed during training (the "
-             "CoPO benchmark's measure); M3: checkpoints/best (the saved checkpoint of the "
+             "CoPO benchmark's measure; CL's of its last quarter, with every agent); M3: checkpoints/best (the saved checkpoint of the "
              "highest success_rate_smoothed) on the same test. '-': not measured (a test not "
              "run, or a trial trained before success_rate_smoothed was logged).", "",
              "| Scenario | Algorithm | Seeds | M1 final test | M2 training success | "
@@ -443,8 +443,9 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
         scenarios, algorithms = SCENARIO_ORDER, TABLE1_ALGORITHMS
     lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
              "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
-             "population's test; M2: the highest success_rate_smoothed in training, the "
-             "benchmark's own measure (docs/spec.md 3.2). Benchmark: the CoPO repository's "
+             "population's test; M2: the highest success_rate_smoothed in training (CL's: of "
+             "its last quarter, with every agent), the benchmark's own measure (docs/spec.md "
+             "3.2). Benchmark: the CoPO repository's "
              "MetaDrive 0.2.5 benchmark (M2, 8 seeds; MFPO as its mean-field CCPPO), trained "
              "in October 2022; its July 2022 round: the same code on a MetaDrive that, by "
              "copo's reading of its commits, had the tag's rules (no CL); paper: Table 1 "
