@@ -148,8 +148,11 @@ else
   echo "FAIL: experiment --out (exit $rc, $trials trials in it): $plan"; failures=$((failures + 1))
 fi
 [ -e "$work/exp_out" ] && { echo "FAIL: a dry run created $work/exp_out"; failures=$((failures + 1)); }
-if [ -d "$root/results" ] && [ -n "$(find "$root/results" -newer "$work/marker" -print -quit)" ]; then
-  echo "FAIL: experiment --out --dry-run wrote into $root/results"; failures=$((failures + 1))
+# The profile's own out folder, results/table1-reduced (experiments/table1.yaml): only there,
+# since a trial running in this checkout may write elsewhere in results/ meanwhile.
+default_out=$root/results/table1-reduced
+if [ -e "$default_out" ] && [ -n "$(find "$default_out" -newer "$work/marker" -print -quit)" ]; then
+  echo "FAIL: experiment --out --dry-run wrote into $default_out"; failures=$((failures + 1))
 fi
 # Good input still works, and --json prints JSON lines.
 out=$("$copo" eval --env bottleneck --policy random --episodes 1 --agents 3 --json) || {
