@@ -635,9 +635,11 @@ void KeepUpdateMemory() {
 }
 
 int CurriculumAgents(int num_agents, int64_t done, int64_t total) {
-  // docs/spec.md 2.4: 4 equal phases of 25, 50, 75 and 100 % of the agents.
+  // docs/spec.md 2.4: 4 equal phases of 25, 50, 75 and 100 % of the agents, rounded down as
+  // the CoPO repository's ippo_cl.py does (int(target_num_agents / 4 * k)): 10 agents give
+  // 2, 5, 7, 10.
   const int64_t phase = total > 0 ? std::min<int64_t>(3, done * 4 / total) : 3;
-  return std::max(1, static_cast<int>((num_agents * (phase + 1) + 3) / 4));
+  return std::max(1, static_cast<int>(num_agents * (phase + 1) / 4));
 }
 
 bool CountsForMeasures(bool curriculum, int64_t env_steps, int64_t total_env_steps) {

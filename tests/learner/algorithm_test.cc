@@ -455,7 +455,15 @@ TEST(Curriculum, FourEqualPhases) {
   EXPECT_EQ(CurriculumAgents(40, 600, 1000), 30);
   EXPECT_EQ(CurriculumAgents(40, 999, 1000), 40);
   EXPECT_EQ(CurriculumAgents(40, 5000, 1000), 40);
-  EXPECT_EQ(CurriculumAgents(10, 0, 1000), 3);
+  // Rounded down, as ippo_cl.py's int(target_num_agents / 4 * k): the Parking Lot's 10
+  // agents give 2, 5, 7, 10; the Intersection's 30 give 7, 15, 22, 30.
+  EXPECT_EQ(CurriculumAgents(10, 0, 1000), 2);
+  EXPECT_EQ(CurriculumAgents(10, 250, 1000), 5);
+  EXPECT_EQ(CurriculumAgents(10, 500, 1000), 7);
+  EXPECT_EQ(CurriculumAgents(10, 750, 1000), 10);
+  EXPECT_EQ(CurriculumAgents(30, 0, 1000), 7);
+  EXPECT_EQ(CurriculumAgents(30, 500, 1000), 22);
+  EXPECT_EQ(CurriculumAgents(3, 0, 1000), 1);  // never none
 }
 
 TEST(Curriculum, OnlyTheLastQuarterCountsForTheMeasures) {
