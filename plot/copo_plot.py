@@ -265,20 +265,17 @@ def plot_learning_curves(trials, out):
     """M2's series, success_rate_smoothed (the benchmark's own curve), where every trial has
     it; else the older success_rate with a moving mean over ~5 % of training (its rows are
     noisy 10-iteration windows)."""
-    smoothed = curve_column(trials) == "success_rate_smoothed"
+    column = curve_column(trials)
+    smoothed = column == "success_rate_smoothed"
     fig, algorithms, colors, panels = scenario_panels(trials)
     for ax, scenario, ts, grid in panels:
         for a in algorithms:
-            sel = [t for t in ts if t["algorithm"] == a]
-            if smoothed:
-                curves = seed_curves(sel, "success_rate_smoothed", grid)
-            else:
-                curves = seed_curves(sel, "success_rate", grid)
-                if len(curves):
-                    curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
+            curves = seed_curves([t for t in ts if t["algorithm"] == a], column, grid)
+            if len(curves) and not smoothed:
+                curves = pd.DataFrame(curves.T).rolling(10, min_periods=1).mean().to_numpy().T
             band(ax, grid, curves, a, colors[a])
-        label_panel(ax, scenario, "env steps",
-                    "success_rate_smoothed" if smoothed else "success rate", unit_range=True)
+        label_panel(ax, scenario, "env steps", column if smoothed else "success rate",
+                    unit_range=True)
     what = ("over the last 100 finished episodes (M2's series)" if smoothed else
             "of the agents that ended in the last 10 iterations, moving mean of 10 rows")
     return save(fig, out, f"Success rate during training, {what}; mean and std over seeds")
@@ -434,13 +431,19 @@ def with_count(values, scale=100.0):
 TABLE1_ALGORITHMS = ["ipo", "mfpo", "cl", "copo"]
 
 
+def published_tables():
+    """The paper's Table 1, the benchmark's October 2022 round and its July 2022 round, from
+    data/published_success.csv."""
+    published = read_published()
+    return (paper_success(published), benchmark_success(published),
+            benchmark_success(published, "benchmark_2022_07"))
+
+
 def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, july_table,
                    every_cell=False):
     """The paper's Table 1 as one table: each cell's M1 and M2 beside the CoPO benchmark's M2
-    (both its rounds) and the paper's figure, every figure with its seeds. every_cell: all
-    of the paper's five scenarios and four algorithms, a cell without trials saying so."""
-    if every_cell:
-        scenarios, algorithms = SCENARIO_ORDER, TABLE1_ALGORITHMS
+    (both its rounds) and the paper's figure, every figure with its seeds. every_cell: a
+    cell without trials gets a row saying so."""
     lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
              "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
              "population's test; M2: the highest success_rate_smoothed in training (CL's: of "
@@ -622,9 +625,7 @@ def write_report(trials, path, title):
             cells.append(pm([final_metrics(t)[0] for t in trials
                              if t["scenario"] == s and t["algorithm"] == a], 100))
         lines.append(f"| {a} | " + " | ".join(cells) + " |")
-    published = read_published()
-    paper_table, benchmark_table = paper_success(published), benchmark_success(published)
-    july_table = benchmark_success(published, "benchmark_2022_07")
+    paper_table, benchmark_table, july_table = published_tables()
 
     def published_block(intro, label, table):
         """A table of published figures, one row per key, after its introducing sentence."""
@@ -735,11 +736,8 @@ def main():
     try:
         trials = find_trials(args.results, set(args.tests.split(",")) if args.tests else None)
         if args.table1:
-            published = read_published()
-            lines = table1_section(trials, [], [], paper_success(published),
-                                   benchmark_success(published),
-                                   benchmark_success(published, "benchmark_2022_07"),
-                                   every_cell=True)
+            lines = table1_section(trials, SCENARIO_ORDER, TABLE1_ALGORITHMS,
+                                   *published_tables(), every_cell=True)
             with open(args.table1, "w") as f:
                 f.write("\n".join(lines[3:]) + "\n")  # no heading: it goes into a page
             print(f"{len(trials)} trials; wrote {args.table1}")

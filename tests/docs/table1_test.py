@@ -7,12 +7,14 @@ learning curves draw M2's series.
     table1_test.py SOURCE_DIR"""
 import pathlib
 import re
-import subprocess
 import sys
-import tempfile
 
 repo = pathlib.Path(sys.argv[1]).resolve()
-plot = repo / "plot" / "copo_plot.py"
+sys.path.insert(0, str(repo / "tools"))
+sys.path.insert(0, str(repo / "plot"))
+import copo_plot  # noqa: E402
+import update_table1  # noqa: E402
+
 failures = []
 
 
@@ -22,35 +24,25 @@ def check(ok, what):
         failures.append(what)
 
 
-def table1(folders):
-    with tempfile.TemporaryDirectory() as work:
-        out = pathlib.Path(work) / "table1.md"
-        subprocess.run([sys.executable, str(plot), *map(str, folders), "--tests",
-                        "default,checkpoint=best", "--table1", str(out)], check=True,
-                       stdout=subprocess.DEVNULL)
-        return out.read_text()
-
-
 def rows(text):
     return [l for l in text.splitlines() if re.match(r"\| [a-z]+ \| [a-z]+ \|", l)]
 
 
 # 1. The results page's block, between its markers, is the generated table of the folders
 #    its opening marker names.
-page = (repo / "docs" / "results" / "README.md").read_text()
-m = re.search(r"<!-- table1 from: (.+?) -->\n(.*?)<!-- table1 end -->\n", page, re.S)
+m = update_table1.find_block(update_table1.page_of(repo).read_text())
 check(m is not None, "docs/results/README.md has a generated Table 1 block")
 if m:
-    folders = [repo / "docs" / "results" / f for f in m.group(1).split()]
+    folders = update_table1.block_folders(repo, m)
     check(all(f.is_dir() for f in folders), "the block's trial folders exist: " + m.group(1))
-    want = table1(folders)
+    want = update_table1.render(repo, folders)
     check(m.group(2) == want, "the block is copo plot --table1 of those folders, unedited "
           "(tools/update_table1.py rewrites it)")
     check(len(rows(m.group(2))) == 20, "the block has the paper's 20 cells")
 
 # 2. On the small fixture (the Intersection's IPO and CoPO, 2 seeds each): every other cell
 #    says it is not trained; a trained one counts its seeds.
-got = rows(table1([repo / "tests" / "data" / "results_small"]))
+got = rows(update_table1.render(repo, [repo / "tests" / "data" / "results_small"]))
 check(len(got) == 20, "20 cells on the fixture too")
 check(sum("not trained yet | not trained yet" in l for l in got) == 18,
       "18 cells without trials say 'not trained yet'")
@@ -62,9 +54,6 @@ check("| 71.91 ± 5.27 | 73.93 ± 9.18 | 60.47 ± 5.79 |" in ipo,
       "beside the benchmark's October and July figures and the paper's")
 
 # 3. One seed: its value, no '± 0.0'.
-sys.path.insert(0, str(repo / "plot"))
-import copo_plot  # noqa: E402
-
 check(copo_plot.with_count([0.5]) == "50.0 (1 seed)", "one seed: '50.0 (1 seed)'")
 check(copo_plot.with_count([0.5, 0.7]) == "60.0 ± 10.0 (2 seeds)", "two seeds: mean ± std")
 
