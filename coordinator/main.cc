@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/logging/log.h"
+#include "common/nn/blas_bench.h"
 #include "coordinator/cli.h"
 
 #ifndef COPO_VERSION  // set from project(copo VERSION ...) in the top-level CMakeLists.txt
@@ -22,6 +23,11 @@ int main(int argc, char** argv) {
     }
     copo::logging::Start("copo", level.value());
   }
+  // Every network this process runs (tests, renders, transplants) acts on one step's rows.
+  // OpenBLAS's threads sum such products in another order than one thread does, so an
+  // episode would depend on the machine's core count (and the threads spin against the
+  // trainers). One thread, as the learner and the workers use.
+  copo::nn::SetBlasThreads(1);
   CLI::App app{"copo: CoPO traffic simulation and multi-agent learning", "copo"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("copo ") + COPO_VERSION,

@@ -10,6 +10,18 @@ namespace copo::nn {
 void SetBlasThreads(int threads);
 int BlasThreads();
 
+// Sets the thread count for its lifetime and restores the previous one.
+class ScopedBlasThreads {
+ public:
+  explicit ScopedBlasThreads(int threads) : previous_(BlasThreads()) { SetBlasThreads(threads); }
+  ~ScopedBlasThreads() { SetBlasThreads(previous_); }
+  ScopedBlasThreads(const ScopedBlasThreads&) = delete;
+  ScopedBlasThreads& operator=(const ScopedBlasThreads&) = delete;
+
+ private:
+  int previous_;
+};
+
 // OpenBLAS's name for the CPU kernel it picked (e.g. "Haswell", "SkylakeX").
 std::string BlasCoreName();
 

@@ -21,6 +21,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/nn/blas_bench.h"
 #include "common/rng.h"
 #include "learner/checkpoint.h"
 #include "learner/npz_policy.h"
@@ -952,6 +953,9 @@ class Policy {
     if (n == 0) return out;
     {
       py::gil_scoped_release release;
+      // One BLAS thread, as `copo eval` acts, so the same rows give the same actions on any
+      // machine; the process's own setting (numpy's too) comes back after.
+      const nn::ScopedBlasThreads one_thread(1);
       policy_->ActRows({obs.data(), static_cast<size_t>(n * d)}, phi, static_cast<int>(n),
                        stochastic, clip, {out.mutable_data(), static_cast<size_t>(2 * n)});
     }

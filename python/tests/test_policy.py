@@ -84,3 +84,27 @@ def test_missing_or_bad_files(tmp_path):
         copo.load_policy(bad)
     with pytest.raises((ValueError, FileNotFoundError)):
         copo.load_policy(tmp_path)  # a folder without checkpoints
+
+
+def _openblas():
+    """The OpenBLAS this process has loaded (the copo module's), or None."""
+    import ctypes
+    with open("/proc/self/maps") as maps:
+        paths = {line.split()[-1] for line in maps if "libopenblas" in line}
+    return ctypes.CDLL(sorted(paths)[0]) if paths else None
+
+
+def test_actions_do_not_depend_on_blas_threads():
+    # copo eval acts with one OpenBLAS thread; so does Policy, whatever the process set
+    # (threaded sgemm sums 30 rows in another order), and the process keeps its setting.
+    blas = _openblas()
+    if blas is None:
+        pytest.skip("the module does not use OpenBLAS")
+    p = copo.load_policy(PUBLISHED / "copo_inter.npz")
+    _, obs = obs_of("intersection")
+    obs = np.tile(obs, (8, 1))  # rows enough for OpenBLAS to thread
+    blas.openblas_set_num_threads(1)
+    one = p(obs)
+    blas.openblas_set_num_threads(2)
+    np.testing.assert_array_equal(one, p(obs))
+    assert blas.openblas_get_num_threads() == 2

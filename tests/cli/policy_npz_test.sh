@@ -30,6 +30,17 @@ hd=$(lcf_hash); hpub=$(lcf_hash --lcf-mean 0.36824979071031544); hz=$(lcf_hash -
   && ok "an authors' CoPO file drives at their published LCF mean by default" \
   || bad "default LCF: default $hd, published $hpub, zero $hz"
 
+# 1c. A test episode is the same whatever OpenBLAS's thread count: with 30 agents a step's
+#     products are big enough for threaded sgemm, which sums in another order (this failed
+#     before `copo` fixed one BLAS thread: the episode depended on the machine's cores).
+blas_hash() {
+  OPENBLAS_NUM_THREADS=$1 "$copo" eval --env intersection --policy-npz "$data/copo_inter.npz" \
+    --episodes 1 --seed 3 --json | tail -1 | grep -o '"hash":"[0-9a-f]*"'
+}
+h1=$(blas_hash 1); h2=$(blas_hash 2)
+[ -n "$h1" ] && [ "$h1" = "$h2" ] && ok "a test episode does not depend on OPENBLAS_NUM_THREADS" \
+  || bad "OPENBLAS_NUM_THREADS 1: $h1, 2: $h2"
+
 # 2. Export a trained population; numpy reads the TensorFlow names of the CoPO files, and
 #    the import drives exactly as the checkpoint does (same seed, same trajectory hash).
 "$copo" train --env intersection --algo copo --agents 4 --batch-steps 256 --episode-steps 60 \
