@@ -46,6 +46,9 @@ from seed_stats import welch  # noqa: E402  (plot/seed_stats.py, beside this fil
 # in data/ beside this script's plot/ folder, in the source tree and in share/copo alike.
 PUBLISHED_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "data",
                              "published_success.csv")
+# The paper's appendix table of its populations among heuristic vehicles.
+PAPER_GENERALISATION_CSV = os.path.join(os.path.dirname(PUBLISHED_CSV),
+                                        "paper_generalisation.csv")
 SCENARIO_ORDER = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot"]
 ALGO_ORDER = ["ipo", "mfpo", "cl", "copo", "copo_fixed_lcf", "ipo_global", "ipo_neighbour",
               "ipo_lcf_sweep"]
@@ -64,6 +67,18 @@ def read_published(path=PUBLISHED_CSV):
     except OSError as e:
         raise PlotError(f"cannot read the published figures: {e}")
     return list(csvlib.DictReader(lines))
+
+
+def paper_generalisation(path=PAPER_GENERALISATION_CSV):
+    """{(scenario, algorithm): {heuristic share: success (%) as text}}, the paper's appendix
+    table (data/paper_generalisation.csv)."""
+    table = {}
+    for r in read_published(path):
+        share = float(r.pop("heuristic_fraction"))
+        algorithm = r.pop("algorithm")
+        for scenario, value in r.items():
+            table.setdefault((scenario, algorithm), {})[share] = value
+    return table
 
 
 def paper_success(rows):
@@ -575,6 +590,27 @@ def test_values(trials, key, metric="success_rate_mean"):
     return out
 
 
+def generalisation_paper_rows(data, xs):
+    """The paper's appendix figures for the (scenario, algorithm) cells of data, as rows of the
+    generalisation table under it, with what they are."""
+    paper = paper_generalisation()
+    cells = [k for k in sorted(data, key=lambda k: (
+        SCENARIO_ORDER.index(k[0]) if k[0] in SCENARIO_ORDER else 99,
+        ALGO_ORDER.index(k[1]) if k[1] in ALGO_ORDER else 99)) if k in paper]
+    if not cells:
+        return []
+    lines = ["", "The paper's appendix table (\"Generalization experiments\"), for comparison: "
+             "one figure per cell, its populations in pgdrive's world of 2021 among its own "
+             "heuristic driver (copo's is another, docs/spec.md 1.8); it does not say whether "
+             "the heuristic vehicles count in its rate (data/paper_generalisation.csv).", "",
+             "| Scenario | Algorithm | " + " | ".join(f"{x:g}" for x in xs) + " |",
+             "|---|---|" + "---|" * len(xs)]
+    for s, a in cells:
+        lines.append(f"| {s} | {a} (paper) | " +
+                     " | ".join(paper[(s, a)].get(x, "-") for x in xs) + " |")
+    return lines
+
+
 def plot_test_curve(trials, key, xlabel, title, out, metric="success_rate_mean"):
     data = test_values(trials, key, metric)
     if not data or all(len(v) < 2 for v in data.values()):
@@ -715,6 +751,8 @@ def write_report(trials, path, title):
                 ALGO_ORDER.index(kv[0][1]) if kv[0][1] in ALGO_ORDER else 99)):
             lines.append(f"| {s} | {a} | " + " | ".join(pm(pts.get(x, []), 100) for x in xs)
                          + " |")
+        if metric == "learned_success_rate_mean":
+            lines += generalisation_paper_rows(data, xs)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
     return path

@@ -69,6 +69,23 @@ try:
         check(any(l.startswith(f"| intersection | {a} | ") and l.endswith(suffix)
                   for l in report.splitlines()), f"the report's Table 1 row ends {suffix}")
 
+    # 1b. The paper's appendix table of heuristic vehicles: its 0 % row is Table 1's, and the
+    #     report's generalisation table sets the file's figures under copo's.
+    glines = [l for l in (repo / "data" / "paper_generalisation.csv").read_text().splitlines()
+              if l.strip() and not l.startswith("#")]
+    grows = list(csv.DictReader(glines))
+    check(sorted((r["algorithm"], r["heuristic_fraction"]) for r in grows)
+          == sorted((a, x) for a in ["ipo", "copo"] for x in ["0", "0.25", "0.5", "0.75"]),
+          "data/paper_generalisation.csv: IPO and CoPO at 0, 25, 50 and 75 % heuristic")
+    for r in grows:
+        if r["heuristic_fraction"] == "0":
+            check(all(r[s] == paper[(r["algorithm"], s)][0] for s in scenarios),
+                  f"the appendix's {r['algorithm']} at 0 % is its Table 1 row")
+    for a in ["ipo", "copo"]:
+        r = {x["heuristic_fraction"]: x["intersection"] for x in grows if x["algorithm"] == a}
+        want = f"| intersection | {a} (paper) | {r['0']} | {r['0.25']} | {r['0.5']} |"
+        check(want in report.splitlines(), f"the report's generalisation paper row: {want}")
+
     # 2. copo transplant: the published columns of an authors' file are its row's.
     pop = work / "pop"
     pop.mkdir()
