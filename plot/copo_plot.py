@@ -572,9 +572,12 @@ def plot_radar(trials, out):
 
 def test_values(trials, key, metric="success_rate_mean"):
     """(scenario, algorithm) -> {x: [per-seed success means]} for tests named key=x; the
-    'default' test counts as x = 0 heuristic share, or x = the trained number of agents."""
+    'default' test counts as x = 0 heuristic share, or x = the trained number of agents. A
+    trial without a test named key has no points (its default alone is no curve)."""
     out = {}
     for t in trials:
+        if not any(re.fullmatch(re.escape(key) + r"=.*", test) for test in t["eval"]):
+            continue
         points = {}
         default = t["eval"].get("default")
         if default and key == "heuristic_fraction":
@@ -600,13 +603,14 @@ def generalisation_paper_rows(data, xs):
     if not cells:
         return []
     lines = ["", "The paper's appendix table (\"Generalization experiments\"), for comparison: "
-             "one figure per cell, its populations in pgdrive's world of 2021 among its own "
-             "heuristic driver (copo's is another, docs/spec.md 1.8); it does not say whether "
-             "the heuristic vehicles count in its rate (data/paper_generalisation.csv).", "",
-             "| Scenario | Algorithm | " + " | ".join(f"{x:g}" for x in xs) + " |",
-             "|---|---|" + "---|" * len(xs)]
+             "one figure per cell (no spread, no seed count), its populations in pgdrive's "
+             "world of 2021 among its own heuristic driver (copo's is another, docs/spec.md "
+             "1.8); it does not say whether the heuristic vehicles count in its rate "
+             "(data/paper_generalisation.csv).", "",
+             "| Scenario | Algorithm | Seeds | " + " | ".join(f"{x:g}" for x in xs) + " |",
+             "|---|---|---|" + "---|" * len(xs)]
     for s, a in cells:
-        lines.append(f"| {s} | {a} (paper) | " +
+        lines.append(f"| {s} | {a} (paper) | - | " +
                      " | ".join(paper[(s, a)].get(x, "-") for x in xs) + " |")
     return lines
 
@@ -637,6 +641,12 @@ def pm(values, scale=1.0, digits=1):
     if not values:
         return "-"
     return f"{np.mean(values) * scale:.{digits}f} ± {np.std(values) * scale:.{digits}f}"
+
+
+def pm_or_value(values, scale=1.0, digits=1):
+    """pm, but one value alone: a single seed has no spread to show."""
+    got = finite(values)
+    return f"{got[0] * scale:.{digits}f}" if len(got) == 1 else pm(got, scale, digits)
 
 
 def write_report(trials, path, title):
@@ -744,13 +754,14 @@ def write_report(trials, path, title):
             continue
         xs = sorted({x for v in data.values() for x in v})
         lines += ["", f"## {name}", "", what, "",
-                  "| Scenario | Algorithm | " + " | ".join(f"{x:g}" for x in xs) + " |",
-                  "|---|---|" + "---|" * len(xs)]
+                  "| Scenario | Algorithm | Seeds | " + " | ".join(f"{x:g}" for x in xs) + " |",
+                  "|---|---|---|" + "---|" * len(xs)]
         for (s, a), pts in sorted(data.items(), key=lambda kv: (
                 SCENARIO_ORDER.index(kv[0][0]) if kv[0][0] in SCENARIO_ORDER else 99,
                 ALGO_ORDER.index(kv[0][1]) if kv[0][1] in ALGO_ORDER else 99)):
-            lines.append(f"| {s} | {a} | " + " | ".join(pm(pts.get(x, []), 100) for x in xs)
-                         + " |")
+            n = max(len(finite(v)) for v in pts.values())
+            lines.append(f"| {s} | {a} | {n} | " +
+                         " | ".join(pm_or_value(pts.get(x, []), 100) for x in xs) + " |")
         if metric == "learned_success_rate_mean":
             lines += generalisation_paper_rows(data, xs)
     with open(path, "w") as f:

@@ -83,7 +83,7 @@ try:
                   f"the appendix's {r['algorithm']} at 0 % is its Table 1 row")
     for a in ["ipo", "copo"]:
         r = {x["heuristic_fraction"]: x["intersection"] for x in grows if x["algorithm"] == a}
-        want = f"| intersection | {a} (paper) | {r['0']} | {r['0.25']} | {r['0.5']} |"
+        want = f"| intersection | {a} (paper) | - | {r['0']} | {r['0.25']} | {r['0.5']} |"
         check(want in report.splitlines(), f"the report's generalisation paper row: {want}")
 
     # 2. copo transplant: the published columns of an authors' file are its row's.
