@@ -593,13 +593,18 @@ def test_values(trials, key, metric="success_rate_mean"):
     return out
 
 
+def cell_order(cell):
+    """Sort key of a (scenario, algorithm) cell: the paper's order, unknown names last."""
+    s, a = cell
+    return (SCENARIO_ORDER.index(s) if s in SCENARIO_ORDER else 99,
+            ALGO_ORDER.index(a) if a in ALGO_ORDER else 99)
+
+
 def generalisation_paper_rows(data, xs):
     """The paper's appendix figures for the (scenario, algorithm) cells of data, as rows of the
     generalisation table under it, with what they are."""
     paper = paper_generalisation()
-    cells = [k for k in sorted(data, key=lambda k: (
-        SCENARIO_ORDER.index(k[0]) if k[0] in SCENARIO_ORDER else 99,
-        ALGO_ORDER.index(k[1]) if k[1] in ALGO_ORDER else 99)) if k in paper]
+    cells = [k for k in sorted(data, key=cell_order) if k in paper]
     if not cells:
         return []
     lines = ["", "The paper's appendix table (\"Generalization experiments\"), for comparison: "
@@ -756,9 +761,7 @@ def write_report(trials, path, title):
         lines += ["", f"## {name}", "", what, "",
                   "| Scenario | Algorithm | Seeds | " + " | ".join(f"{x:g}" for x in xs) + " |",
                   "|---|---|---|" + "---|" * len(xs)]
-        for (s, a), pts in sorted(data.items(), key=lambda kv: (
-                SCENARIO_ORDER.index(kv[0][0]) if kv[0][0] in SCENARIO_ORDER else 99,
-                ALGO_ORDER.index(kv[0][1]) if kv[0][1] in ALGO_ORDER else 99)):
+        for (s, a), pts in sorted(data.items(), key=lambda kv: cell_order(kv[0])):
             n = max(len(finite(v)) for v in pts.values())
             lines.append(f"| {s} | {a} | {n} | " +
                          " | ".join(pm_or_value(pts.get(x, []), 100) for x in xs) + " |")
