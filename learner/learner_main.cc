@@ -128,10 +128,11 @@ int main(int argc, char** argv) {
     std::rename((path + ".tmp").c_str(), path.c_str());
   }
   copo::logging::Info(
-      "copo-learner: %s on %s, %s; fragments at %s, weights at %s%s",
+      "copo-learner: %s on %s, %s; fragments at %s, weights at %s%s; OpenBLAS core %s",
       trial->algorithm().name().c_str(), trial->env().scenario().c_str(),
       resume ? "resuming" : "starting", server.value()->fragments_endpoint().c_str(),
-      server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "");
+      server.value()->weights_endpoint().c_str(), opt.security.curve ? " (CURVE)" : "",
+      copo::nn::BlasCoreName().c_str());
   copo::Status s = server.value()->Run();
   copo::logging::Info(
       "copo-learner: done at iteration %lld, %lld env steps; %lld stale fragments, %lld "

@@ -71,9 +71,11 @@ int main(int argc, char** argv) {
     if (!sec.ok()) return Fail(sec.status());
     opt.security = sec.value();
   }
-  copo::logging::Info("copo-worker %d (pid %d): %s, connecting: fragments to %s, weights from %s%s",
-                      index, static_cast<int>(::getpid()), trial->env().scenario().c_str(),
-                      fragments.c_str(), weights.c_str(), opt.security.curve ? " (CURVE)" : "");
+  copo::logging::Info(
+      "copo-worker %d (pid %d): %s, connecting: fragments to %s, weights from %s%s; OpenBLAS "
+      "core %s",
+      index, static_cast<int>(::getpid()), trial->env().scenario().c_str(), fragments.c_str(),
+      weights.c_str(), opt.security.curve ? " (CURVE)" : "", copo::nn::BlasCoreName().c_str());
   copo::nn::SetBlasThreads(1);  // one core per worker process
   copo::transport::Context ctx;
   if (const copo::Status s = copo::worker::RunWorker(ctx, opt); !s.ok()) return Fail(s);

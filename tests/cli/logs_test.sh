@@ -55,8 +55,8 @@ for f in copo learner worker_0 worker_1; do
 done
 grep -q '\] \[learner\] \[info\] settings: ipo on bottleneck, 5 agents, 6144 env steps in batches of 256' "$L" \
   && ok "the learner logs its settings" || bad "no settings line: $(head -3 "$L")"
-grep -qE '\[info\] copo-learner: ipo on bottleneck, starting; fragments at tcp://127\.0\.0\.1:[0-9]+, weights at tcp://127\.0\.0\.1:[0-9]+ \(CURVE\)$' "$L" \
-  && ok "and its endpoints" || bad "no endpoints line: $(grep -m1 fragments "$L")"
+grep -qE '\[info\] copo-learner: ipo on bottleneck, starting; fragments at tcp://127\.0\.0\.1:[0-9]+, weights at tcp://127\.0\.0\.1:[0-9]+ \(CURVE\); OpenBLAS core [A-Za-z0-9]+$' "$L" \
+  && ok "and its endpoints and OpenBLAS kernel" || bad "no endpoints line: $(grep -m1 fragments "$L")"
 grep -q '\[info\] worker-0 arrived' "$L" && grep -q '\[info\] worker-1 arrived' "$L" \
   && ok "each worker's arrival" || bad "arrivals: $(grep arrived "$L")"
 grep -qE "\[info\] worker-1 lost: its process \(pid $killed\) is gone; it is back as pid [0-9]+" "$L" \
