@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 #include "common/nn/blas_bench.h"
 #include "learner/algorithm.h"
@@ -82,6 +83,11 @@ Status RunBenchLearner(const BenchLearnerOptions& opt) {
         "networks)\n",
         opt.algorithm.c_str(), n, opt.obs_dim);
     std::printf("  OpenBLAS core %s\n", nn::BlasCoreName().c_str());
+    if (nn::PinnedBelowAvx512())
+      std::printf(
+          "  note: OPENBLAS_CORETYPE=%s pins an AVX2 kernel on a CPU with AVX-512; without "
+          "the variable OpenBLAS picks its AVX-512 one (docs/benchmarks.md)\n",
+          std::getenv("OPENBLAS_CORETYPE"));
     for (const Run& r : runs)
       std::printf("  %d thread%s: %6.2f s per update, %7.0f samples/s, %6.1f GFLOP/s\n", r.threads,
                   r.threads > 1 ? "s" : " ", r.seconds, n / r.seconds, r.gflops);

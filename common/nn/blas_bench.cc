@@ -1,6 +1,7 @@
 #include "common/nn/blas_bench.h"
 
 #include <chrono>
+#include <cstdlib>
 
 #include "common/nn/mlp.h"
 
@@ -17,6 +18,18 @@ int BlasThreads() { return openblas_get_num_threads(); }
 std::string BlasCoreName() {
   const char* name = openblas_get_corename();
   return name != nullptr ? std::string(name) : std::string("unknown");
+}
+
+bool PinnedBelowAvx512() {
+  if (std::getenv("OPENBLAS_CORETYPE") == nullptr) return false;
+#if defined(__x86_64__)
+  const std::string core = BlasCoreName();
+  return (core == "Haswell" || core == "Zen") && __builtin_cpu_supports("avx512f") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
+#else
+  return false;
+#endif
 }
 
 double MeasureSgemmGflops(int m, int n, int k, int threads, double seconds) {

@@ -25,6 +25,10 @@ class ScopedBlasThreads {
 // OpenBLAS's name for the CPU kernel it picked (e.g. "Haswell", "SkylakeX").
 std::string BlasCoreName();
 
+// True when OPENBLAS_CORETYPE holds this process to an AVX2 kernel (Haswell, Zen) on an
+// x86-64 CPU with AVX-512 F, BW, DQ and VL, whose AVX-512 kernel OpenBLAS would pick itself.
+bool PinnedBelowAvx512();
+
 // GFLOP/s (2 m n k per product) of C (m x n) = A (m x k) * B (k x n) in float on
 // `threads` threads, timed for about `seconds` after one warm-up product. Restores the
 // previous thread count.

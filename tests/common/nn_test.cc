@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -507,6 +509,25 @@ TEST(Blas, EigenProductsGoThroughBlas) {
   EXPECT_TRUE(std::isfinite(gflops));
   EXPECT_GT(gflops, 0.1);
   EXPECT_EQ(BlasThreads(), before);
+}
+
+// The note of `copo bench learner`: read against the kernel OpenBLAS reports and the CPU's
+// flags in /proc/cpuinfo (not the compiler's cpuid), both ways.
+TEST(Blas, PinnedBelowAvx512ReadsTheVariableKernelAndCpu) {
+  std::ifstream info("/proc/cpuinfo");
+  std::string line, flags;
+  while (std::getline(info, line))
+    if (line.rfind("flags", 0) == 0) {
+      flags = line + " ";
+      break;
+    }
+  bool avx512 = !flags.empty();
+  for (const char* f : {"avx512f", "avx512bw", "avx512dq", "avx512vl"})
+    avx512 = avx512 && flags.find(std::string(" ") + f + " ") != std::string::npos;
+  const std::string core = BlasCoreName();
+  const bool pinned = std::getenv("OPENBLAS_CORETYPE") != nullptr;
+  EXPECT_EQ(PinnedBelowAvx512(), pinned && avx512 && (core == "Haswell" || core == "Zen"))
+      << "core " << core << ", OPENBLAS_CORETYPE " << (pinned ? "set" : "unset");
 }
 
 }  // namespace
