@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/nn/blas_bench.h"
+
 namespace copo::evaluation {
 namespace {
 
@@ -154,11 +156,13 @@ std::string SummaryJson(const EvalLabel& label, const EvalSummary& sum) {
              "\"efficiency_mean\":%.6f,\"efficiency_std\":%.6f,\"safety_mean\":%.4f,"
              "\"safety_std\":%.4f,\"length_mean\":%.2f,\"agents_mean\":%.2f,"
              "\"learned_success_rate_mean\":%.6f,\"learned_success_rate_std\":%.6f,"
-             "\"hash\":\"%016llx\"}",
+             "\"hash\":\"%016llx\"",
              sum.episodes, sum.success_rate.mean, sum.success_rate.std, sum.efficiency.mean,
              sum.efficiency.std, sum.safety.mean, sum.safety.std, sum.length.mean, sum.agents.mean,
              sum.learned_success_rate.mean, sum.learned_success_rate.std,
-             static_cast<unsigned long long>(sum.hash));
+             static_cast<unsigned long long>(sum.hash)) +
+         // The hash holds for this OpenBLAS kernel: the policy's sums round by it.
+         ",\"blas_core\":" + JsonString(nn::BlasCoreName()) + "}";
 }
 
 Status WriteCsv(const std::string& path, const std::vector<EpisodeScore>& scores,

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/nn/blas_bench.h"
 #include "rollout_worker/episode_runner.h"
 #include "rollout_worker/policy.h"
 #include "sim/episode_log.h"
@@ -136,6 +137,9 @@ TEST(Metrics, JsonSummaryNamesTheTest) {
   EXPECT_NE(j.find("\"test\":\"heuristic_fraction=0.25\""), std::string::npos);
   EXPECT_NE(j.find("\"policy\":\"checkpoint results/\\\"a\\\"\""), std::string::npos);
   EXPECT_NE(j.find("\"success_rate_mean\":0.166667"), std::string::npos);
+  // The kernel the hash holds for, last.
+  const std::string core = ",\"blas_core\":\"" + nn::BlasCoreName() + "\"}";
+  EXPECT_EQ(j.substr(j.size() - core.size()), core);
 }
 
 // A recorded real episode scores exactly as the live counts of the episode runner.
