@@ -387,10 +387,12 @@ def finite(values):
 
 
 def with_seeds(values, scale=100.0):
-    """'mean ± std (v1, v2, ...)' over the seeds that have a value."""
+    """'mean ± std (v1, v2, ...)' over the seeds that have a value; one seed's value alone."""
     got = finite(values)
     if not got:
         return "-"
+    if len(got) == 1:  # no spread to show
+        return f"{got[0] * scale:.1f}"
     each = ", ".join(f"{v * scale:.1f}" for v in got)
     return f"{pm(got, scale)} ({each})"
 
