@@ -179,8 +179,13 @@ def read_evals(trial_dir, tests=None):
     return out
 
 
+def rank(value, order):
+    """A value's place in order; a value not in it comes after every one that is."""
+    return order.index(value) if value in order else len(order)
+
+
 def ordered(values, order):
-    return sorted(set(values), key=lambda v: (order.index(v) if v in order else len(order), v))
+    return sorted(set(values), key=lambda v: (rank(v, order), v))
 
 
 def groups(trials):
@@ -391,8 +396,8 @@ def with_seeds(values, scale=100.0):
     got = finite(values)
     if not got:
         return "-"
-    if len(got) == 1:  # no spread to show
-        return f"{got[0] * scale:.1f}"
+    if len(got) == 1:
+        return pm_or_value(got, scale)
     each = ", ".join(f"{v * scale:.1f}" for v in got)
     return f"{pm(got, scale)} ({each})"
 
@@ -440,9 +445,7 @@ def with_count(values, scale=100.0):
     got = finite(values)
     if not got:
         return "-"
-    if len(got) == 1:  # one seed has no spread to show
-        return f"{got[0] * scale:.1f} (1 seed)"
-    return f"{pm(got, scale)} ({len(got)} seeds)"
+    return f"{pm_or_value(got, scale)} ({len(got)} seed{'s' if len(got) > 1 else ''})"
 
 
 TABLE1_ALGORITHMS = ["ipo", "mfpo", "cl", "copo"]
@@ -598,8 +601,7 @@ def test_values(trials, key, metric="success_rate_mean"):
 def cell_order(cell):
     """Sort key of a (scenario, algorithm) cell: the paper's order, unknown names last."""
     s, a = cell
-    return (SCENARIO_ORDER.index(s) if s in SCENARIO_ORDER else 99,
-            ALGO_ORDER.index(a) if a in ALGO_ORDER else 99)
+    return rank(s, SCENARIO_ORDER), rank(a, ALGO_ORDER)
 
 
 def generalisation_paper_rows(data, xs):
