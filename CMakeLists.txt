@@ -60,7 +60,7 @@ install(TARGETS copo copo-learner copo-worker RUNTIME DESTINATION ${CMAKE_INSTAL
 install(DIRECTORY profiles experiments plot DESTINATION ${CMAKE_INSTALL_DATADIR}/copo)
 # The published figures copo_plot.py compares with, found from the script as ../data/ here as
 # in the source tree (the binary has them built in).
-install(FILES data/published_success.csv data/paper_generalisation.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/copo/data)
+install(FILES data/published_success.csv data/paper_generalisation.csv data/paper_ablations.csv DESTINATION ${CMAKE_INSTALL_DATADIR}/copo/data)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME copo)

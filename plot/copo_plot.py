@@ -49,10 +49,13 @@ PUBLISHED_CSV = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pard
 # The paper's appendix table of its populations among heuristic vehicles.
 PAPER_GENERALISATION_CSV = os.path.join(os.path.dirname(PUBLISHED_CSV),
                                         "paper_generalisation.csv")
+# The paper's Table 2: its ablations of global coordination.
+PAPER_ABLATIONS_CSV = os.path.join(os.path.dirname(PUBLISHED_CSV), "paper_ablations.csv")
 SCENARIO_ORDER = ["roundabout", "intersection", "tollgate", "bottleneck", "parkinglot"]
 ALGO_ORDER = ["ipo", "mfpo", "cl", "copo", "copo_fixed_lcf", "ipo_global", "ipo_neighbour",
               "ipo_lcf_sweep"]
 LCF_ALGOS = {"copo", "copo_fixed_lcf"}
+ABLATIONS = {"copo_fixed_lcf", "ipo_global", "ipo_neighbour"}  # the paper's Table 2
 
 
 class PlotError(Exception):
@@ -79,6 +82,12 @@ def paper_generalisation(path=PAPER_GENERALISATION_CSV):
         for scenario, value in r.items():
             table.setdefault((scenario, algorithm), {})[share] = value
     return table
+
+
+def paper_ablations(path=PAPER_ABLATIONS_CSV):
+    """{algorithm: {scenario: (mean, std)}}, the paper's Table 2 (data/paper_ablations.csv),
+    as text."""
+    return paper_success(read_published(path))
 
 
 def paper_success(rows):
@@ -452,10 +461,11 @@ TABLE1_ALGORITHMS = ["ipo", "mfpo", "cl", "copo"]
 
 
 def published_tables():
-    """The paper's Table 1, the benchmark's October 2022 round and its July 2022 round, from
-    data/published_success.csv."""
+    """The paper's Table 1 with its Table 2's ablation rows, the benchmark's October 2022
+    round and its July 2022 round, from data/published_success.csv and
+    data/paper_ablations.csv."""
     published = read_published()
-    return (paper_success(published), benchmark_success(published),
+    return ({**paper_success(published), **paper_ablations()}, benchmark_success(published),
             benchmark_success(published, "benchmark_2022_07"))
 
 
@@ -473,7 +483,9 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
              "in October 2022; its July 2022 round: the same code on a MetaDrive that, by "
              "copo's reading of its commits, had the tag's rules (no CL); paper: Table 1 "
              "(tests of 8 seeds' populations, pgdrive's world of 2021); "
-             "data/published_success.csv.", "",
+             "data/published_success.csv." + (
+                 " The ablations' paper column is its Table 2 (data/paper_ablations.csv)."
+                 if ABLATIONS & set(algorithms) else ""), "",
              "| Scenario | Algorithm | M1 final test | M2 training success | "
              "benchmark M2 (8 seeds) | benchmark M2, July 2022 (8 seeds) | paper (8 seeds) |",
              "|---|---|---|---|---|---|---|"]
@@ -697,7 +709,11 @@ def write_report(trials, path, title):
 
     lines += published_block(
         "The paper's Table 1 (docs/spec.md 4), for comparison:", lambda a: f"{a} (paper)",
-        {a: paper_table[a] for a in algorithms if a in paper_table})
+        {a: paper_table[a] for a in algorithms if a in paper_table and a not in ABLATIONS})
+    lines += published_block(
+        "The paper's Table 2, its ablations of global coordination (8 seeds, pgdrive's world "
+        "of 2021; data/paper_ablations.csv), for comparison:", lambda a: f"{a} (paper)",
+        {a: paper_table[a] for a in algorithms if a in paper_table and a in ABLATIONS})
     lines += published_block(
         "The CoPO repository's MetaDrive 0.2.5 benchmark (of each of 8 seeds the best training "
         "success, as M2 here):", lambda k: f"{k[0]} (benchmark{variant_label(k)})",

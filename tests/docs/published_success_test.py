@@ -86,6 +86,34 @@ try:
         want = f"| intersection | {a} (paper) | - | {r['0']} | {r['0.25']} | {r['0.5']} |"
         check(want in report.splitlines(), f"the report's generalisation paper row: {want}")
 
+    # 1c. The paper's Table 2: the three ablations in every scenario, (b) failing everywhere;
+    #     a report of an ablation's trial shows its row, in the published block and as the
+    #     paper column of its Table 1 row, and never as Table 1's.
+    alines = [l for l in (repo / "data" / "paper_ablations.csv").read_text().splitlines()
+              if l.strip() and not l.startswith("#")]
+    arows = list(csv.DictReader(alines))
+    ablation = {(r["algorithm"], r["scenario"]): (r["paper_mean"], r["paper_std"]) for r in arows}
+    check(set(ablation) == {(a, s) for a in ["copo_fixed_lcf", "ipo_global", "ipo_neighbour"]
+                            for s in scenarios},
+          "data/paper_ablations.csv: the three ablations in every scenario")
+    check(all(ablation[("ipo_global", s)] == ("0.00", "0.00") for s in scenarios),
+          "the paper's IPO on the global reward fails in every scenario")
+    src = repo / "tests" / "data" / "results_small" / "intersection" / "ipo" / "seed_0"
+    dst = work / "ablation" / "intersection" / "ipo_neighbour" / "seed_0"
+    shutil.copytree(src, dst)
+    params = dst / "params.json"
+    params.write_text(params.read_text().replace('"name": "ipo"', '"name": "ipo_neighbour"', 1))
+    ab_trials = copo_plot.find_trials([str(work / "ablation")])
+    check([t["algorithm"] for t in ab_trials] == ["ipo_neighbour"], "the copied trial is an ablation's")
+    ab = pathlib.Path(copo_plot.write_report(ab_trials, str(work / "ab.md"), "t")).read_text()
+    m, sd = ablation[("ipo_neighbour", "intersection")]
+    want = f"| ipo_neighbour (paper) | {m} ± {sd} |"
+    check(want in ab.splitlines(), f"the ablation report's Table 2 row: {want}")
+    check(any(l.startswith("| intersection | ipo_neighbour | ") and l.endswith(f" | {m} ± {sd} |")
+              for l in ab.splitlines()), "the ablation's Table 1 row ends with its Table 2 figure")
+    check("The paper's Table 1 (docs/spec.md 4), for comparison:" not in ab,
+          "an ablation's report shows no Table 1 block")
+
     # 2. copo transplant: the published columns of an authors' file are its row's.
     pop = work / "pop"
     pop.mkdir()

@@ -56,9 +56,10 @@ PY
 # The installed copo_plot.py finds the published figures in share/copo/data, as in the tree.
 env -u PYTHONPATH $py -c "import sys; sys.path.insert(0, sys.argv[1]); import copo_plot; \
 rows = copo_plot.read_published(); assert copo_plot.PUBLISHED_CSV.startswith(sys.argv[2]), \
-copo_plot.PUBLISHED_CSV; assert len(rows) == 25, len(rows)" \
+copo_plot.PUBLISHED_CSV; assert len(rows) == 25, len(rows); \
+assert len(copo_plot.paper_ablations()) == 3; assert copo_plot.paper_generalisation()" \
   "$prefix/share/copo/plot" "$prefix/share/copo/plot/../data/" > "$work/plot.log" 2>&1 \
-  && ok "the installed copo_plot.py reads share/copo/data/published_success.csv" \
+  && ok "the installed copo_plot.py reads share/copo/data's published figures" \
   || bad "installed copo_plot.py: $(tail -2 "$work/plot.log")"
 "$prefix/bin/copo" experiment table1 --dry-run > "$work/exp.log" 2>&1 \
   && grep -q "($prefix/share/copo/experiments/table1.yaml)" "$work/exp.log" \
