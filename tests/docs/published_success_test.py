@@ -104,7 +104,8 @@ try:
     params = dst / "params.json"
     params.write_text(params.read_text().replace('"name": "ipo"', '"name": "ipo_neighbour"', 1))
     ab_trials = copo_plot.find_trials([str(work / "ablation")])
-    check([t["algorithm"] for t in ab_trials] == ["ipo_neighbour"], "the copied trial is an ablation's")
+    check([t["algorithm"] for t in ab_trials] == ["ipo_neighbour"],
+          "the copied trial is an ablation's")
     ab = pathlib.Path(copo_plot.write_report(ab_trials, str(work / "ab.md"), "t")).read_text()
     m, sd = ablation[("ipo_neighbour", "intersection")]
     want = f"| ipo_neighbour (paper) | {m} ± {sd} |"
