@@ -236,8 +236,19 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
     a["default/" + layer + suffix + "/bias"] = std::move(bias);
   }
   if (copo) {
-    a["copo/lcf_mean"] = {{}, {static_cast<float>(algorithm.lcf().mu())}};
-    a["copo/lcf_std"] = {{}, {static_cast<float>(algorithm.lcf().sigma())}};
+    // The distribution the agents drew their LCF from in training (Algorithm::DrawLcf): the
+    // learned one, copo_fixed_lcf's N(0, 0.1^2), or the LCF sweep's U(0, 1) as its mean and
+    // std (1 / sqrt(12)), so that a test of the file centres its LCF where training did.
+    double mean = algorithm.lcf().mu(), std_dev = algorithm.lcf().sigma();
+    if (algorithm.traits().lcf == LcfMode::kFixed) {
+      mean = 0.0;
+      std_dev = 0.1;
+    } else if (algorithm.traits().lcf == LcfMode::kUniform) {
+      mean = 0.5;
+      std_dev = 1.0 / std::sqrt(12.0);
+    }
+    a["copo/lcf_mean"] = {{}, {static_cast<float>(mean)}};
+    a["copo/lcf_std"] = {{}, {static_cast<float>(std_dev)}};
   }
   auto flag = [](bool b) { return nn::NpyArray{{}, {b ? 1.0f : 0.0f}}; };
   a["copo/pgdrive_2021_state_encoding"] = flag(trained_env.pgdrive_2021_state_encoding());

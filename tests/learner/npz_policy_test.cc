@@ -8,6 +8,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "common/nn/npz.h"
 
@@ -109,6 +112,27 @@ TEST(NpzPolicy, TorchLayoutReadsTheSameNetwork) {
   const nn::MatrixF yb = b->policy.Forward(nn::ConstMapF(x.data(), 91, 1), &wb);
   EXPECT_EQ(ya, yb);
   std::filesystem::remove(path);
+}
+
+TEST(NpzPolicy, ExportNamesTheLcfDistributionTrainingDrewFrom) {
+  // name, what Algorithm::DrawLcf draws from: (mean, std) in phi units.
+  const std::vector<std::tuple<std::string, double, double>> cases = {
+      {"copo_fixed_lcf", 0.0, 0.1}, {"ipo_lcf_sweep", 0.5, 1.0 / std::sqrt(12.0)}};
+  for (const auto& [name, mean, std_dev] : cases) {
+    proto::AlgorithmConfig c;
+    c.set_name(name);
+    auto algo = Algorithm::Create(c, 91);
+    ASSERT_TRUE(algo.ok()) << name;
+    // Not the distribution these draw from: the export must not write it.
+    algo.value()->set_lcf(LcfDistribution::FromMuSigma(-0.3, 0.4));
+    const std::string path = TempPath(name + ".npz");
+    ASSERT_TRUE(WritePolicyNpz(*algo.value(), path).ok());
+    auto npz = ReadPolicyNpz(path);
+    ASSERT_TRUE(npz.ok()) << npz.status().message();
+    EXPECT_NEAR(*npz->lcf_mean, mean, 1e-6) << name;
+    EXPECT_NEAR(*npz->lcf_std, std_dev, 1e-6) << name;
+    std::filesystem::remove(path);
+  }
 }
 
 TEST(NpzPolicy, ExportThenImportActsIdentically) {
