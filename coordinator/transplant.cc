@@ -54,12 +54,13 @@ Status RunExport(const std::string& checkpoint, const std::string& npz) {
   if (Status s = learner::WritePolicyNpz(*algo.value(), npz, TrialEnvConfig(checkpoint)); !s.ok())
     return s;
   const auto& a = *algo.value();
-  std::printf("wrote %s: %s policy of scenario '%s', input %d%s\n", npz.c_str(),
-              ckpt->algorithm().name().c_str(), ckpt->scenario().c_str(), a.policy_input_dim(),
-              a.traits().lcf_in_obs ? (", LCF mean " + std::to_string(a.lcf().mu()) + " std " +
-                                       std::to_string(a.lcf().sigma()))
-                                          .c_str()
-                                    : "");
+  const auto [lcf_mean, lcf_std] = learner::ExportedLcf(a);
+  std::printf(
+      "wrote %s: %s policy of scenario '%s', input %d%s\n", npz.c_str(),
+      ckpt->algorithm().name().c_str(), ckpt->scenario().c_str(), a.policy_input_dim(),
+      a.traits().lcf_in_obs
+          ? (", LCF mean " + std::to_string(lcf_mean) + " std " + std::to_string(lcf_std)).c_str()
+          : "");
   return Status::Ok();
 }
 

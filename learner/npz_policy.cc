@@ -215,6 +215,19 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
   return w;
 }
 
+std::pair<double, double> ExportedLcf(const Algorithm& algorithm) {
+  switch (algorithm.traits().lcf) {
+    case LcfMode::kFixed:
+      return {0.0, 0.1};
+    case LcfMode::kUniform:
+      return {0.5, 1.0 / std::sqrt(12.0)};
+    case LcfMode::kLearned:
+    case LcfMode::kNone:
+      break;
+  }
+  return {algorithm.lcf().mu(), algorithm.lcf().sigma()};
+}
+
 Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
                       const proto::EnvConfig& trained_env) {
   const nn::Mlp& mlp = algorithm.policy();
@@ -236,17 +249,7 @@ Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
     a["default/" + layer + suffix + "/bias"] = std::move(bias);
   }
   if (copo) {
-    // The distribution the agents drew their LCF from in training (Algorithm::DrawLcf): the
-    // learned one, copo_fixed_lcf's N(0, 0.1^2), or the LCF sweep's U(0, 1) as its mean and
-    // std (1 / sqrt(12)), so that a test of the file centres its LCF where training did.
-    double mean = algorithm.lcf().mu(), std_dev = algorithm.lcf().sigma();
-    if (algorithm.traits().lcf == LcfMode::kFixed) {
-      mean = 0.0;
-      std_dev = 0.1;
-    } else if (algorithm.traits().lcf == LcfMode::kUniform) {
-      mean = 0.5;
-      std_dev = 1.0 / std::sqrt(12.0);
-    }
+    const auto [mean, std_dev] = ExportedLcf(algorithm);
     a["copo/lcf_mean"] = {{}, {static_cast<float>(mean)}};
     a["copo/lcf_std"] = {{}, {static_cast<float>(std_dev)}};
   }

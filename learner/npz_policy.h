@@ -19,6 +19,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/nn/mlp.h"
@@ -61,8 +62,14 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz);
 // unknown layout is an error listing the array names found.
 StatusOr<NpzPolicy> ReadPolicyNpz(const std::string& path);
 
+// The LCF distribution a population's agents drew from in training (Algorithm::DrawLcf), as
+// the (mean, std) in phi units an exported file carries: the learned one, copo_fixed_lcf's
+// N(0, 0.1^2), or the LCF sweep's U(0, 1) as its mean 0.5 and std 1 / sqrt(12), so that a
+// test of the file centres its LCF where training did.
+std::pair<double, double> ExportedLcf(const Algorithm& algorithm);
+
 // Writes the algorithm's policy in the TensorFlow layout. A policy with the LCF in its
-// input is written with the CoPO files' names (suffix "_1") and its LCF mean and std; the
+// input is written with the CoPO files' names (suffix "_1") and ExportedLcf; the
 // world it was trained in (`trained_env`: its trial's env settings; default MetaDrive
 // 0.2.5's) as the markers above.
 Status WritePolicyNpz(const Algorithm& algorithm, const std::string& path,
