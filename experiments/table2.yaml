@@ -1,10 +1,13 @@
 # Paper Table 2, the ablations of global coordination (docs/spec.md 2.4): (a) CoPO with a fixed LCF
 # distribution N(0, 0.1^2) and no meta update, (b) IPO maximising the global reward,
-# (c) IPO maximising the neighbourhood reward; CoPO itself for comparison.
+# (c) IPO maximising the neighbourhood reward; CoPO itself for comparison. Each tested as
+# Table 1's cells are: at the end of training and at the checkpoint of the highest smoothed
+# training success (measures M1 and M3 of docs/spec.md 3.2; M2 comes from progress.csv).
 title: "Paper Table 2: ablations of CoPO's global coordination"
 episodes: 20
 tests:
   - {}
+  - {checkpoint: best}
 profiles:
   full:
     algorithms: [copo_fixed_lcf, ipo_global, ipo_neighbour, copo]

@@ -32,9 +32,9 @@ table1 full 160 320
 table1 reduced 24 48
 table1 local_1m 160 320
 table1 local_1m_master_2022_10 64 128
-table2 full 160 160
-table2 reduced 12 12
-table2 local_1m 160 160
+table2 full 160 320
+table2 reduced 12 24
+table2 local_1m 160 320
 generalisation full 80 320
 generalisation reduced 12 48
 generalisation local_1m 80 320
