@@ -474,7 +474,8 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
     """The paper's Table 1 as one table: each cell's M1 and M2 beside the CoPO benchmark's M2
     (both its rounds) and the paper's figure, every figure with its seeds. every_cell: a
     cell without trials gets a row saying so."""
-    lines = ["", "## Table 1: M1 and M2 beside the published figures", "",
+    tables = "Tables 1 and 2" if ABLATIONS & set(algorithms) else "Table 1"
+    lines = ["", f"## {tables}: M1 and M2 beside the published figures", "",
              "Success rate (%), mean ± std over the seeds each figure has. M1: the final "
              "population's test; M2: the highest success_rate_smoothed in training (CL's: of "
              "its last quarter, with every agent), the benchmark's own measure (docs/spec.md "

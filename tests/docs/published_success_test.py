@@ -114,6 +114,8 @@ try:
               for l in ab.splitlines()), "the ablation's Table 1 row ends with its Table 2 figure")
     check("The paper's Table 1 (docs/spec.md 4), for comparison:" not in ab,
           "an ablation's report shows no Table 1 block")
+    check("## Tables 1 and 2: M1 and M2 beside the published figures" in ab.splitlines(),
+          "an ablation's M1 / M2 table is headed as Tables 1 and 2")
 
     # 2. copo transplant: the published columns of an authors' file are its row's.
     pop = work / "pop"
