@@ -91,7 +91,8 @@ def paper_ablations(path=PAPER_ABLATIONS_CSV):
 
 
 def paper_success(rows):
-    """{algorithm: {scenario: (mean, std)}}, the paper's Table 1, as text."""
+    """{algorithm: {scenario: (mean, std)}} of the rows with a paper figure (Table 1 in
+    data/published_success.csv, Table 2 in data/paper_ablations.csv), as text."""
     table = {}
     for r in rows:
         if r["paper_mean"]:
