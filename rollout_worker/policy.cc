@@ -13,24 +13,6 @@ void RandomPolicy::Act(const sim::MultiAgentEnv& env, std::span<float> actions) 
   for (float& a : actions) a = static_cast<float>(rng_.Uniform(-1.0, 1.0));
 }
 
-namespace {
-
-// The centre of a population's LCF distribution (learner/algorithm.h LcfMode).
-double LcfCentre(const learner::Algorithm& a) {
-  switch (a.traits().lcf) {
-    case learner::LcfMode::kLearned:
-      return a.lcf().mu();
-    case learner::LcfMode::kUniform:
-      return 0.5;
-    case learner::LcfMode::kFixed:
-    case learner::LcfMode::kNone:
-      return 0.0;
-  }
-  return 0.0;
-}
-
-}  // namespace
-
 StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
     const proto::Checkpoint& ckpt) {
   auto algo = learner::Algorithm::Create(ckpt.algorithm(), ckpt.obs_dim(), ckpt.extra_dim());
@@ -39,7 +21,8 @@ StatusOr<std::unique_ptr<LearnedPolicy>> LearnedPolicy::FromCheckpoint(
   std::unique_ptr<LearnedPolicy> p(new LearnedPolicy());
   p->algo_ = std::move(algo.value());
   p->scenario_ = ckpt.scenario();
-  p->lcf_mean_ = p->takes_lcf() ? LcfCentre(*p->algo_) : 0.0;
+  // The centre of the distribution training drew from (learner::ExportedLcf).
+  p->lcf_mean_ = p->takes_lcf() ? learner::ExportedLcf(*p->algo_).first : 0.0;
   return p;
 }
 
