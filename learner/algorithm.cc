@@ -188,7 +188,7 @@ double Algorithm::DrawLcf(Rng& rng) const {
     case LcfMode::kLearned:
       return lcf_.Draw(rng);
     case LcfMode::kFixed:
-      return LcfDistribution::FromMuSigma(0.0, 0.1).Draw(rng);
+      return LcfDistribution::FromMuSigma(kFixedLcfMu, kFixedLcfSigma).Draw(rng);
     case LcfMode::kUniform:
       return rng.Uniform();
   }

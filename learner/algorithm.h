@@ -27,6 +27,11 @@ enum class LcfMode {
   kUniform,  // LCF sweep: phi ~ U(0, 1), i.e. 0 .. 90 deg
 };
 
+// Ablation (a)'s LCF distribution (paper Table 2, "phi ~ N(0, 0.1^2)"): the one that
+// Algorithm::DrawLcf samples and that ExportedLcf writes into a policy file.
+inline constexpr double kFixedLcfMu = 0.0;
+inline constexpr double kFixedLcfSigma = 0.1;
+
 struct AlgorithmTraits {
   std::string name;
   Objective objective = Objective::kIndividual;

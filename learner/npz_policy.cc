@@ -218,7 +218,7 @@ proto::EnvConfig TrainedWorld(const NpzPolicy& npz) {
 std::pair<double, double> ExportedLcf(const Algorithm& algorithm) {
   switch (algorithm.traits().lcf) {
     case LcfMode::kFixed:
-      return {0.0, 0.1};
+      return {kFixedLcfMu, kFixedLcfSigma};
     case LcfMode::kUniform:
       return {0.5, 1.0 / std::sqrt(12.0)};
     case LcfMode::kLearned:
