@@ -29,6 +29,7 @@ import json
 import math
 import os
 import re
+import statistics
 import sys
 import textwrap
 import warnings
@@ -39,7 +40,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from seed_stats import welch  # noqa: E402  (plot/seed_stats.py, beside this file)
+from seed_stats import welch, welch_from_moments  # noqa: E402  (plot/seed_stats.py, beside this file)
 
 # The published success rates (%): the paper's Table 1 and the CoPO repository's MetaDrive
 # 0.2.5 benchmark, with their sources, in one file that the copo binary embeds too. It sits
@@ -492,12 +493,16 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
              "benchmark M2 (8 seeds) | benchmark M2, July 2022 (8 seeds) | paper (8 seeds) |",
              "|---|---|---|---|---|---|---|"]
     variant = {"mfpo": "mean_field"}
+    against = []  # (scenario, algorithm, seeds, copo's M2 minus the benchmark's)
     for s in scenarios:
         for a in algorithms:
             ts = [t for t in trials if t["scenario"] == s and t["algorithm"] == a]
             if ts:
                 m1, m2, _ = zip(*[measures(t) for t in ts])
                 ours = f"{with_count(m1)} | {with_count(m2)}"
+                gap = minus_benchmark(m2, benchmark_table.get((a, variant.get(a, "")), {}).get(s))
+                if gap:
+                    against.append((s, a, len(finite(m2)), gap))
             elif every_cell:
                 ours = "not trained yet | not trained yet"
             else:
@@ -509,7 +514,35 @@ def table1_section(trials, scenarios, algorithms, paper_table, benchmark_table, 
                          ("%s ± %s" % bench if bench else "-") + " | " +
                          ("%s ± %s" % july if july else "-") + " | " +
                          ("%s ± %s" % paper if paper else "-") + " |")
+    if against:
+        lines += ["", "copo's M2 minus the benchmark's (October 2022), in points, with the Welch "
+                  "95 % interval, for the cells with 2 seeds or more. The benchmark's side is its "
+                  f"{BENCHMARK_SEEDS} seeds' mean and std (its notebook's numpy std, whose sample "
+                  f"variance is std² × {BENCHMARK_SEEDS}/{BENCHMARK_SEEDS - 1}). An interval "
+                  "without 0 is a difference beyond the two sides' seed spread.", "",
+                  "| Scenario | Algorithm | copo seeds | copo M2 - benchmark M2 |",
+                  "|---|---|---|---|"]
+        lines += [f"| {s} | {a} | {n} | {gap} |" for s, a, n, gap in against]
     return lines
+
+
+# The benchmark's seeds per cell, and how its notebook took their std: np.std, which divides
+# by n (benchmarks/MetaDrive-0.2.5/"Process and plot training results.ipynb" of the CoPO
+# repository at 86975e9).
+BENCHMARK_SEEDS = 8
+
+
+def minus_benchmark(m2, bench, scale=100.0):
+    """copo's mean M2 minus the benchmark's ('mean', 'std' as text, in %) with the Welch 95 %
+    interval, or None below 2 copo seeds or without a benchmark figure."""
+    ours = [v * scale for v in finite(m2)]
+    if len(ours) < 2 or not bench:
+        return None
+    n = BENCHMARK_SEEDS
+    mean_b, std_b = float(bench[0]), float(bench[1])
+    d, lo, hi, _ = welch_from_moments(mean_b, std_b ** 2 * n / (n - 1), n, statistics.mean(ours),
+                                      statistics.variance(ours), len(ours))
+    return f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}]"
 
 
 def best_training_success(t):

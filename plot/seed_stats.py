@@ -33,11 +33,19 @@ def interval(values):
 
 
 def welch(a, b):
-    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
+    """mean(b) - mean(a) with its Welch 95 % interval and degrees of freedom."""
+    return welch_from_moments(statistics.mean(a), statistics.variance(a), len(a),
+                              statistics.mean(b), statistics.variance(b), len(b))
+
+
+def welch_from_moments(mean_a, var_a, n_a, mean_b, var_b, n_b):
+    """welch() from each group's mean, sample variance (divided by n - 1) and size: for a
+    published group known only by its mean and std."""
+    va, vb = var_a / n_a, var_b / n_b
     if va + vb == 0:  # every seed alike on both sides: no spread to widen the interval
-        d = statistics.mean(b) - statistics.mean(a)
+        d = mean_b - mean_a
         return d, d, d, math.inf
-    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
-    d = statistics.mean(b) - statistics.mean(a)
+    df = (va + vb) ** 2 / (va ** 2 / (n_a - 1) + vb ** 2 / (n_b - 1))
+    d = mean_b - mean_a
     h = t_quantile(0.975, df) * math.sqrt(va + vb)
     return d, d - h, d + h, df

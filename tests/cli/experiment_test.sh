@@ -210,6 +210,14 @@ for a, b in (([50, 60], [70, 74]), ([60, 70], [80, 76]), ([62, 68], [75, 81])):
 grep -qF "| intersection | ipo | ${want% | } |" "$m/report.md" && grep -qF "+17.0 [" "$m/report.md" \
   && ok "report's CoPO - IPO with Welch intervals ($want)" \
   || bad "differences, want $want: $(grep -A4 'CoPO minus' "$m/report.md")"
+# copo's M2 minus the benchmark's, Welch from the benchmark's 8 seeds' mean and numpy std
+# (Intersection IPPO 71.91 ± 5.27, CoPO 79.47 ± 4.97; sample variance std² x 8/7). Computed
+# apart with scipy.stats.t: IPO 65 - 71.91 = -6.9 [-45.4, +31.6] (1.34 degrees of freedom),
+# CoPO 78 - 79.47 = -1.5 [-9.9, +7.0] (3.19).
+grep -qF "| intersection | ipo | 2 | -6.9 [-45.4, +31.6] |" "$m/report.md" \
+  && grep -qF "| intersection | copo | 2 | -1.5 [-9.9, +7.0] |" "$m/report.md" \
+  && ok "report's M2 minus the benchmark's, with Welch intervals" \
+  || bad "minus the benchmark: $(grep -A5 'minus the benchmark' "$m/report.md")"
 
 # 4. Bad plot input.
 mkdir -p "$work/empty/trial"

@@ -25,7 +25,10 @@ def check(ok, what):
 
 
 def rows(text):
-    return [l for l in text.splitlines() if re.match(r"\| [a-z]+ \| [a-z]+ \|", l)]
+    """Table 1's rows: scenario, algorithm and five figures (the block's other table, copo
+    minus the benchmark, has four columns)."""
+    return [l for l in text.splitlines()
+            if re.match(r"\| [a-z]+ \| [a-z]+ \|", l) and l.count("|") == 8]
 
 
 # 1. The results page's block, between its markers, is the generated table of the folders
