@@ -3,7 +3,8 @@
 a figure edited by hand, a trial added without the table following, or a cell of the paper's
 grid left out fails here. Also: a cell without trials says so, one with trials shows its
 seeds' count, a single seed shows no spread, CL's M2 reads only its last quarter, and the
-learning curves draw M2's series.
+learning curves draw M2's series; and the README's Intersection table is what the Table 1 folder's
+IPO and CoPO trials give.
     table1_test.py SOURCE_DIR"""
 import pathlib
 import re
@@ -76,5 +77,38 @@ old = {"progress": pd.DataFrame({"env_steps": [1], "success_rate": [0.1]})}
 check(copo_plot.curve_column([cl]) == "success_rate_smoothed", "curves: success_rate_smoothed")
 check(copo_plot.curve_column([cl, old]) == "success_rate",
       "curves: success_rate when a trial predates the smoothed column")
+
+# 6. The README's Intersection table (M1 - M3 of IPO and CoPO, each with its Student t
+#    interval, and CoPO - IPO by Welch) is what the Table 1 folder's trials give, with the
+#    seeds it names: a seed landed without the README following fails here.
+from seed_stats import interval, welch  # noqa: E402
+
+cells = repo / "docs" / "results" / "2026-12-24-table1-panda3d-friction" / "trials" / "intersection"
+trials = copo_plot.find_trials([str(cells / "ipo"), str(cells / "copo")],
+                               {"default", "checkpoint=best"})
+per = {}
+for algo in ("ipo", "copo"):
+    cols = zip(*[copo_plot.measures(t) for t in trials if t["algorithm"] == algo])
+    per[algo] = [[v * 100 for v in copo_plot.finite(c)] for c in cols]
+readme = (repo / "README.md").read_text()
+
+
+def with_interval(values):
+    return "%.1f [%.1f, %.1f]" % interval(values)
+
+
+def signed(x):  # the README writes a minus sign, U+2212
+    return f"{x:+.1f}".replace("-", "\u2212")
+
+
+n_ipo, n_copo = len(per["ipo"][1]), len(per["copo"][1])
+check(f"| Intersection, success (%) | IPO, {n_ipo} seeds | CoPO, {n_copo} seeds | CoPO − IPO |"
+      in readme, f"README's Intersection table names {n_ipo} IPO and {n_copo} CoPO seeds")
+for k, label in enumerate(["M1: the final population", "M2: the best", "M3: the checkpoint"]):
+    d, lo, hi, _ = welch(per["ipo"][k], per["copo"][k])
+    want = (f"| {with_interval(per['ipo'][k])} | {with_interval(per['copo'][k])} | "
+            f"{signed(d)} [{signed(lo)}, {signed(hi)}] |")
+    line = next((l for l in readme.splitlines() if l.startswith("| " + label)), "")
+    check(line.endswith(want), f"README's {label.split(':')[0]} row ends with {want}: {line}")
 print(f"{len(failures)} failed")
 sys.exit(1 if failures else 0)
