@@ -114,6 +114,8 @@ copo_test(tools_crash_table tools/crash_table_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/crash_table.py)
 copo_test(tools_benchmark_evaluations tools/benchmark_evaluations_test.sh
   ARGS ${CMAKE_SOURCE_DIR}/tools/benchmark_evaluations.py)
+copo_test(tools_endings_vs_benchmark tools/endings_vs_benchmark_test.sh
+  ARGS ${CMAKE_SOURCE_DIR}/tools/endings_vs_benchmark.py)
 copo_test(cli_demo cli/demo_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/scripts/demo.sh
   LONG TIMEOUT 600)
 copo_test(cli_tune_logs cli/tune_logs_test.sh ARGS ${COPO_BIN} ${CMAKE_SOURCE_DIR}/tools/read_tfevents.py
