@@ -40,7 +40,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from seed_stats import welch, welch_from_moments  # noqa: E402  (plot/seed_stats.py, beside this file)
+# plot/seed_stats.py, beside this file.
+from seed_stats import welch, welch_from_moments  # noqa: E402
 
 # The published success rates (%): the paper's Table 1 and the CoPO repository's MetaDrive
 # 0.2.5 benchmark, with their sources, in one file that the copo binary embeds too. It sits
